@@ -1,0 +1,54 @@
+//! What a render is asked for and what it gives back.
+
+/// Per-render options that are not part of the scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RenderOptions {
+    pub width: u32,
+    pub height: u32,
+    /// Also return the final colour as f32 (clamped, before 8-bit quantization).
+    pub keep_linear: bool,
+    /// Also return the visible triangle id of each pixel.
+    pub keep_visibility: bool,
+    /// Also count, per pixel, how many front- and back-facing triangles cover it
+    /// (every covering triangle, not only the visible one).
+    pub count_coverage: bool,
+}
+
+impl RenderOptions {
+    /// Options for an image of `width × height` with no extra outputs.
+    pub fn new(width: u32, height: u32) -> Self {
+        RenderOptions {
+            width,
+            height,
+            keep_linear: false,
+            keep_visibility: false,
+            count_coverage: false,
+        }
+    }
+}
+
+/// Marks a pixel that no triangle covers in [`Frame::visibility`].
+pub const NO_TRIANGLE: u32 = u32::MAX;
+
+/// One rendered image. Pixel `(x, y)` is at index `y * width + x`; row 0 is the top.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Frame {
+    pub width: u32,
+    pub height: u32,
+    /// 8-bit RGBA, alpha 255.
+    pub rgba8: Vec<u8>,
+    /// Final colour in [0, 1] before quantization (when asked).
+    pub linear_rgb: Option<Vec<[f32; 3]>>,
+    /// Original id of the visible triangle, [`NO_TRIANGLE`] where uncovered (when asked).
+    pub visibility: Option<Vec<u32>>,
+    /// `[front_hits, back_hits]` per pixel (when asked).
+    pub coverage: Option<Vec<[u32; 2]>>,
+}
+
+impl Frame {
+    /// The 8-bit RGB of pixel `(x, y)`.
+    pub fn rgb8(&self, x: u32, y: u32) -> [u8; 3] {
+        let i = ((y * self.width + x) * 4) as usize;
+        [self.rgba8[i], self.rgba8[i + 1], self.rgba8[i + 2]]
+    }
+}

@@ -1,0 +1,32 @@
+//! Camera transforms: world → view → clip, in Vulkan's conventions
+//! (clip-space depth in [0, w], framebuffer y pointing down).
+
+use super::types::Camera;
+use glam::{Mat4, Vec3};
+
+impl Camera {
+    /// Unit vector from the eye towards the target, in world space.
+    pub fn forward_world(&self) -> Vec3 {
+        (self.target_world - self.eye_world).normalize()
+    }
+
+    /// Rotation part of the view transform: maps a camera-relative world vector
+    /// (`p_world - eye_world`) to view space (camera looks down -Z, +Y up).
+    pub fn world_rel_to_view(&self) -> Mat4 {
+        Mat4::look_to_rh(Vec3::ZERO, self.forward_world(), self.up_world)
+    }
+
+    /// Projection from view space to Vulkan clip space for an image of `aspect = width/height`:
+    /// `0 <= z <= w` inside the near/far range, and clip `y` points down the framebuffer.
+    pub fn view_to_clip(&self, aspect: f32) -> Mat4 {
+        let mut proj =
+            Mat4::perspective_rh(self.fov_y_degrees.to_radians(), aspect, self.near, self.far);
+        proj.y_axis.y = -proj.y_axis.y;
+        proj
+    }
+
+    /// Camera-relative world space → clip space.
+    pub fn world_rel_to_clip(&self, aspect: f32) -> Mat4 {
+        self.view_to_clip(aspect) * self.world_rel_to_view()
+    }
+}

@@ -1,0 +1,6 @@
+//! Scene description: camera, lights, materials, depth cue, meshes, and their loaders.
+
+mod camera;
+pub mod types;
+
+pub use types::*;
