@@ -1,1 +1,140 @@
-fn main() {}
+//! Compiles every `shaders/*.comp` (and `shaders/*.vert`/`*.frag`) to SPIR-V in OUT_DIR with
+//! glslang, resolving `#include "x.glsl"` against `shaders/`. A compile error fails the build
+//! with the compiler's `file:line: message`.
+
+use glslang::{
+    include::{IncludeHandler, IncludeResult, IncludeType},
+    Compiler, CompilerOptions, ShaderInput, ShaderSource, ShaderStage, SourceLanguage,
+    SpirvVersion, Target, VulkanVersion,
+};
+use std::fs;
+use std::path::{Path, PathBuf};
+
+#[allow(dead_code)]
+mod constants {
+    include!("src/raster/constants.rs");
+}
+
+struct ShaderDirIncluder {
+    dir: PathBuf,
+}
+
+impl IncludeHandler for ShaderDirIncluder {
+    fn include(
+        &mut self,
+        _ty: IncludeType,
+        header_name: &str,
+        _includer_name: &str,
+        _include_depth: usize,
+    ) -> Option<IncludeResult> {
+        let path = self.dir.join(header_name);
+        let data = fs::read_to_string(&path).ok()?;
+        Some(IncludeResult {
+            name: header_name.to_string(),
+            data,
+        })
+    }
+}
+
+fn stage_of(path: &Path) -> Option<ShaderStage> {
+    match path.extension()?.to_str()? {
+        "comp" => Some(ShaderStage::Compute),
+        "vert" => Some(ShaderStage::Vertex),
+        "frag" => Some(ShaderStage::Fragment),
+        _ => None,
+    }
+}
+
+fn compile(
+    compiler: &Compiler,
+    dir: &Path,
+    path: &Path,
+    stage: ShaderStage,
+) -> Result<Vec<u32>, String> {
+    let text = fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let source = ShaderSource::from(text);
+    let options = CompilerOptions {
+        source_language: SourceLanguage::GLSL,
+        target: Target::Vulkan {
+            version: VulkanVersion::Vulkan1_2,
+            spirv_version: SpirvVersion::SPIRV1_5,
+        },
+        version_profile: None,
+        messages: glslang::ShaderMessage::DEFAULT,
+    };
+    let mut includer = ShaderDirIncluder {
+        dir: dir.to_path_buf(),
+    };
+    let values: Vec<String> = constants::GLSL_DEFINES
+        .iter()
+        .map(|(_, v)| format!("{v}u"))
+        .collect();
+    let defines: Vec<(&str, Option<&str>)> = constants::GLSL_DEFINES
+        .iter()
+        .zip(&values)
+        .map(|((name, _), value)| (*name, Some(value.as_str())))
+        .collect();
+    let input = ShaderInput::new(
+        &source,
+        stage,
+        &options,
+        Some(&defines[..]),
+        Some(&mut includer),
+    )
+    .map_err(|e| format!("{}: {e}", path.display()))?;
+    let shader = compiler
+        .create_shader(input)
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    shader
+        .compile()
+        .map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// glslang names the main source "0"; put the file's path there so errors read `file:line`.
+fn with_file_names(message: &str, path: &Path) -> String {
+    message.replace("ERROR: 0:", &format!("ERROR: {}:", path.display()))
+}
+
+fn main() {
+    let manifest = PathBuf::from(
+        std::env::var("CARGO_MANIFEST_DIR").expect("CARGO_MANIFEST_DIR is set by cargo"),
+    );
+    let out_dir = PathBuf::from(std::env::var("OUT_DIR").expect("OUT_DIR is set by cargo"));
+    let dir = manifest.join("shaders");
+    println!("cargo:rerun-if-changed=shaders");
+    println!("cargo:rerun-if-changed=src/raster/constants.rs");
+    let compiler = Compiler::acquire().expect("glslang compiler can be acquired once per process");
+    let mut entries: Vec<PathBuf> = fs::read_dir(&dir)
+        .expect("shaders/ exists")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .collect();
+    entries.sort();
+    let mut failures = Vec::new();
+    for path in &entries {
+        println!("cargo:rerun-if-changed={}", path.display());
+        let Some(stage) = stage_of(path) else {
+            continue;
+        };
+        match compile(compiler, &dir, path, stage) {
+            Ok(words) => {
+                let name = path
+                    .file_name()
+                    .and_then(|n| n.to_str())
+                    .unwrap_or("shader");
+                let bytes: Vec<u8> = words.iter().flat_map(|w| w.to_le_bytes()).collect();
+                fs::write(out_dir.join(format!("{name}.spv")), bytes).expect("OUT_DIR is writable");
+            }
+            Err(message) => failures.push(with_file_names(&message, path)),
+        }
+    }
+    if !failures.is_empty() {
+        for f in &failures {
+            eprintln!("{f}");
+        }
+        panic!(
+            "{} shader(s) failed to compile:\n{}",
+            failures.len(),
+            failures.join("\n")
+        );
+    }
+}

@@ -1,0 +1,31 @@
+#version 460
+// Binning, step 3: one invocation per triangle record; writes the record index into the list
+// of every tile it overlaps. Order within a list does not matter: raster keeps the minimum
+// (depth, triangle id) key.
+#extension GL_GOOGLE_include_directive : require
+#include "common.glsl"
+#include "binning.glsl"
+
+layout(local_size_x = LINEAR_GROUP_SIZE) in;
+
+void main() {
+    uint r = linear_invocation_index();
+    if (r >= record_count()) {
+        return;
+    }
+    TriRecord rec = records[r];
+    if (rec.bbox.x > rec.bbox.z) {
+        return;
+    }
+    ivec4 tiles = tile_range(rec);
+    for (int ty = tiles.y; ty <= tiles.w; ty++) {
+        for (int tx = tiles.x; tx <= tiles.z; tx++) {
+            if (tile_overlaps(rec, uint(tx), uint(ty))) {
+                uint slot = atomicAdd(tile_cursors[uint(ty) * params.tiles_x + uint(tx)], 1u);
+                if (slot < params.list_capacity) {
+                    tile_lists[slot] = r;
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,128 @@
+// Shared declarations of every kernel: the std430 structs mirrored in src/raster/layout.rs,
+// the descriptor bindings, the specialization constants, and small helpers.
+// Constants written in upper case without a definition here (TILE_SIZE, COUNTER_*, ...)
+// come from src/raster/constants.rs through build.rs.
+
+#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+#extension GL_EXT_shader_atomic_int64 : enable
+
+// ---- specialization constants: a scene pays only for the terms it uses ----
+layout(constant_id = 0) const uint SHADING_MASK = 7u;      // bit 0 flat, 1 Gouraud, 2 Phong
+layout(constant_id = 1) const uint NUM_LIGHTS = 1u;
+layout(constant_id = 2) const bool HAS_ATTENUATION = true;
+layout(constant_id = 3) const bool HAS_SPECULAR = true;
+layout(constant_id = 4) const bool HAS_DEPTH_CUE = false;
+layout(constant_id = 5) const bool AFFINE = false;
+layout(constant_id = 6) const bool COUNT_COVERAGE = false;
+layout(constant_id = 7) const bool KEEP_LINEAR = false;
+layout(constant_id = 8) const bool CULL_BACK = false;
+
+const uint SHADING_FLAT = 0u;
+const uint SHADING_GOURAUD = 1u;
+const uint SHADING_PHONG = 2u;
+bool uses_shading(uint model) { return (SHADING_MASK & (1u << model)) != 0u; }
+
+const uint RECORD_FRONT_FACING = 1u;
+const uint64_t EMPTY_KEY = 0xFFFFFFFFFFFFFFFFul;
+
+struct FrameParams {
+    mat4 world_rel_to_clip;
+    vec4 forward_world;      // xyz: unit view direction
+    vec4 ambient;            // I_a
+    vec4 background;
+    vec4 depth_cue_planes;   // front, back, s_f, s_b
+    vec4 depth_cue_color;
+    uint width;
+    uint height;
+    uint tiles_x;
+    uint tiles_y;
+    uint num_vertices;
+    uint num_triangles;
+    uint piece_capacity;
+    uint list_capacity;
+};
+
+struct VertexIn {
+    vec3 position_object;
+    uint instance;
+    vec3 normal_object;
+    uint material;
+};
+
+struct Instance {
+    mat4 object_to_world_rel;
+    mat4 normal_to_world;
+    uvec4 info;              // x: shading model
+};
+
+struct Material {
+    vec4 ambient;            // k_a O_d
+    vec4 diffuse;            // k_d O_d
+    vec4 specular;           // xyz: k_s O_s, w: n
+};
+
+struct Light {
+    vec4 position;           // xyz: camera-relative position (w = 1) or unit vector towards the light (w = 0)
+    vec4 intensity;          // I_p
+    vec4 attenuation;        // c1, c2, c3
+};
+
+struct VertexOut {
+    vec4 clip;
+    vec4 world_rel;          // xyz: camera-relative world position, w: view depth
+    vec4 normal_world;       // xyz: unit normal, w: material index (as float bits)
+    vec4 gouraud;            // lit colour at the vertex (Gouraud only)
+};
+
+// Edge e covers sample P (subpixel units) when edge_a[e] * P.x + edge_b[e] * P.y + edge_c_e >= 0.
+struct TriRecord {
+    ivec4 edge_a;            // A of the three edges, w: original triangle id
+    ivec4 edge_b;            // B of the three edges, w: flags
+    vec4 depth;              // z at vertex 0, dz/dx, dz/dy (per pixel), x of vertex 0 (pixels)
+    ivec4 bbox;              // min x, min y, max x, max y (pixels, inclusive)
+    int64_t edge_c0;         // C of the three edges (the top-left rule's bias folded in)
+    int64_t edge_c1;
+    int64_t edge_c2;
+    float depth_origin_y;    // y of vertex 0 (pixels)
+    uint pad;
+};
+
+int64_t edge_c(TriRecord rec, int e) {
+    return e == 0 ? rec.edge_c0 : (e == 1 ? rec.edge_c1 : rec.edge_c2);
+}
+
+layout(std430, binding = 0) readonly buffer FrameParamsBuf { FrameParams params; };
+layout(std430, binding = 1) readonly buffer VertexInBuf { VertexIn vertices_in[]; };
+layout(std430, binding = 2) readonly buffer InstanceBuf { Instance instances[]; };
+layout(std430, binding = 3) readonly buffer MaterialBuf { Material materials[]; };
+layout(std430, binding = 4) readonly buffer LightBuf { Light lights[]; };
+layout(std430, binding = 5) readonly buffer IndexBuf { uint indices[]; };
+layout(std430, binding = 6) buffer VertexOutBuf { VertexOut vertices_out[]; };
+layout(std430, binding = 7) buffer RecordBuf { TriRecord records[]; };
+layout(std430, binding = 8) buffer FlatColorBuf { vec4 flat_colors[]; };
+layout(std430, binding = 9) buffer CounterBuf { uint counters[]; };
+layout(std430, binding = 10) buffer TileCountBuf { uint tile_counts[]; };
+layout(std430, binding = 11) buffer TileOffsetBuf { uint tile_offsets[]; };
+layout(std430, binding = 12) buffer TileCursorBuf { uint tile_cursors[]; };
+layout(std430, binding = 13) buffer TileListBuf { uint tile_lists[]; };
+layout(std430, binding = 14) buffer VisibilityBuf { uint64_t visibility[]; };
+layout(std430, binding = 15) buffer Rgba8Buf { uint rgba8[]; };
+layout(std430, binding = 16) buffer LinearBuf { vec4 linear_rgb[]; };
+layout(std430, binding = 17) buffer CoverageBuf { uvec2 coverage[]; };
+
+// Sign tests of 64-bit integers through their high and low words. (Mesa 22.3's lavapipe
+// mis-handles a 64-bit comparison whose result selects 32-bit values, so kernels never
+// compare 64-bit integers directly.)
+bool i64_negative(int64_t v) { return unpackInt2x32(v).y < 0; }
+bool i64_zero(int64_t v) { ivec2 words = unpackInt2x32(v); return (words.x | words.y) == 0; }
+
+// Index of this invocation in a one-dimensional launch that may be split over x and y.
+uint linear_invocation_index() {
+    return (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * LINEAR_GROUP_SIZE
+        + gl_LocalInvocationIndex;
+}
+
+// Number of triangle records the binning passes look at: originals plus clipped pieces.
+uint record_count() {
+    return params.num_triangles + min(counters[COUNTER_PIECES], params.piece_capacity);
+}

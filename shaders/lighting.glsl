@@ -1,0 +1,53 @@
+// The illumination model of docs/RULES.md §7, in camera-relative world space (eye at the origin).
+
+vec3 illuminate(vec3 p_world_rel, vec3 n_world, uint material_index) {
+    Material m = materials[material_index];
+    vec3 v = normalize(-p_world_rel);
+    vec3 intensity = params.ambient.xyz * m.ambient.xyz;
+    for (uint i = 0u; i < NUM_LIGHTS; i++) {
+        Light light = lights[i];
+        vec3 l;
+        float f_att = 1.0;
+        if (light.position.w != 0.0) {
+            vec3 to_light = light.position.xyz - p_world_rel;
+            float d = length(to_light);
+            l = to_light / d;
+            if (HAS_ATTENUATION) {
+                vec3 c = light.attenuation.xyz;
+                f_att = min(1.0, 1.0 / (c.x + c.y * d + c.z * d * d));
+            }
+        } else {
+            l = light.position.xyz;
+        }
+        float n_dot_l = dot(n_world, l);
+        if (n_dot_l > 0.0) {
+            vec3 term = m.diffuse.xyz * n_dot_l;
+            if (HAS_SPECULAR) {
+                vec3 r = 2.0 * n_world * n_dot_l - l;
+                float r_dot_v = max(dot(r, v), 0.0);
+                float n = m.specular.w;
+                float spec = (n == 0.0) ? 1.0 : ((r_dot_v > 0.0) ? pow(r_dot_v, n) : 0.0);
+                term += m.specular.xyz * spec;
+            }
+            intensity += f_att * light.intensity.xyz * term;
+        }
+    }
+    return intensity;
+}
+
+// Atmospheric depth cue: I' = s_o I + (1 - s_o) I_dc, s_o linear in view depth between the planes.
+vec3 apply_depth_cue(vec3 intensity, float view_depth) {
+    if (!HAS_DEPTH_CUE) {
+        return intensity;
+    }
+    vec4 planes = params.depth_cue_planes;
+    float s_o;
+    if (view_depth <= planes.x) {
+        s_o = planes.z;
+    } else if (view_depth >= planes.y) {
+        s_o = planes.w;
+    } else {
+        s_o = planes.z + (planes.w - planes.z) * (view_depth - planes.x) / (planes.y - planes.x);
+    }
+    return s_o * intensity + (1.0 - s_o) * params.depth_cue_color.xyz;
+}

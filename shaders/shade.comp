@@ -1,0 +1,79 @@
+#version 460
+// Shade: one invocation per pixel, doing work only where the visibility buffer holds a
+// triangle. Perspective-correct (or affine) barycentrics of the original triangle from its
+// clip coordinates (docs/RULES.md §6), then flat / Gouraud / Phong, depth cue, clamp → RGBA8.
+#extension GL_GOOGLE_include_directive : require
+#include "common.glsl"
+#include "lighting.glsl"
+
+layout(local_size_x = TILE_SIZE, local_size_y = TILE_SIZE) in;
+
+uint pack_rgba8(vec3 colour) {
+    uvec3 c = uvec3(floor(colour * 255.0 + 0.5));
+    return c.r | (c.g << 8) | (c.b << 16) | (255u << 24);
+}
+
+uint shading_model_of(uint vertex_index) {
+    // With one model in the scene the answer is a constant and the loads fold away.
+    if (SHADING_MASK == (1u << SHADING_FLAT)) return SHADING_FLAT;
+    if (SHADING_MASK == (1u << SHADING_GOURAUD)) return SHADING_GOURAUD;
+    if (SHADING_MASK == (1u << SHADING_PHONG)) return SHADING_PHONG;
+    return instances[vertices_in[vertex_index].instance].info.x;
+}
+
+void main() {
+    uint px = gl_GlobalInvocationID.x;
+    uint py = gl_GlobalInvocationID.y;
+    if (px >= params.width || py >= params.height) {
+        return;
+    }
+    uint pixel = py * params.width + px;
+    uint64_t key = visibility[pixel];
+    vec3 colour = params.background.xyz;
+    if (key != EMPTY_KEY) {
+        uint tri = uint(key & 0xFFFFFFFFul);
+        uint i0 = indices[3u * tri];
+        uint i1 = indices[3u * tri + 1u];
+        uint i2 = indices[3u * tri + 2u];
+        VertexOut v0 = vertices_out[i0];
+        VertexOut v1 = vertices_out[i1];
+        VertexOut v2 = vertices_out[i2];
+
+        vec3 p_ndc = vec3(2.0 * (float(px) + 0.5) / float(params.width) - 1.0,
+            2.0 * (float(py) + 0.5) / float(params.height) - 1.0, 1.0);
+        vec3 c0 = v0.clip.xyw;
+        vec3 c1 = v1.clip.xyw;
+        vec3 c2 = v2.clip.xyw;
+        vec3 lambda = vec3(dot(cross(c1, c2), p_ndc), dot(cross(c2, c0), p_ndc), dot(cross(c0, c1), p_ndc));
+        if (AFFINE) {
+            lambda *= vec3(c0.z, c1.z, c2.z);
+        }
+        vec3 bary = lambda / (lambda.x + lambda.y + lambda.z);
+
+        uint model = shading_model_of(i0);
+        vec3 intensity;
+        if (model == SHADING_FLAT) {
+            intensity = flat_colors[tri].xyz;
+        } else if (model == SHADING_GOURAUD) {
+            intensity = bary.x * v0.gouraud.xyz + bary.y * v1.gouraud.xyz + bary.z * v2.gouraud.xyz;
+        } else {
+            vec3 p_world_rel = bary.x * v0.world_rel.xyz + bary.y * v1.world_rel.xyz + bary.z * v2.world_rel.xyz;
+            vec3 n = bary.x * v0.normal_world.xyz + bary.y * v1.normal_world.xyz + bary.z * v2.normal_world.xyz;
+            float n_len = length(n);
+            if (n_len > 0.0) {
+                n /= n_len;
+            } else {
+                vec3 face = cross(v1.world_rel.xyz - v0.world_rel.xyz, v2.world_rel.xyz - v0.world_rel.xyz);
+                n = normalize(face);
+            }
+            intensity = illuminate(p_world_rel, n, floatBitsToUint(v0.normal_world.w));
+        }
+        float view_depth = bary.x * v0.world_rel.w + bary.y * v1.world_rel.w + bary.z * v2.world_rel.w;
+        colour = apply_depth_cue(intensity, view_depth);
+    }
+    colour = clamp(colour, 0.0, 1.0);
+    rgba8[pixel] = pack_rgba8(colour);
+    if (KEEP_LINEAR) {
+        linear_rgb[pixel] = vec4(colour, 1.0);
+    }
+}

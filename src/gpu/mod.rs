@@ -1,0 +1,13 @@
+//! The only module that calls Vulkan (through `ash`): RAII owners for every object,
+//! device choice, buffers, compute kernels, command recording and timestamp queries.
+
+mod buffer;
+mod context;
+mod kernel;
+mod recorder;
+mod validation;
+
+pub use buffer::{Buffer, MemoryUse};
+pub use context::{list_devices, DeviceInfo, DeviceSelector, GpuContext};
+pub use kernel::{KernelCache, KernelId, SpecValues, BINDING_COUNT};
+pub use recorder::{PassTiming, Recorder};

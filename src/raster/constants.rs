@@ -1,0 +1,43 @@
+// Constants shared by the host and the GLSL kernels. This file is also `include!`d by
+// build.rs, which hands every entry of `GLSL_DEFINES` to glslang as a `#define`, so each
+// value is written exactly once.
+
+/// Edge of a square screen tile in pixels; one raster workgroup owns one tile.
+pub const TILE_SIZE: u32 = 16;
+/// Invocations per workgroup of the one-dimensional kernels (vertex, setup, binning).
+pub const LINEAR_GROUP_SIZE: u32 = 64;
+/// Invocations of the single prefix-sum workgroup.
+pub const SCAN_GROUP_SIZE: u32 = 1024;
+/// Subpixel bits of the snapped vertex positions (lavapipe's `subPixelPrecisionBits`).
+pub const SUBPIXEL_BITS: u32 = 8;
+/// Guard band: clip-space `|x|, |y| <= GUARD_BAND * w` needs no clipping.
+pub const GUARD_BAND: u32 = 256;
+
+/// Slots of the counters buffer (statistics and overflow detection).
+pub const COUNTER_PIECES: u32 = 0;
+pub const COUNTER_LIST_ENTRIES: u32 = 1;
+pub const COUNTER_CULLED_ZERO_AREA: u32 = 2;
+pub const COUNTER_CULLED_BACK: u32 = 3;
+pub const COUNTER_CULLED_OFFSCREEN: u32 = 4;
+pub const COUNTER_CLIPPED: u32 = 5;
+pub const COUNTER_TILES_TOUCHED: u32 = 6;
+pub const COUNTER_PIXELS_COVERED: u32 = 7;
+pub const COUNTER_SLOTS: u32 = 8;
+
+/// Every constant above, as handed to GLSL.
+pub const GLSL_DEFINES: &[(&str, u32)] = &[
+    ("TILE_SIZE", TILE_SIZE),
+    ("LINEAR_GROUP_SIZE", LINEAR_GROUP_SIZE),
+    ("SCAN_GROUP_SIZE", SCAN_GROUP_SIZE),
+    ("SUBPIXEL_BITS", SUBPIXEL_BITS),
+    ("GUARD_BAND", GUARD_BAND),
+    ("COUNTER_PIECES", COUNTER_PIECES),
+    ("COUNTER_LIST_ENTRIES", COUNTER_LIST_ENTRIES),
+    ("COUNTER_CULLED_ZERO_AREA", COUNTER_CULLED_ZERO_AREA),
+    ("COUNTER_CULLED_BACK", COUNTER_CULLED_BACK),
+    ("COUNTER_CULLED_OFFSCREEN", COUNTER_CULLED_OFFSCREEN),
+    ("COUNTER_CLIPPED", COUNTER_CLIPPED),
+    ("COUNTER_TILES_TOUCHED", COUNTER_TILES_TOUCHED),
+    ("COUNTER_PIXELS_COVERED", COUNTER_PIXELS_COVERED),
+    ("COUNTER_SLOTS", COUNTER_SLOTS),
+];

@@ -1,0 +1,73 @@
+//! `#[repr(C)]` mirrors of the std430 structs in shaders/common.glsl. Only 4-byte scalars,
+//! arrays of them and explicit padding; the size asserts below pin them to the GLSL layout.
+
+use bytemuck::{Pod, Zeroable};
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct GpuFrameParams {
+    pub world_rel_to_clip: [[f32; 4]; 4],
+    pub forward_world: [f32; 4],
+    pub ambient: [f32; 4],
+    pub background: [f32; 4],
+    /// front, back, s_f, s_b
+    pub depth_cue_planes: [f32; 4],
+    pub depth_cue_color: [f32; 4],
+    pub width: u32,
+    pub height: u32,
+    pub tiles_x: u32,
+    pub tiles_y: u32,
+    pub num_vertices: u32,
+    pub num_triangles: u32,
+    pub piece_capacity: u32,
+    pub list_capacity: u32,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct GpuVertexIn {
+    pub position_object: [f32; 3],
+    pub instance: u32,
+    pub normal_object: [f32; 3],
+    pub material: u32,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct GpuInstance {
+    pub object_to_world_rel: [[f32; 4]; 4],
+    pub normal_to_world: [[f32; 4]; 4],
+    /// x: shading model index
+    pub info: [u32; 4],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct GpuMaterial {
+    pub ambient: [f32; 4],
+    pub diffuse: [f32; 4],
+    /// xyz: k_s O_s, w: n
+    pub specular: [f32; 4],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct GpuLight {
+    /// xyz: camera-relative position (w = 1) or unit vector towards the light (w = 0)
+    pub position: [f32; 4],
+    pub intensity: [f32; 4],
+    pub attenuation: [f32; 4],
+}
+
+/// Size of `VertexOut` in GLSL (four vec4).
+pub const VERTEX_OUT_SIZE: u64 = 64;
+/// Size of `TriRecord` in GLSL.
+pub const TRI_RECORD_SIZE: u64 = 96;
+
+const _: () = assert!(std::mem::size_of::<GpuFrameParams>() == 176);
+const _: () = assert!(std::mem::size_of::<GpuVertexIn>() == 32);
+const _: () = assert!(std::mem::size_of::<GpuInstance>() == 144);
+const _: () = assert!(std::mem::size_of::<GpuMaterial>() == 48);
+const _: () = assert!(std::mem::size_of::<GpuLight>() == 48);
+const _: () = assert!(std::mem::offset_of!(GpuFrameParams, width) == 144);
+const _: () = assert!(std::mem::offset_of!(GpuVertexIn, normal_object) == 16);

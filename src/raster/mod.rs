@@ -1,0 +1,13 @@
+//! Host side of the compute rasterizer: the `#[repr(C)]` mirrors of the GLSL structs, the
+//! scene → buffer conversion, one small module per pass, and the frame loop.
+
+pub mod constants;
+mod frame;
+pub mod layout;
+pub mod passes;
+pub mod scene_data;
+mod stats;
+
+pub use frame::run_frame;
+pub use scene_data::{SceneData, SceneFeatures};
+pub use stats::FrameStats;

@@ -1,0 +1,16 @@
+//! Binning (shaders/bin_count.comp, bin_scan.comp, bin_scatter.comp): count the records of
+//! each tile, prefix-sum the counts into offsets, scatter record indices into tile lists.
+
+use super::linear_groups;
+use crate::error::Result;
+use crate::gpu::{KernelId, Recorder, SpecValues};
+
+/// `record_slots` = triangles + piece capacity: every record a kernel may have to look at.
+pub fn record(rec: &mut Recorder<'_>, spec: SpecValues, record_slots: u32) -> Result<()> {
+    rec.dispatch(KernelId::BinCount, spec, linear_groups(record_slots))?;
+    rec.end_pass("bin_count")?;
+    rec.dispatch(KernelId::BinScan, spec, [1, 1, 1])?;
+    rec.end_pass("bin_scan")?;
+    rec.dispatch(KernelId::BinScatter, spec, linear_groups(record_slots))?;
+    rec.end_pass("bin_scatter")
+}

@@ -1,0 +1,10 @@
+//! Vertex pass (shaders/vertex.comp): one invocation per vertex.
+
+use super::linear_groups;
+use crate::error::Result;
+use crate::gpu::{KernelId, Recorder, SpecValues};
+
+pub fn record(rec: &mut Recorder<'_>, spec: SpecValues, num_vertices: u32) -> Result<()> {
+    rec.dispatch(KernelId::Vertex, spec, linear_groups(num_vertices))?;
+    rec.end_pass("vertex")
+}

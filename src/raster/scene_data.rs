@@ -1,0 +1,195 @@
+//! Turns a [`Scene`] into the arrays the kernels read, and decides which model terms the
+//! scene needs (the specialization constants).
+
+use super::constants::TILE_SIZE;
+use super::layout::{GpuFrameParams, GpuInstance, GpuLight, GpuMaterial, GpuVertexIn};
+use crate::error::{Error, Result};
+use crate::gpu::SpecValues;
+use crate::scene::{Interpolation, LightKind, Scene};
+use glam::{DMat4, DVec3, Mat4};
+
+/// Which terms and modes a scene uses: everything else is compiled out of the kernels.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct SceneFeatures {
+    /// Bit `ShadingModel::index()` set for each model present.
+    pub shading_mask: u32,
+    pub num_lights: u32,
+    pub attenuation: bool,
+    pub specular: bool,
+    pub depth_cue: bool,
+    pub affine: bool,
+    pub count_coverage: bool,
+    pub keep_linear: bool,
+    pub cull_back: bool,
+}
+
+impl SceneFeatures {
+    /// The values of `constant_id = 0..8` in shaders/common.glsl.
+    pub fn spec_values(&self) -> SpecValues {
+        SpecValues([
+            self.shading_mask,
+            self.num_lights,
+            u32::from(self.attenuation),
+            u32::from(self.specular),
+            u32::from(self.depth_cue),
+            u32::from(self.affine),
+            u32::from(self.count_coverage),
+            u32::from(self.keep_linear),
+            u32::from(self.cull_back),
+        ])
+    }
+}
+
+/// Host copies of every input buffer of a frame.
+pub struct SceneData {
+    pub params: GpuFrameParams,
+    pub vertices: Vec<GpuVertexIn>,
+    pub instances: Vec<GpuInstance>,
+    pub materials: Vec<GpuMaterial>,
+    pub lights: Vec<GpuLight>,
+    /// Three global vertex indices per triangle, instances in scene order.
+    pub indices: Vec<u32>,
+    pub features: SceneFeatures,
+}
+
+fn mat4_cols(m: Mat4) -> [[f32; 4]; 4] {
+    m.to_cols_array_2d()
+}
+
+fn vec4(v: glam::Vec3, w: f32) -> [f32; 4] {
+    [v.x, v.y, v.z, w]
+}
+
+fn count_u32(n: usize, what: &str) -> Result<u32> {
+    u32::try_from(n).map_err(|_| {
+        Error::invalid(format!(
+            "the scene has too many {what} ({n}; at most {})",
+            u32::MAX
+        ))
+    })
+}
+
+impl SceneData {
+    pub fn new(scene: &Scene, width: u32, height: u32) -> Result<Self> {
+        let camera = &scene.camera;
+        let eye = camera.eye_world.as_dvec3();
+        let aspect = width as f32 / height as f32;
+        let translate_to_eye = DMat4::from_translation(-eye);
+
+        let mut vertices = Vec::new();
+        let mut indices = Vec::new();
+        let mut instances = Vec::with_capacity(scene.instances.len());
+        let mut shading_mask = 0u32;
+        for (instance_index, inst) in scene.instances.iter().enumerate() {
+            // Camera-relative in f64 first, so meshes far from the origin keep their precision.
+            let object_to_world_rel =
+                (translate_to_eye * inst.object_to_world.as_dmat4()).as_mat4();
+            let normal_to_world = Mat4::from_mat3(
+                glam::Mat3::from_mat4(inst.object_to_world)
+                    .inverse()
+                    .transpose(),
+            );
+            instances.push(GpuInstance {
+                object_to_world_rel: mat4_cols(object_to_world_rel),
+                normal_to_world: mat4_cols(normal_to_world),
+                info: [inst.shading.index(), 0, 0, 0],
+            });
+            shading_mask |= 1 << inst.shading.index();
+            let base = count_u32(vertices.len(), "vertices")?;
+            let instance_id = count_u32(instance_index, "instances")?;
+            let mesh = &inst.mesh;
+            vertices.extend(mesh.positions_object.iter().zip(&mesh.normals_object).map(
+                |(p, n)| GpuVertexIn {
+                    position_object: p.to_array(),
+                    instance: instance_id,
+                    normal_object: n.to_array(),
+                    material: mesh.material,
+                },
+            ));
+            for tri in &mesh.triangles {
+                for &i in tri {
+                    indices.push(base + i);
+                }
+            }
+        }
+        let num_vertices = count_u32(vertices.len(), "vertices")?;
+        let num_triangles = count_u32(indices.len() / 3, "triangles")?;
+
+        let materials: Vec<GpuMaterial> = scene
+            .materials
+            .iter()
+            .map(|m| GpuMaterial {
+                ambient: vec4(m.ambient, 0.0),
+                diffuse: vec4(m.diffuse, 0.0),
+                specular: vec4(m.specular, m.shininess),
+            })
+            .collect();
+        let lights: Vec<GpuLight> = scene
+            .lights
+            .iter()
+            .map(|l| {
+                let position = match l.kind {
+                    LightKind::Point { position_world } => {
+                        let rel = (position_world.as_dvec3() - eye).as_vec3();
+                        vec4(rel, 1.0)
+                    }
+                    LightKind::Directional { direction_world } => {
+                        let towards_light = (-direction_world.as_dvec3())
+                            .normalize_or(DVec3::Z)
+                            .as_vec3();
+                        vec4(towards_light, 0.0)
+                    }
+                };
+                GpuLight {
+                    position,
+                    intensity: vec4(l.intensity, 0.0),
+                    attenuation: [l.attenuation[0], l.attenuation[1], l.attenuation[2], 0.0],
+                }
+            })
+            .collect();
+
+        let features = SceneFeatures {
+            shading_mask,
+            num_lights: count_u32(lights.len(), "lights")?,
+            attenuation: scene.lights.iter().any(|l| l.is_attenuated()),
+            specular: scene
+                .materials
+                .iter()
+                .any(|m| m.specular != glam::Vec3::ZERO),
+            depth_cue: scene.depth_cue.is_some(),
+            affine: scene.interpolation == Interpolation::Affine,
+            count_coverage: false,
+            keep_linear: false,
+            cull_back: scene.cull_back_faces,
+        };
+
+        let cue = scene.depth_cue;
+        let params = GpuFrameParams {
+            world_rel_to_clip: mat4_cols(camera.world_rel_to_clip(aspect)),
+            forward_world: vec4(camera.forward_world(), 0.0),
+            ambient: vec4(scene.ambient, 0.0),
+            background: vec4(scene.background, 1.0),
+            depth_cue_planes: cue
+                .map(|c| [c.front, c.back, c.scale_front, c.scale_back])
+                .unwrap_or([0.0; 4]),
+            depth_cue_color: cue.map(|c| vec4(c.color, 0.0)).unwrap_or([0.0; 4]),
+            width,
+            height,
+            tiles_x: width.div_ceil(TILE_SIZE),
+            tiles_y: height.div_ceil(TILE_SIZE),
+            num_vertices,
+            num_triangles,
+            piece_capacity: 0,
+            list_capacity: 0,
+        };
+        Ok(SceneData {
+            params,
+            vertices,
+            instances,
+            materials,
+            lights,
+            indices,
+            features,
+        })
+    }
+}

@@ -1,0 +1,79 @@
+//! What one frame did: GPU time per pass and the counts of each skip.
+
+use crate::gpu::PassTiming;
+use std::fmt;
+
+/// Per-frame statistics (`tileshade render --stats`).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FrameStats {
+    pub device: String,
+    pub width: u32,
+    pub height: u32,
+    pub passes: Vec<PassTiming>,
+    pub triangles_in: u64,
+    pub triangles_clipped: u64,
+    pub clipped_pieces: u64,
+    pub culled_zero_area: u64,
+    pub culled_back_facing: u64,
+    pub culled_off_screen: u64,
+    pub tiles_total: u64,
+    pub tiles_touched: u64,
+    pub tile_list_entries: u64,
+    pub pixels_shaded: u64,
+    /// Frames re-run because a tile-list or piece buffer was too small (then grown).
+    pub retries: u32,
+    /// Wall time of the whole render call, upload and readback included.
+    pub wall_seconds: f64,
+}
+
+impl FrameStats {
+    /// Sum of the pass times.
+    pub fn gpu_nanoseconds(&self) -> f64 {
+        self.passes.iter().map(|p| p.nanoseconds).sum()
+    }
+}
+
+impl fmt::Display for FrameStats {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(
+            f,
+            "device: {}  image: {}x{}",
+            self.device, self.width, self.height
+        )?;
+        writeln!(f, "GPU time per pass:")?;
+        for p in &self.passes {
+            writeln!(f, "  {:<12} {:>10.3} ms", p.name, p.nanoseconds / 1e6)?;
+        }
+        writeln!(
+            f,
+            "  {:<12} {:>10.3} ms",
+            "total",
+            self.gpu_nanoseconds() / 1e6
+        )?;
+        writeln!(
+            f,
+            "wall time (upload, passes, readback): {:.3} ms",
+            self.wall_seconds * 1e3
+        )?;
+        writeln!(
+            f,
+            "triangles: {} in, {} clipped (into {} pieces), culled: {} zero-area, {} back-facing, {} off-screen",
+            self.triangles_in,
+            self.triangles_clipped,
+            self.clipped_pieces,
+            self.culled_zero_area,
+            self.culled_back_facing,
+            self.culled_off_screen
+        )?;
+        writeln!(
+            f,
+            "tiles: {} of {} touched, {} tile-list entries",
+            self.tiles_touched, self.tiles_total, self.tile_list_entries
+        )?;
+        write!(f, "pixels shaded: {}", self.pixels_shaded)?;
+        if self.retries > 0 {
+            write!(f, "\nretries after growing buffers: {}", self.retries)?;
+        }
+        Ok(())
+    }
+}

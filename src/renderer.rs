@@ -1,0 +1,84 @@
+//! The public entry point of the compute rasterizer.
+
+use crate::error::{Error, Result};
+use crate::frame::{Frame, RenderOptions};
+use crate::gpu::{DeviceSelector, GpuContext, KernelCache};
+use crate::raster::{run_frame, FrameStats, SceneData};
+use crate::scene::Scene;
+
+/// How to open the Vulkan device.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct RendererConfig {
+    pub device: DeviceSelector,
+    /// Turn on `VK_LAYER_KHRONOS_validation` when it is installed.
+    pub validation: bool,
+}
+
+/// A Vulkan device with its compiled kernels; render many frames with one.
+pub struct Renderer {
+    // Field order is drop order: pipelines before the device.
+    kernels: KernelCache,
+    ctx: GpuContext,
+}
+
+impl Renderer {
+    pub fn new(config: &RendererConfig) -> Result<Self> {
+        let ctx = GpuContext::new(&config.device, config.validation)?;
+        let kernels = KernelCache::new(&ctx)?;
+        Ok(Renderer { kernels, ctx })
+    }
+
+    /// Name of the device in use.
+    pub fn device_name(&self) -> &str {
+        &self.ctx.info.name
+    }
+
+    /// Renders one image of `scene`.
+    pub fn render(
+        &mut self,
+        scene: &Scene,
+        options: &RenderOptions,
+    ) -> Result<(Frame, FrameStats)> {
+        check_size(options, self.ctx.info.max_image_dimension)?;
+        let mut data = SceneData::new(scene, options.width, options.height)?;
+        if let Some(bad) = scene
+            .instances
+            .iter()
+            .find(|i| i.mesh.material as usize >= scene.materials.len())
+        {
+            return Err(Error::invalid(format!(
+                "mesh '{}' uses material {} but the scene has {} materials",
+                bad.mesh.name,
+                bad.mesh.material,
+                scene.materials.len()
+            )));
+        }
+        run_frame(&self.ctx, &mut self.kernels, &mut data, options)
+    }
+
+    /// What the validation layer reported so far (empty when it is off or silent).
+    pub fn validation_messages(&self) -> Vec<String> {
+        self.ctx.validation_messages()
+    }
+
+    /// True when the validation layer is active.
+    pub fn validation_enabled(&self) -> bool {
+        self.ctx.validation_enabled()
+    }
+}
+
+fn check_size(options: &RenderOptions, max_dimension: u32) -> Result<()> {
+    if options.width == 0 || options.height == 0 {
+        return Err(Error::invalid(format!(
+            "--size {}x{}: width and height must be at least 1",
+            options.width, options.height
+        )));
+    }
+    if options.width > max_dimension || options.height > max_dimension {
+        return Err(Error::invalid(format!(
+            "--size {}x{}: this device renders at most {max_dimension} pixels on a side",
+            options.width, options.height
+        )));
+    }
+    Ok(())
+}
