@@ -1,74 +1,146 @@
 #version 460
-// Raster: one workgroup per TILE_SIZE² tile, one invocation per pixel. Each pixel walks its
-// tile's list, tests the three integer edge functions at its centre (top-left rule folded
-// into C), interpolates depth, and keeps the smallest (depth, triangle id) key: nearest wins,
-// the lower id wins a tie, whatever order the list is in. Result: the visibility buffer.
+// Raster: one workgroup per TILE_SIZE² tile, one invocation per pixel, writing the
+// visibility buffer.
+//
+// Each subgroup walks the tile's list a subgroup-width at a time: every lane loads one
+// record and turns it into tile-local 32-bit edge equations (an edge that is non-negative
+// over the whole tile is dropped); records whose box misses the subgroup's pixels are
+// dropped by a ballot; then every lane tests the rest against its pixel centre, the records
+// travelling between lanes by subgroup shuffles. For a pixel (lx, ly) of the tile
+//     E = 256 (A lx + B ly + q) + r,  0 <= r < 256,  so  E >= 0  <=>  A lx + B ly + q >= 0.
+// Depth is interpolated from the tile origin; the smallest (depth, triangle id) wins, so the
+// result does not depend on the order of the list.
+//
+// Why 32 bits suffice: setup clips to the guard band (|x|, |y| <= GUARD_BAND w), so on
+// images up to 16384 pixels wide every vertex lies within 2^24 subpixel units of the image
+// and |A| + |B| <= 2^25. Binning only hands a tile records whose three edges reach a pixel
+// centre of the tile, so an edge that is not dropped changes sign over the tile, hence
+// |q| <= (TILE_SIZE - 1)(|A| + |B|) and every sum below stays under 2^31.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
 #extension GL_KHR_shader_subgroup_basic : require
+#extension GL_KHR_shader_subgroup_ballot : require
+#extension GL_KHR_shader_subgroup_shuffle : require
 #include "common.glsl"
 
 layout(local_size_x = TILE_SIZE, local_size_y = TILE_SIZE) in;
 
-void main() {
-    uint tile = gl_WorkGroupID.y * params.tiles_x + gl_WorkGroupID.x;
-    uint px = gl_GlobalInvocationID.x;
-    uint py = gl_GlobalInvocationID.y;
-    bool in_image = px < params.width && py < params.height;
+const int SCALE = int(1u << SUBPIXEL_BITS);
+// Tile-local form (A, B, q) of one edge, (0, 0, 0) when the edge is non-negative at every
+// pixel centre of the tile.
+ivec3 local_edge(int a, int b, int64_t c, int64_t origin_x, int64_t origin_y) {
+    int64_t e_origin = int64_t(a) * origin_x + int64_t(b) * origin_y + c;
+    int64_t reach = int64_t(SCALE) * int64_t(TILE_SIZE - 1u);
+    int64_t e_min = e_origin + (a < 0 ? int64_t(a) * reach : int64_t(0)) + (b < 0 ? int64_t(b) * reach : int64_t(0));
+    if (!i64_negative(e_min)) {
+        return ivec3(0);
+    }
+    int64_t q = e_origin >> SUBPIXEL_BITS;   // floor: the remainder is in [0, 256)
+    return ivec3(a, b, int(q));
+}
 
-    uint offset = tile_offsets[tile];
-    uint count = tile_counts[tile];
-    count = (offset < params.list_capacity) ? min(count, params.list_capacity - offset) : 0u;
+uint best_depth = 0xFFFFFFFFu;
+uint best_id = 0xFFFFFFFFu;
+uint front_hits = 0u;
+uint back_hits = 0u;
 
-    const int64_t scale = int64_t(1u << SUBPIXEL_BITS);
-    int64_t sample_x = int64_t(px) * scale + scale / 2;
-    int64_t sample_y = int64_t(py) * scale + scale / 2;
-    float centre_x = float(px) + 0.5;
-    float centre_y = float(py) + 0.5;
-    int ipx = int(px);
-    int ipy = int(py);
-
-    uint64_t best = EMPTY_KEY;
-    uint front_hits = 0u;
-    uint back_hits = 0u;
-    for (uint k = 0u; k < count; k++) {
-        uint r = tile_lists[offset + k];
-        ivec4 bbox = records[r].bbox;
-        if (ipx < bbox.x || ipx > bbox.z || ipy < bbox.y || ipy > bbox.w) {
-            continue;
+void keep_nearest(bool covered, float depth, uint id, int flags) {
+    if (covered) {
+        uint depth_bits = floatBitsToUint(clamp(depth, 0.0, 1.0)) & 0x7FFFFFFFu;
+        if (depth_bits < best_depth || (depth_bits == best_depth && id < best_id)) {
+            best_depth = depth_bits;
+            best_id = id;
         }
-        ivec4 a = records[r].edge_a;
-        ivec4 b = records[r].edge_b;
-        int64_t e0 = int64_t(a.x) * sample_x + int64_t(b.x) * sample_y + records[r].edge_c0;
-        int64_t e1 = int64_t(a.y) * sample_x + int64_t(b.y) * sample_y + records[r].edge_c1;
-        int64_t e2 = int64_t(a.z) * sample_x + int64_t(b.z) * sample_y + records[r].edge_c2;
-        if (i64_negative(e0 | e1 | e2)) {
-            continue;
-        }
-        vec4 plane = records[r].depth;
-        float origin_y = records[r].depth_origin_y;
-        float depth = plane.x + plane.y * (centre_x - plane.w) + plane.z * (centre_y - origin_y);
-        depth = clamp(depth, 0.0, 1.0);
-        uint depth_bits = floatBitsToUint(depth) & 0x7FFFFFFFu;
-        uint64_t key = (uint64_t(depth_bits) << 32) | uint64_t(uint(a.w));
-        best = min(best, key);
         if (COUNT_COVERAGE) {
-            if ((uint(b.w) & RECORD_FRONT_FACING) != 0u) {
+            if ((uint(flags) & RECORD_FRONT_FACING) != 0u) {
                 front_hits++;
             } else {
                 back_hits++;
             }
         }
     }
-    uint covered = subgroupAdd((in_image && best != EMPTY_KEY) ? 1u : 0u);
-    if (subgroupElect() && covered != 0u) {
-        atomicAdd(counters[COUNTER_PIXELS_COVERED], covered);
+}
+
+bool in_local_box(int packed_box, int lx, int ly) {
+    return lx >= (packed_box & 0xFF) && ly >= ((packed_box >> 8) & 0xFF) && lx <= ((packed_box >> 16) & 0xFF)
+        && ly <= ((packed_box >> 24) & 0xFF);
+}
+
+void main() {
+    uint tile = gl_WorkGroupID.y * params.tiles_x + gl_WorkGroupID.x;
+    int lx = int(gl_LocalInvocationID.x);
+    int ly = int(gl_LocalInvocationID.y);
+    uint px = gl_GlobalInvocationID.x;
+    uint py = gl_GlobalInvocationID.y;
+    bool in_image = px < params.width && py < params.height;
+    int tile_x0 = int(gl_WorkGroupID.x * TILE_SIZE);
+    int tile_y0 = int(gl_WorkGroupID.y * TILE_SIZE);
+    int64_t origin_x = int64_t(tile_x0) * SCALE + SCALE / 2;
+    int64_t origin_y = int64_t(tile_y0) * SCALE + SCALE / 2;
+    float origin_fx = float(tile_x0) + 0.5;
+    float origin_fy = float(tile_y0) + 0.5;
+
+    uint offset = tile_offsets[tile];
+    uint count = tile_counts[tile];
+    count = (offset < params.list_capacity) ? min(count, params.list_capacity - offset) : 0u;
+
+    // The pixel rectangle of this subgroup, for the ballot.
+    int group_x0 = subgroupMin(lx);
+    int group_x1 = subgroupMax(lx);
+    int group_y0 = subgroupMin(ly);
+    int group_y1 = subgroupMax(ly);
+    uint lane = gl_SubgroupInvocationID;
+
+    for (uint base = 0u; base < count; base += gl_SubgroupSize) {
+        uint batch = min(gl_SubgroupSize, count - base);
+        ivec4 m_edge0 = ivec4(0);    // A, B, q of edge 0, packed local box (x0 | y0<<8 | x1<<16 | y1<<24)
+        ivec4 m_edge12 = ivec4(0);   // A, B, q of edge 1, A of edge 2
+        ivec4 m_edge2 = ivec4(0);    // B, q of edge 2, triangle id, flags
+        vec4 m_depth = vec4(0.0);    // z at the tile's first pixel centre, dz/dx, dz/dy
+        bool relevant = false;
+        if (lane < batch) {
+            TriRecord rec = records[tile_lists[offset + base + lane]];
+            ivec3 e0 = local_edge(rec.edge_a.x, rec.edge_b.x, rec.edge_c0, origin_x, origin_y);
+            ivec3 e1 = local_edge(rec.edge_a.y, rec.edge_b.y, rec.edge_c1, origin_x, origin_y);
+            ivec3 e2 = local_edge(rec.edge_a.z, rec.edge_b.z, rec.edge_c2, origin_x, origin_y);
+            ivec4 box = clamp(rec.bbox - ivec4(tile_x0, tile_y0, tile_x0, tile_y0), ivec4(0), ivec4(int(TILE_SIZE) - 1));
+            float z_origin = rec.depth.x + rec.depth.y * (origin_fx - rec.depth.w)
+                + rec.depth.z * (origin_fy - rec.depth_origin_y);
+            m_edge0 = ivec4(e0, box.x | (box.y << 8) | (box.z << 16) | (box.w << 24));
+            m_edge12 = ivec4(e1, e2.x);
+            m_edge2 = ivec4(e2.yz, rec.edge_a.w, rec.edge_b.w);
+            m_depth = vec4(z_origin, rec.depth.y, rec.depth.z, 0.0);
+            relevant = box.x <= group_x1 && box.z >= group_x0 && box.y <= group_y1 && box.w >= group_y0;
+        }
+        uvec4 todo = subgroupBallot(relevant);
+        for (uint word = 0u; word * 32u < batch; word++) {
+            uint bits = todo[word];
+            while (bits != 0u) {
+                uint k = word * 32u + uint(findLSB(bits));
+                bits &= bits - 1u;
+                ivec4 e0 = subgroupShuffle(m_edge0, k);
+                ivec4 e12 = subgroupShuffle(m_edge12, k);
+                ivec4 e2 = subgroupShuffle(m_edge2, k);
+                vec4 plane = subgroupShuffle(m_depth, k);
+                int v0 = e0.x * lx + e0.y * ly + e0.z;
+                int v1 = e12.x * lx + e12.y * ly + e12.z;
+                int v2 = e12.w * lx + e2.x * ly + e2.y;
+                bool covered = in_local_box(e0.w, lx, ly) && (v0 | v1 | v2) >= 0;
+                keep_nearest(covered, plane.x + plane.y * float(lx) + plane.z * float(ly), uint(e2.z), e2.w);
+            }
+        }
+    }
+
+    bool hit = best_id != 0xFFFFFFFFu;
+    uint covered_pixels = subgroupAdd((in_image && hit) ? 1u : 0u);
+    if (subgroupElect() && covered_pixels != 0u) {
+        atomicAdd(counters[COUNTER_PIXELS_COVERED], covered_pixels);
     }
     if (!in_image) {
         return;
     }
     uint pixel = py * params.width + px;
-    visibility[pixel] = best;
+    visibility[pixel] = hit ? ((uint64_t(best_depth) << 32) | uint64_t(best_id)) : EMPTY_KEY;
     if (COUNT_COVERAGE) {
         coverage[pixel] = uvec2(front_hits, back_hits);
     }

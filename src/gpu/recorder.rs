@@ -162,7 +162,7 @@ impl<'a> Recorder<'a> {
     /// Dispatches `groups` workgroups of `kernel` specialised with `spec`.
     pub fn dispatch(&mut self, kernel: KernelId, spec: SpecValues, groups: [u32; 3]) -> Result<()> {
         let pipeline = self.kernels.pipeline(kernel, spec)?;
-        if groups.iter().any(|g| *g == 0) {
+        if groups.contains(&0) {
             return Ok(());
         }
         // SAFETY: recording state; pipeline compatible with the bound layout.

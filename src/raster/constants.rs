@@ -11,7 +11,7 @@ pub const SCAN_GROUP_SIZE: u32 = 1024;
 /// Subpixel bits of the snapped vertex positions (lavapipe's `subPixelPrecisionBits`).
 pub const SUBPIXEL_BITS: u32 = 8;
 /// Guard band: clip-space `|x|, |y| <= GUARD_BAND * w` needs no clipping.
-pub const GUARD_BAND: u32 = 256;
+pub const GUARD_BAND: u32 = 4;
 
 /// Slots of the counters buffer (statistics and overflow detection).
 pub const COUNTER_PIECES: u32 = 0;

@@ -1,6 +1,29 @@
 //! Scene description: camera, lights, materials, depth cue, meshes, and their loaders.
+//!
+//! - [`obj`]: Wavefront OBJ/MTL files → meshes and materials ([`load_obj`]).
+//! - [`normals`]: computed (area-weighted, welded, optionally creased) vertex normals.
+//! - [`shapes`]: analytic meshes (UV sphere, plane, quad).
+//! - [`framing`]: scene bounds and an automatic camera ([`auto_camera`]).
+//! - [`file`]: the TOML scene format ([`load_scene_file`]).
+//! - [`mesh_scene`]: a default scene around one OBJ file ([`load_mesh_scene`]).
+//! - [`demo`]: the built-in flat / Gouraud / Phong demo ([`demo_scene`]).
+//! - [`validate`](mod@validate): the invariants every backend relies on ([`validate()`]).
 
 mod camera;
+pub mod demo;
+pub mod file;
+pub mod framing;
+pub mod mesh_scene;
+pub mod normals;
+pub mod obj;
+pub mod shapes;
 pub mod types;
+pub mod validate;
 
+pub use demo::{demo_scene, DEMO_SIZE};
+pub use file::{load_scene_file, parse_scene, LoadedScene, DEFAULT_IMAGE_SIZE};
+pub use framing::{auto_camera, world_bounds};
+pub use mesh_scene::{default_lights, load_mesh_scene};
+pub use obj::{load_obj, LoadedObj};
 pub use types::*;
+pub use validate::validate;

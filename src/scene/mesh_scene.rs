@@ -1,0 +1,104 @@
+//! A complete default scene around one OBJ file: default lights and an automatic camera.
+
+use super::framing::{auto_camera, world_bounds};
+use super::obj::load_obj;
+use super::types::{Interpolation, Light, LightKind, MeshInstance, Scene, ShadingModel};
+use crate::error::{Error, Result};
+use glam::{Mat4, Vec3};
+use std::path::Path;
+
+/// Ambient intensity `I_a` of [`load_mesh_scene`].
+pub const DEFAULT_AMBIENT: Vec3 = Vec3::splat(0.2);
+/// Background colour of [`load_mesh_scene`] (and of scene files without one).
+pub const DEFAULT_BACKGROUND: Vec3 = Vec3::splat(0.1);
+
+/// The default lights: a white directional key light (intensity 0.9) from the upper
+/// left front, travelling along `(0.5, −0.7, −0.6)`, and a weaker (0.35) fill from the
+/// right, travelling along `(−0.7, −0.1, −0.4)`. Directional, so they light any scene
+/// the same way whatever its size.
+pub fn default_lights() -> Vec<Light> {
+    vec![
+        Light {
+            kind: LightKind::Directional {
+                direction_world: Vec3::new(0.5, -0.7, -0.6).normalize(),
+            },
+            intensity: Vec3::splat(0.9),
+            attenuation: [1.0, 0.0, 0.0],
+        },
+        Light {
+            kind: LightKind::Directional {
+                direction_world: Vec3::new(-0.7, -0.1, -0.4).normalize(),
+            },
+            intensity: Vec3::splat(0.35),
+            attenuation: [1.0, 0.0, 0.0],
+        },
+    ]
+}
+
+/// Loads `path` (see [`load_obj`]) and builds a scene around it: every mesh with the
+/// identity transform and `shading`, [`default_lights`], [`DEFAULT_AMBIENT`], the
+/// [`auto_camera`] for `aspect = width / height`, [`DEFAULT_BACKGROUND`], no culling,
+/// perspective-correct interpolation, no depth cue. Returns the loader's warnings.
+pub fn load_mesh_scene(
+    path: &Path,
+    shading: ShadingModel,
+    crease_angle_degrees: Option<f32>,
+    aspect: f32,
+) -> Result<(Scene, Vec<String>)> {
+    let loaded = load_obj(path, crease_angle_degrees)?;
+    let instances: Vec<MeshInstance> = loaded
+        .meshes
+        .into_iter()
+        .map(|mesh| MeshInstance {
+            mesh,
+            object_to_world: Mat4::IDENTITY,
+            shading,
+        })
+        .collect();
+    let (lo, hi) = world_bounds(&instances)
+        .ok_or_else(|| Error::load(path.display().to_string(), None, "no vertices"))?;
+    let scene = Scene {
+        instances,
+        materials: loaded.materials,
+        lights: default_lights(),
+        ambient: DEFAULT_AMBIENT,
+        camera: auto_camera(lo, hi, aspect),
+        depth_cue: None,
+        background: DEFAULT_BACKGROUND,
+        cull_back_faces: false,
+        interpolation: Interpolation::Perspective,
+    };
+    super::validate::validate(&scene)?;
+    Ok((scene, loaded.warnings))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn teapot_scene_is_framed_and_lit() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/teapot.obj");
+        let (scene, warnings) =
+            load_mesh_scene(&path, ShadingModel::Gouraud, None, 16.0 / 9.0).expect("teapot");
+        assert!(warnings.is_empty(), "{warnings:?}");
+        assert_eq!(scene.triangle_count(), 992);
+        assert_eq!(scene.lights.len(), 2);
+        assert_eq!(scene.ambient, DEFAULT_AMBIENT);
+        assert!(scene
+            .instances
+            .iter()
+            .all(|i| i.shading == ShadingModel::Gouraud));
+        let (lo, hi) = world_bounds(&scene.instances).expect("bounds");
+        assert_eq!(scene.camera.target_world, (lo + hi) * 0.5);
+        // Both lights come from the camera's side, so the visible side is lit.
+        let to_eye = scene.camera.eye_world - scene.camera.target_world;
+        for light in &scene.lights {
+            let LightKind::Directional { direction_world } = light.kind else {
+                panic!("directional");
+            };
+            assert!((direction_world.length() - 1.0).abs() < 1e-6);
+            assert!(direction_world.dot(to_eye) < 0.0);
+        }
+    }
+}
