@@ -75,10 +75,20 @@ void emit(uint record_index, uint tri_id, vec4 clip0, vec4 clip1, vec4 clip2) {
     int64_t max_x = max(sx[0], max(sx[1], sx[2]));
     int64_t min_y = min(sy[0], min(sy[1], sy[2]));
     int64_t max_y = max(sy[0], max(sy[1], sy[2]));
-    int64_t px0 = max(ceil_subpixel(min_x - HALF_SUBPIXEL), int64_t(0));
-    int64_t py0 = max(ceil_subpixel(min_y - HALF_SUBPIXEL), int64_t(0));
-    int64_t px1 = min(floor_subpixel(max_x - HALF_SUBPIXEL), int64_t(params.width) - 1);
-    int64_t py1 = min(floor_subpixel(max_y - HALF_SUBPIXEL), int64_t(params.height) - 1);
+    int64_t first_x = ceil_subpixel(min_x - HALF_SUBPIXEL);
+    int64_t first_y = ceil_subpixel(min_y - HALF_SUBPIXEL);
+    int64_t last_x = floor_subpixel(max_x - HALF_SUBPIXEL);
+    int64_t last_y = floor_subpixel(max_y - HALF_SUBPIXEL);
+    // Pixel coordinates fit in 32 bits inside the guard band.
+    int px0 = max(int(first_x), 0);
+    int py0 = max(int(first_y), 0);
+    int px1 = min(int(last_x), int(params.width) - 1);
+    int py1 = min(int(last_y), int(params.height) - 1);
+    if (int(first_x) > int(last_x) || int(first_y) > int(last_y)) {
+        write_empty(record_index, tri_id);
+        atomicAdd(counters[COUNTER_CULLED_NO_SAMPLE], 1u);
+        return;
+    }
     if (px0 > px1 || py0 > py1) {
         write_empty(record_index, tri_id);
         atomicAdd(counters[COUNTER_CULLED_OFFSCREEN], 1u);
@@ -121,7 +131,7 @@ void emit(uint record_index, uint tri_id, vec4 clip0, vec4 clip1, vec4 clip2) {
     float dzdy = (dx1 * dz2 - dx2 * dz1) / area;
     rec.depth = vec4(depth_fb[0], dzdx, dzdy, x0);
     rec.depth_origin_y = y0;
-    rec.bbox = ivec4(int(px0), int(py0), int(px1), int(py1));
+    rec.bbox = ivec4(px0, py0, px1, py1);
     records[record_index] = rec;
 }
 

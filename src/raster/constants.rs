@@ -22,7 +22,9 @@ pub const COUNTER_CULLED_OFFSCREEN: u32 = 4;
 pub const COUNTER_CLIPPED: u32 = 5;
 pub const COUNTER_TILES_TOUCHED: u32 = 6;
 pub const COUNTER_PIXELS_COVERED: u32 = 7;
-pub const COUNTER_SLOTS: u32 = 8;
+/// Triangles (or pieces) too small to contain any pixel centre.
+pub const COUNTER_CULLED_NO_SAMPLE: u32 = 8;
+pub const COUNTER_SLOTS: u32 = 9;
 
 /// Every constant above, as handed to GLSL.
 pub const GLSL_DEFINES: &[(&str, u32)] = &[
@@ -39,5 +41,6 @@ pub const GLSL_DEFINES: &[(&str, u32)] = &[
     ("COUNTER_CLIPPED", COUNTER_CLIPPED),
     ("COUNTER_TILES_TOUCHED", COUNTER_TILES_TOUCHED),
     ("COUNTER_PIXELS_COVERED", COUNTER_PIXELS_COVERED),
+    ("COUNTER_CULLED_NO_SAMPLE", COUNTER_CULLED_NO_SAMPLE),
     ("COUNTER_SLOTS", COUNTER_SLOTS),
 ];

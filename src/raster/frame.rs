@@ -195,6 +195,7 @@ pub fn run_frame(
             culled_zero_area: u64::from(counters[COUNTER_CULLED_ZERO_AREA as usize]),
             culled_back_facing: u64::from(counters[COUNTER_CULLED_BACK as usize]),
             culled_off_screen: u64::from(counters[COUNTER_CULLED_OFFSCREEN as usize]),
+            culled_no_pixel_centre: u64::from(counters[COUNTER_CULLED_NO_SAMPLE as usize]),
             tiles_total: u64::from(p.tiles_x) * u64::from(p.tiles_y),
             tiles_touched: u64::from(counters[COUNTER_TILES_TOUCHED as usize]),
             tile_list_entries: u64::from(entries_needed),

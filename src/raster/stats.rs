@@ -16,6 +16,8 @@ pub struct FrameStats {
     pub culled_zero_area: u64,
     pub culled_back_facing: u64,
     pub culled_off_screen: u64,
+    /// Triangles (or clipped pieces) whose box holds no pixel centre.
+    pub culled_no_pixel_centre: u64,
     pub tiles_total: u64,
     pub tiles_touched: u64,
     pub tile_list_entries: u64,
@@ -57,13 +59,14 @@ impl fmt::Display for FrameStats {
         )?;
         writeln!(
             f,
-            "triangles: {} in, {} clipped (into {} pieces), culled: {} zero-area, {} back-facing, {} off-screen",
+            "triangles: {} in, {} clipped (into {} pieces), culled: {} zero-area, {} back-facing, {} off-screen, {} between pixel centres",
             self.triangles_in,
             self.triangles_clipped,
             self.clipped_pieces,
             self.culled_zero_area,
             self.culled_back_facing,
-            self.culled_off_screen
+            self.culled_off_screen,
+            self.culled_no_pixel_centre
         )?;
         writeln!(
             f,

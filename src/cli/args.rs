@@ -1,0 +1,232 @@
+//! Flags and their parsing. Every value error names the flag it came from.
+
+use clap::{Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+
+/// Offscreen renderer of triangle meshes with the classic illumination model (ambient,
+/// Lambert diffuse, Phong specular, attenuation, depth cue) and flat / Gouraud / Phong
+/// shading, rasterized by Vulkan compute kernels (lavapipe by default).
+#[derive(Debug, Parser)]
+#[command(name = "tileshade", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Render a mesh or a scene file to a PNG. With neither, renders the built-in demo
+    /// (one sphere three times: flat, Gouraud, Phong, under two coloured lights).
+    Render(RenderArgs),
+    /// List the Vulkan devices and whether tileshade can use them.
+    Devices,
+}
+
+/// Which renderer produces the image.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Backend {
+    /// The compute-kernel rasterizer on a Vulkan device (the product).
+    Compute,
+    /// The f64 CPU reference renderer (same rules; needs no Vulkan).
+    Reference,
+}
+
+/// `--shading`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ShadingArg {
+    Flat,
+    Gouraud,
+    Phong,
+}
+
+/// `--interpolation`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum InterpolationArg {
+    /// Perspective-correct (what a conformant rasterizer does).
+    Perspective,
+    /// Affine in screen space (shows perspective distortion).
+    Affine,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct RenderArgs {
+    /// Wavefront OBJ file to render (its MTL materials are used). Lit by two default
+    /// lights, camera framed automatically. Conflicts with --scene.
+    #[arg(value_name = "MESH", conflicts_with = "scene")]
+    pub mesh: Option<PathBuf>,
+
+    /// TOML scene file (see scenes/example.toml for every key).
+    #[arg(long, value_name = "FILE")]
+    pub scene: Option<PathBuf>,
+
+    /// Output PNG path. Written only when the render succeeds (no partial files).
+    #[arg(short, long, value_name = "OUT.png", default_value = "tileshade.png")]
+    pub output: PathBuf,
+
+    /// Image size in pixels, e.g. 1920x1080 [default: the scene file's [image] size,
+    /// 960x400 for the demo, 800x600 otherwise].
+    #[arg(long, value_name = "WxH", value_parser = parse_size)]
+    pub size: Option<(u32, u32)>,
+
+    /// Shading model for every mesh (overrides the scene file).
+    #[arg(long, value_enum)]
+    pub shading: Option<ShadingArg>,
+
+    /// Attribute interpolation (overrides the scene file).
+    #[arg(long, value_enum)]
+    pub interpolation: Option<InterpolationArg>,
+
+    /// Cull back-facing (clockwise on the image) triangles.
+    #[arg(long)]
+    pub cull_back_faces: bool,
+
+    /// Crease angle in degrees for computed normals of MESH: edges sharper than this
+    /// keep separate normals (hard edges). Without it normals are smooth everywhere.
+    #[arg(long, value_name = "DEG", value_parser = parse_crease)]
+    pub crease_angle: Option<f32>,
+
+    /// Camera position, e.g. --eye 0,1,5 (with --target; replaces the automatic framing).
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, requires = "target")]
+    pub eye: Option<[f32; 3]>,
+
+    /// Point the camera looks at (with --eye).
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, requires = "eye")]
+    pub target: Option<[f32; 3]>,
+
+    /// Vertical field of view in degrees, in (0, 180).
+    #[arg(long, value_name = "DEG", value_parser = parse_fov)]
+    pub fov: Option<f32>,
+
+    /// Ambient intensity I_a, e.g. 0.2,0.2,0.2.
+    #[arg(long, value_name = "R,G,B", value_parser = parse_colour)]
+    pub ambient: Option<[f32; 3]>,
+
+    /// Background colour, e.g. 0,0,0.
+    #[arg(long, value_name = "R,G,B", value_parser = parse_colour)]
+    pub background: Option<[f32; 3]>,
+
+    /// Which renderer produces the image.
+    #[arg(long, value_enum, default_value = "compute")]
+    pub backend: Backend,
+
+    /// Vulkan device: an index or part of a name from `tileshade devices`
+    /// [default: lavapipe when present, else the first usable device].
+    #[arg(long, value_name = "NAME|INDEX", env = "TILESHADE_DEVICE")]
+    pub device: Option<String>,
+
+    /// Print GPU time per pass and the counts of each pass (triangles in, clipped,
+    /// culled; tiles touched; pixels shaded).
+    #[arg(long)]
+    pub stats: bool,
+
+    /// Turn on the Khronos validation layer (when installed) and fail on any message.
+    #[arg(long)]
+    pub validation: bool,
+}
+
+fn parse_numbers<const N: usize>(text: &str, what: &str) -> Result<[f32; N], String> {
+    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+    if parts.len() != N {
+        return Err(format!(
+            "expected {N} comma-separated numbers ({what}), got '{text}'"
+        ));
+    }
+    let mut out = [0.0f32; N];
+    for (slot, part) in out.iter_mut().zip(&parts) {
+        let v: f32 = part
+            .parse()
+            .map_err(|_| format!("'{part}' is not a number"))?;
+        if !v.is_finite() {
+            return Err(format!("'{part}' is not finite"));
+        }
+        *slot = v;
+    }
+    Ok(out)
+}
+
+/// `WxH` with both at least 1.
+pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
+    let (w, h) = text
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("expected WIDTHxHEIGHT such as 1920x1080, got '{text}'"))?;
+    let w: u32 = w
+        .trim()
+        .parse()
+        .map_err(|_| format!("width '{w}' is not a whole number"))?;
+    let h: u32 = h
+        .trim()
+        .parse()
+        .map_err(|_| format!("height '{h}' is not a whole number"))?;
+    if w == 0 || h == 0 {
+        return Err(format!("{w}x{h}: width and height must be at least 1"));
+    }
+    Ok((w, h))
+}
+
+fn parse_vec3(text: &str) -> Result<[f32; 3], String> {
+    parse_numbers::<3>(text, "x,y,z")
+}
+
+fn parse_colour(text: &str) -> Result<[f32; 3], String> {
+    let c = parse_numbers::<3>(text, "r,g,b")?;
+    if c.iter().any(|v| *v < 0.0) {
+        return Err(format!("'{text}': colour components must be >= 0"));
+    }
+    Ok(c)
+}
+
+fn parse_fov(text: &str) -> Result<f32, String> {
+    let v: f32 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{text}' is not a number"))?;
+    if !(v > 0.0 && v < 180.0) {
+        return Err(format!(
+            "{v}: the field of view must be in (0, 180) degrees"
+        ));
+    }
+    Ok(v)
+}
+
+fn parse_crease(text: &str) -> Result<f32, String> {
+    let v: f32 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{text}' is not a number"))?;
+    if !(0.0..=180.0).contains(&v) {
+        return Err(format!("{v}: the crease angle must be in [0, 180] degrees"));
+    }
+    Ok(v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sizes_parse_and_reject() {
+        assert_eq!(parse_size("1920x1080"), Ok((1920, 1080)));
+        assert_eq!(parse_size("64X48"), Ok((64, 48)));
+        assert!(parse_size("0x10").is_err());
+        assert!(parse_size("10").is_err());
+        assert!(parse_size("-5x10").is_err());
+    }
+
+    #[test]
+    fn vectors_and_ranges() {
+        assert_eq!(parse_vec3("1, 2,3"), Ok([1.0, 2.0, 3.0]));
+        assert!(parse_vec3("1,2").is_err());
+        assert!(parse_vec3("1,2,nan").is_err());
+        assert!(parse_colour("-1,0,0").is_err());
+        assert!(parse_fov("-10").is_err());
+        assert!(parse_fov("180").is_err());
+        assert_eq!(parse_fov("45"), Ok(45.0));
+        assert!(parse_crease("200").is_err());
+    }
+
+    #[test]
+    fn clap_definition_is_consistent() {
+        use clap::CommandFactory;
+        Cli::command().debug_assert();
+    }
+}

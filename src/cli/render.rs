@@ -1,0 +1,161 @@
+//! `tileshade render`: assemble the scene from the mesh / scene file / flags, render it
+//! with the chosen backend, write the PNG.
+
+use super::args::{Backend, InterpolationArg, RenderArgs, ShadingArg};
+use super::output::{check_png_path, write_png_atomically};
+use crate::error::Result;
+use crate::frame::RenderOptions;
+use crate::gpu::DeviceSelector;
+use crate::scene::{self, Interpolation, Scene, ShadingModel};
+use crate::{Renderer, RendererConfig};
+use glam::Vec3;
+
+/// Default size for a mesh given on the command line.
+const MESH_DEFAULT_SIZE: (u32, u32) = scene::DEFAULT_IMAGE_SIZE;
+
+fn shading_model(arg: ShadingArg) -> ShadingModel {
+    match arg {
+        ShadingArg::Flat => ShadingModel::Flat,
+        ShadingArg::Gouraud => ShadingModel::Gouraud,
+        ShadingArg::Phong => ShadingModel::Phong,
+    }
+}
+
+/// The scene, its image size and the warnings produced while loading it.
+struct Assembled {
+    scene: Scene,
+    size: (u32, u32),
+    warnings: Vec<String>,
+}
+
+fn assemble(args: &RenderArgs) -> Result<Assembled> {
+    let shading = args.shading.map(shading_model);
+    let mut camera_is_auto;
+    let (mut scene, size, warnings) = if let Some(path) = &args.scene {
+        let loaded = scene::load_scene_file(path)?;
+        camera_is_auto = loaded.camera_is_auto;
+        let size = args
+            .size
+            .or(loaded.image_size)
+            .unwrap_or(scene::DEFAULT_IMAGE_SIZE);
+        (loaded.scene, size, loaded.warnings)
+    } else if let Some(path) = &args.mesh {
+        let size = args.size.unwrap_or(MESH_DEFAULT_SIZE);
+        let aspect = size.0 as f32 / size.1 as f32;
+        let (scene, warnings) = scene::load_mesh_scene(
+            path,
+            shading.unwrap_or(ShadingModel::Phong),
+            args.crease_angle,
+            aspect,
+        )?;
+        camera_is_auto = false;
+        (scene, size, warnings)
+    } else {
+        camera_is_auto = false;
+        (
+            scene::demo_scene(),
+            args.size.unwrap_or(scene::DEMO_SIZE),
+            Vec::new(),
+        )
+    };
+    if let Some(model) = shading {
+        for instance in &mut scene.instances {
+            instance.shading = model;
+        }
+    }
+    if let Some(i) = args.interpolation {
+        scene.interpolation = match i {
+            InterpolationArg::Perspective => Interpolation::Perspective,
+            InterpolationArg::Affine => Interpolation::Affine,
+        };
+    }
+    if args.cull_back_faces {
+        scene.cull_back_faces = true;
+    }
+    if let Some(a) = args.ambient {
+        scene.ambient = Vec3::from_array(a);
+    }
+    if let Some(b) = args.background {
+        scene.background = Vec3::from_array(b);
+    }
+    if let (Some(eye), Some(target)) = (args.eye, args.target) {
+        scene.camera.eye_world = Vec3::from_array(eye);
+        scene.camera.target_world = Vec3::from_array(target);
+        camera_is_auto = false;
+        if let Some((lo, hi)) = scene::world_bounds(&scene.instances) {
+            // Keep the whole scene between the clip planes when the user moves the eye.
+            let radius = (hi - lo).length() * 0.5;
+            let distance = (scene.camera.eye_world - (lo + hi) * 0.5).length();
+            scene.camera.far = (distance + radius) * 1.05 + 1e-3;
+            scene.camera.near = ((distance - radius) * 0.95).max(scene.camera.far * 1e-4);
+        }
+    }
+    if camera_is_auto {
+        if let Some((lo, hi)) = scene::world_bounds(&scene.instances) {
+            scene.camera = scene::auto_camera(lo, hi, size.0 as f32 / size.1 as f32);
+        }
+    }
+    if let Some(fov) = args.fov {
+        scene.camera.fov_y_degrees = fov;
+    }
+    scene::validate(&scene)?;
+    Ok(Assembled {
+        scene,
+        size,
+        warnings,
+    })
+}
+
+/// Runs `tileshade render`.
+pub fn run(args: &RenderArgs) -> Result<()> {
+    check_png_path(&args.output)?;
+    let assembled = assemble(args)?;
+    for w in &assembled.warnings {
+        eprintln!("warning: {w}");
+    }
+    let (width, height) = assembled.size;
+    let options = RenderOptions::new(width, height);
+    let frame = match args.backend {
+        Backend::Compute => {
+            let config = RendererConfig {
+                device: args
+                    .device
+                    .as_deref()
+                    .map(DeviceSelector::parse)
+                    .unwrap_or_default(),
+                validation: args.validation,
+            };
+            let mut renderer = Renderer::new(&config)?;
+            let (frame, stats) = renderer.render(&assembled.scene, &options)?;
+            let messages = renderer.validation_messages();
+            if !messages.is_empty() {
+                return Err(crate::Error::invalid(format!(
+                    "the validation layer reported {} problem(s):\n{}",
+                    messages.len(),
+                    messages.join("\n")
+                )));
+            }
+            if args.stats {
+                println!("{stats}");
+            }
+            frame
+        }
+        Backend::Reference => {
+            let start = std::time::Instant::now();
+            let frame = crate::reference::render(&assembled.scene, &options)?;
+            if args.stats {
+                println!(
+                    "reference renderer (f64, CPU): {}x{}, {} triangles, {:.3} ms",
+                    width,
+                    height,
+                    assembled.scene.triangle_count(),
+                    start.elapsed().as_secs_f64() * 1e3
+                );
+            }
+            frame
+        }
+    };
+    write_png_atomically(&args.output, frame.width, frame.height, &frame.rgba8)?;
+    eprintln!("wrote {} ({}x{})", args.output.display(), width, height);
+    Ok(())
+}
