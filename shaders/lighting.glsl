@@ -11,6 +11,9 @@ vec3 illuminate(vec3 p_world_rel, vec3 n_world, uint material_index) {
         if (light.position.w != 0.0) {
             vec3 to_light = light.position.xyz - p_world_rel;
             float d = length(to_light);
+            if (!(d > 0.0)) {
+                continue;   // a point light on the surface itself has no direction: skipped
+            }
             l = to_light / d;
             if (HAS_ATTENUATION) {
                 vec3 c = light.attenuation.xyz;

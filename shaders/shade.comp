@@ -48,7 +48,11 @@ void main() {
         if (AFFINE) {
             lambda *= vec3(c0.z, c1.z, c2.z);
         }
-        vec3 bary = lambda / (lambda.x + lambda.y + lambda.z);
+        float lambda_sum = lambda.x + lambda.y + lambda.z;
+        vec3 bary = lambda / lambda_sum;
+        if (lambda_sum == 0.0 || any(isnan(bary)) || any(isinf(bary))) {
+            bary = vec3(1.0 / 3.0);   // degenerate in clip space: use the centroid
+        }
 
         uint model = shading_model_of(i0);
         vec3 intensity;

@@ -65,7 +65,7 @@ pub struct RenderArgs {
 
     /// Image size in pixels, e.g. 1920x1080 [default: the scene file's [image] size,
     /// 960x400 for the demo, 800x600 otherwise].
-    #[arg(long, value_name = "WxH", value_parser = parse_size)]
+    #[arg(long, value_name = "WxH", value_parser = parse_size, allow_hyphen_values = true)]
     pub size: Option<(u32, u32)>,
 
     /// Shading model for every mesh (overrides the scene file).
@@ -82,27 +82,27 @@ pub struct RenderArgs {
 
     /// Crease angle in degrees for computed normals of MESH: edges sharper than this
     /// keep separate normals (hard edges). Without it normals are smooth everywhere.
-    #[arg(long, value_name = "DEG", value_parser = parse_crease)]
+    #[arg(long, value_name = "DEG", value_parser = parse_crease, allow_hyphen_values = true)]
     pub crease_angle: Option<f32>,
 
     /// Camera position, e.g. --eye 0,1,5 (with --target; replaces the automatic framing).
-    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, requires = "target")]
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, requires = "target", allow_hyphen_values = true)]
     pub eye: Option<[f32; 3]>,
 
     /// Point the camera looks at (with --eye).
-    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, requires = "eye")]
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3, requires = "eye", allow_hyphen_values = true)]
     pub target: Option<[f32; 3]>,
 
     /// Vertical field of view in degrees, in (0, 180).
-    #[arg(long, value_name = "DEG", value_parser = parse_fov)]
+    #[arg(long, value_name = "DEG", value_parser = parse_fov, allow_hyphen_values = true)]
     pub fov: Option<f32>,
 
     /// Ambient intensity I_a, e.g. 0.2,0.2,0.2.
-    #[arg(long, value_name = "R,G,B", value_parser = parse_colour)]
+    #[arg(long, value_name = "R,G,B", value_parser = parse_colour, allow_hyphen_values = true)]
     pub ambient: Option<[f32; 3]>,
 
     /// Background colour, e.g. 0,0,0.
-    #[arg(long, value_name = "R,G,B", value_parser = parse_colour)]
+    #[arg(long, value_name = "R,G,B", value_parser = parse_colour, allow_hyphen_values = true)]
     pub background: Option<[f32; 3]>,
 
     /// Which renderer produces the image.
