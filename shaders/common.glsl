@@ -6,66 +6,10 @@
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 #extension GL_EXT_shader_atomic_int64 : enable
 
-// ---- specialization constants: a scene pays only for the terms it uses ----
-layout(constant_id = 0) const uint SHADING_MASK = 7u;      // bit 0 flat, 1 Gouraud, 2 Phong
-layout(constant_id = 1) const uint NUM_LIGHTS = 1u;
-layout(constant_id = 2) const bool HAS_ATTENUATION = true;
-layout(constant_id = 3) const bool HAS_SPECULAR = true;
-layout(constant_id = 4) const bool HAS_DEPTH_CUE = false;
-layout(constant_id = 5) const bool AFFINE = false;
-layout(constant_id = 6) const bool COUNT_COVERAGE = false;
-layout(constant_id = 7) const bool KEEP_LINEAR = false;
-layout(constant_id = 8) const bool CULL_BACK = false;
-
-const uint SHADING_FLAT = 0u;
-const uint SHADING_GOURAUD = 1u;
-const uint SHADING_PHONG = 2u;
-bool uses_shading(uint model) { return (SHADING_MASK & (1u << model)) != 0u; }
+#include "types.glsl"
 
 const uint RECORD_FRONT_FACING = 1u;
 const uint64_t EMPTY_KEY = 0xFFFFFFFFFFFFFFFFul;
-
-struct FrameParams {
-    mat4 world_rel_to_clip;
-    vec4 forward_world;      // xyz: unit view direction
-    vec4 ambient;            // I_a
-    vec4 background;
-    vec4 depth_cue_planes;   // front, back, s_f, s_b
-    vec4 depth_cue_color;
-    uint width;
-    uint height;
-    uint tiles_x;
-    uint tiles_y;
-    uint num_vertices;
-    uint num_triangles;
-    uint piece_capacity;
-    uint list_capacity;
-};
-
-struct VertexIn {
-    vec3 position_object;
-    uint instance;
-    vec3 normal_object;
-    uint material;
-};
-
-struct Instance {
-    mat4 object_to_world_rel;
-    mat4 normal_to_world;
-    uvec4 info;              // x: shading model
-};
-
-struct Material {
-    vec4 ambient;            // k_a O_d
-    vec4 diffuse;            // k_d O_d
-    vec4 specular;           // xyz: k_s O_s, w: n
-};
-
-struct Light {
-    vec4 position;           // xyz: camera-relative position (w = 1) or unit vector towards the light (w = 0)
-    vec4 intensity;          // I_p
-    vec4 attenuation;        // c1, c2, c3
-};
 
 struct VertexOut {
     vec4 clip;

@@ -34,6 +34,7 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Render(args) => tileshade::cli::render::run(args),
         Command::Devices => devices(),
+        Command::Bench(args) => tileshade::cli::bench::run_bench(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

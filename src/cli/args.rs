@@ -20,7 +20,12 @@ pub enum Command {
     Render(RenderArgs),
     /// List the Vulkan devices and whether tileshade can use them.
     Devices,
+    /// Benchmark the compute rasterizer against the vk-graphics baseline, the f64
+    /// reference and analytic truth: a table on stdout, CSV, JSON and PNG charts.
+    Bench(BenchArgs),
 }
+
+pub use super::bench::BenchArgs;
 
 /// Which renderer produces the image.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]

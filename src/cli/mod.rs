@@ -1,7 +1,7 @@
 //! The command-line interface: argument definitions, scene assembly, output writing.
 
 pub mod args;
-pub mod output;
+pub mod bench;
 pub mod render;
 
 pub use args::{Cli, Command};

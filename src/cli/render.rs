@@ -2,10 +2,10 @@
 //! with the chosen backend, write the PNG.
 
 use super::args::{Backend, InterpolationArg, RenderArgs, ShadingArg};
-use super::output::{check_png_path, write_png_atomically};
 use crate::error::Result;
 use crate::frame::RenderOptions;
 use crate::gpu::DeviceSelector;
+use crate::png_file::{check_png_path, write_png_atomically};
 use crate::scene::{self, Interpolation, Scene, ShadingModel};
 use crate::{Renderer, RendererConfig};
 use glam::Vec3;

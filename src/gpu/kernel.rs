@@ -36,6 +36,32 @@ impl KernelId {
         }
     }
 
+    /// The specialization constants (by `constant_id`) this kernel reads; the others are
+    /// zeroed before the pipeline cache lookup, so e.g. the binning kernels are built once
+    /// whatever the lighting of the scene.
+    fn reads_constant(self, id: usize) -> bool {
+        const SHADING_MASK: usize = 0;
+        const NUM_LIGHTS: usize = 1;
+        const HAS_ATTENUATION: usize = 2;
+        const HAS_SPECULAR: usize = 3;
+        const HAS_DEPTH_CUE: usize = 4;
+        const AFFINE: usize = 5;
+        const COUNT_COVERAGE: usize = 6;
+        const KEEP_LINEAR: usize = 7;
+        const CULL_BACK: usize = 8;
+        let lighting = matches!(
+            id,
+            SHADING_MASK | NUM_LIGHTS | HAS_ATTENUATION | HAS_SPECULAR
+        );
+        match self {
+            KernelId::Vertex => lighting,
+            KernelId::Setup => lighting || id == CULL_BACK,
+            KernelId::BinCount | KernelId::BinScan | KernelId::BinScatter => false,
+            KernelId::Raster => id == COUNT_COVERAGE,
+            KernelId::Shade => lighting || matches!(id, HAS_DEPTH_CUE | AFFINE | KEEP_LINEAR),
+        }
+    }
+
     fn spirv(self) -> &'static [u8] {
         match self {
             KernelId::Vertex => include_bytes!(concat!(env!("OUT_DIR"), "/vertex.comp.spv")),
@@ -133,6 +159,12 @@ impl KernelCache {
 
     /// The pipeline of `kernel` specialised with `spec`, built on first use.
     pub fn pipeline(&mut self, kernel: KernelId, spec: SpecValues) -> Result<vk::Pipeline> {
+        let mut spec = spec;
+        for (id, value) in spec.0.iter_mut().enumerate() {
+            if !kernel.reads_constant(id) {
+                *value = 0;
+            }
+        }
         if let Some(p) = self.pipelines.get(&(kernel, spec)) {
             return Ok(*p);
         }

@@ -3,11 +3,13 @@
 
 mod buffer;
 mod context;
+mod graphics;
 mod kernel;
 mod recorder;
 mod validation;
 
 pub use buffer::{Buffer, MemoryUse};
 pub use context::{list_devices, DeviceInfo, DeviceSelector, GpuContext};
+pub use graphics::{GraphicsDraw, GraphicsEngine, GraphicsImages, GRAPHICS_BINDING_COUNT};
 pub use kernel::{KernelCache, KernelId, SpecValues, BINDING_COUNT};
 pub use recorder::{PassTiming, Recorder};

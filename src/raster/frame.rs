@@ -147,7 +147,9 @@ pub fn run_frame(
     loop {
         data.params.piece_capacity = piece_capacity;
         data.params.list_capacity = list_capacity;
+        let upload_start = std::time::Instant::now();
         let buffers = FrameBuffers::allocate(ctx, data, options)?;
+        let upload_seconds = upload_start.elapsed().as_secs_f64();
         let p = data.params;
         let timings = {
             let mut rec = Recorder::begin(ctx, kernels, &buffers.binding_refs()?, PASS_SLOTS)?;
@@ -183,7 +185,9 @@ pub fn run_frame(
             list_capacity = list_capacity.max(entries_needed.saturating_add(entries_needed / 4));
             continue;
         }
+        let readback_start = std::time::Instant::now();
         let frame = read_frame(&buffers, data, options)?;
+        let readback_seconds = readback_start.elapsed().as_secs_f64();
         let stats = FrameStats {
             device: ctx.info.name.clone(),
             width: p.width,
@@ -202,6 +206,9 @@ pub fn run_frame(
             pixels_shaded: u64::from(counters[COUNTER_PIXELS_COVERED as usize]),
             retries,
             wall_seconds: start.elapsed().as_secs_f64(),
+            upload_seconds,
+            readback_seconds,
+            gpu_buffer_bytes: buffers.all.iter().map(|b| b.size()).sum(),
         };
         return Ok((frame, stats));
     }

@@ -26,6 +26,13 @@ pub struct FrameStats {
     pub retries: u32,
     /// Wall time of the whole render call, upload and readback included.
     pub wall_seconds: f64,
+    /// Host time spent creating the frame's buffers and copying the scene into them
+    /// (last run of the frame).
+    pub upload_seconds: f64,
+    /// Host time spent copying the image (and extra outputs) back.
+    pub readback_seconds: f64,
+    /// Bytes of the GPU buffers the (last run of the) frame allocated.
+    pub gpu_buffer_bytes: u64,
 }
 
 impl FrameStats {
@@ -54,8 +61,10 @@ impl fmt::Display for FrameStats {
         )?;
         writeln!(
             f,
-            "wall time (upload, passes, readback): {:.3} ms",
-            self.wall_seconds * 1e3
+            "wall time: {:.3} ms (buffers and upload {:.3} ms, readback {:.3} ms)",
+            self.wall_seconds * 1e3,
+            self.upload_seconds * 1e3,
+            self.readback_seconds * 1e3
         )?;
         writeln!(
             f,

@@ -1,4 +1,5 @@
-//! Writing images without ever leaving a partial file behind.
+//! Writing PNG files without ever leaving a partial file behind (the CLI, the metrics
+//! difference images and the benchmark charts all write through here).
 
 use crate::error::{Error, Result};
 use image::ImageEncoder;

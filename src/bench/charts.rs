@@ -1,0 +1,654 @@
+//! PNG charts of a report, drawn with plotters into memory and written atomically:
+//!
+//! - `time_vs_error.png`: compute GPU time vs model error (RMSE against the analytic
+//!   truth) of the analytic cases at the base size, lights and terms, one curve per
+//!   shading model and shape, the Pareto front (no other case is both faster and more
+//!   accurate) joined and ringed;
+//! - `time_vs_triangles.png`: GPU time vs triangle count at the base size, light count
+//!   and terms, per backend and shading model;
+//! - `time_vs_pixels.png`: GPU time vs pixel count of the base scene;
+//! - `passes.png`: the compute passes' median GPU times stacked per case, the graphics
+//!   baseline's total as a cross.
+//!
+//! Text uses a TrueType font found on the system (DejaVu Sans or Liberation Sans, or
+//! the file in `TILESHADE_FONT`); without one the charts are drawn without text.
+
+use super::plan::{shading_name, Case};
+use super::report::write_atomically;
+use super::results::{CaseResult, Report};
+use crate::error::{Error, Result};
+use crate::scene::ShadingModel;
+use image::ImageEncoder;
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+const FONT: &str = "sans-serif";
+const FONT_CANDIDATES: [&str; 4] = [
+    "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
+    "/usr/share/fonts/truetype/liberation/LiberationSans-Regular.ttf",
+    "/usr/share/fonts/TTF/DejaVuSans.ttf",
+    "/usr/share/fonts/dejavu/DejaVuSans.ttf",
+];
+
+/// Registers the first usable font once; false when there is none.
+pub fn font_available() -> bool {
+    static FONT_OK: OnceLock<bool> = OnceLock::new();
+    *FONT_OK.get_or_init(|| {
+        let env = std::env::var("TILESHADE_FONT").ok();
+        let candidates = env.iter().map(String::as_str).chain(FONT_CANDIDATES);
+        for path in candidates {
+            if let Ok(bytes) = std::fs::read(path) {
+                let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+                if plotters::style::register_font(FONT, FontStyle::Normal, bytes).is_ok() {
+                    return true;
+                }
+            }
+        }
+        false
+    })
+}
+
+/// Indices of the points no other point beats on both coordinates (smaller is better
+/// on both), sorted by `x`. Points with a NaN are never on the front.
+pub fn pareto_front(points: &[(f64, f64)]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..points.len())
+        .filter(|&i| !points[i].0.is_nan() && !points[i].1.is_nan())
+        .collect();
+    order.sort_by(|&a, &b| {
+        points[a]
+            .0
+            .total_cmp(&points[b].0)
+            .then(points[a].1.total_cmp(&points[b].1))
+    });
+    let mut front = Vec::new();
+    let mut best_y = f64::INFINITY;
+    for i in order {
+        if points[i].1 < best_y {
+            best_y = points[i].1;
+            front.push(i);
+        }
+    }
+    front
+}
+
+fn colour_of(shading: ShadingModel) -> RGBColor {
+    match shading {
+        ShadingModel::Flat => RGBColor(214, 96, 77),
+        ShadingModel::Gouraud => RGBColor(77, 160, 90),
+        ShadingModel::Phong => RGBColor(67, 110, 200),
+    }
+}
+
+const PASS_COLOURS: [RGBColor; 8] = [
+    RGBColor(160, 160, 160),
+    RGBColor(230, 159, 0),
+    RGBColor(86, 180, 233),
+    RGBColor(0, 158, 115),
+    RGBColor(240, 228, 66),
+    RGBColor(0, 114, 178),
+    RGBColor(213, 94, 0),
+    RGBColor(204, 121, 167),
+];
+
+fn chart_error(path: &Path, e: impl std::fmt::Display) -> Error {
+    Error::invalid(format!("chart {}: {e}", path.display()))
+}
+
+/// Draws with `draw` on a white `w × h` canvas and writes it to `path` as PNG.
+fn render_png(
+    path: &Path,
+    (w, h): (u32, u32),
+    draw: impl FnOnce(&DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>) -> Result<()>,
+) -> Result<()> {
+    let mut rgb = vec![255u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| chart_error(path, e))?;
+        draw(&root)?;
+        root.present().map_err(|e| chart_error(path, e))?;
+    }
+    let mut encoded = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut encoded)
+        .write_image(&rgb, w, h, image::ExtendedColorType::Rgb8)
+        .map_err(|e| Error::Encode {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+    write_atomically(path, &encoded)
+}
+
+/// A log axis range around `values` (positive ones), padded a little.
+fn log_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = values
+        .filter(|v| v.is_finite() && *v > 0.0)
+        .fold((f64::INFINITY, 0.0f64), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+    if !lo.is_finite() {
+        return (0.1, 10.0);
+    }
+    let (lo, hi) = if hi / lo < 1.5 {
+        (lo / 1.5, hi * 1.5)
+    } else {
+        (lo, hi)
+    };
+    (lo / 1.2, hi * 1.2)
+}
+
+/// One series on a log–log chart.
+struct Series {
+    /// Legend entry (none for the second and later series of a group).
+    label: Option<String>,
+    colour: RGBColor,
+    dashed: bool,
+    /// Join the points (in order of x) with a line.
+    connect: bool,
+    points: Vec<(f64, f64)>,
+}
+
+/// A compact tick label: 1k, 20k, 2M for large values, no trailing zeros otherwise.
+fn tick(v: f64) -> String {
+    let a = v.abs();
+    let trim = |s: String| {
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    };
+    if a >= 1e6 {
+        format!("{}M", trim(format!("{:.1}", v / 1e6)))
+    } else if a >= 1e3 {
+        format!("{}k", trim(format!("{:.1}", v / 1e3)))
+    } else if a >= 1.0 {
+        trim(format!("{v:.1}"))
+    } else {
+        trim(format!("{v:.3}"))
+    }
+}
+
+fn loglog_chart(
+    path: &Path,
+    title: &str,
+    x_desc: &str,
+    y_desc: &str,
+    series: &[Series],
+    front: &[(f64, f64)],
+) -> Result<()> {
+    let text = font_available();
+    let all = || series.iter().flat_map(|s| s.points.iter());
+    let (x0, x1) = log_range(all().map(|p| p.0));
+    let (y0, y1) = log_range(all().map(|p| p.1));
+    render_png(path, (960, 600), |root| {
+        let e = |err: &dyn std::fmt::Display| chart_error(path, err);
+        let mut builder = ChartBuilder::on(root);
+        builder.margin(15);
+        if text {
+            builder
+                .caption(title, (FONT, 22))
+                .x_label_area_size(45)
+                .y_label_area_size(70);
+        }
+        let mut chart = builder
+            .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
+            .map_err(|x| e(&x))?;
+        if text {
+            chart
+                .configure_mesh()
+                .x_desc(x_desc)
+                .y_desc(y_desc)
+                .x_label_formatter(&|v| tick(*v))
+                .y_label_formatter(&|v| tick(*v))
+                .label_style((FONT, 14))
+                .draw()
+                .map_err(|x| e(&x))?;
+        }
+        for s in series {
+            let mut points = s.points.clone();
+            points.retain(|p| p.0 > 0.0 && p.1 > 0.0 && p.0.is_finite() && p.1.is_finite());
+            points.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let colour = s.colour;
+            let style = colour.stroke_width(2);
+            let line: Vec<(f64, f64)> = if s.connect {
+                points.clone()
+            } else {
+                Vec::new()
+            };
+            let anno = if s.dashed {
+                chart
+                    .draw_series(DashedLineSeries::new(line, 6, 4, style))
+                    .map_err(|x| e(&x))?
+            } else {
+                chart
+                    .draw_series(LineSeries::new(line, style))
+                    .map_err(|x| e(&x))?
+            };
+            if let Some(label) = &s.label {
+                anno.label(label.clone()).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+                });
+            }
+            if s.dashed {
+                chart
+                    .draw_series(
+                        points
+                            .iter()
+                            .map(|&p| TriangleMarker::new(p, 5, colour.filled())),
+                    )
+                    .map_err(|x| e(&x))?;
+            } else {
+                chart
+                    .draw_series(points.iter().map(|&p| Circle::new(p, 4, colour.filled())))
+                    .map_err(|x| e(&x))?;
+            }
+        }
+        if !front.is_empty() {
+            chart
+                .draw_series(LineSeries::new(front.to_vec(), BLACK.stroke_width(1)))
+                .map_err(|x| e(&x))?
+                .label("Pareto front")
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
+            chart
+                .draw_series(
+                    front
+                        .iter()
+                        .map(|&p| Circle::new(p, 8, BLACK.stroke_width(2))),
+                )
+                .map_err(|x| e(&x))?;
+        }
+        if text {
+            chart
+                .configure_series_labels()
+                .label_font((FONT, 14))
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .position(SeriesLabelPosition::UpperRight)
+                .draw()
+                .map_err(|x| e(&x))?;
+        }
+        Ok(())
+    })
+}
+
+fn shadings_in(cases: &[&CaseResult]) -> Vec<ShadingModel> {
+    let mut out = Vec::new();
+    for s in [
+        ShadingModel::Flat,
+        ShadingModel::Gouraud,
+        ShadingModel::Phong,
+    ] {
+        if cases.iter().any(|c| c.shading == s) {
+            out.push(s);
+        }
+    }
+    out
+}
+
+/// Compute time vs model error, per shading model, with the Pareto front (cases at
+/// the base size, lights and terms).
+pub fn time_vs_error(report: &Report, base: Option<&Case>, path: &Path) -> Result<()> {
+    let cases: Vec<&CaseResult> = report
+        .cases
+        .iter()
+        .filter(|c| c.compute.is_some() && c.model_error.is_some() && same_setup(c, base))
+        .collect();
+    let point = |c: &CaseResult| -> (f64, f64) {
+        (
+            c.compute
+                .as_ref()
+                .map(|b| b.gpu_ms.median)
+                .unwrap_or(f64::NAN),
+            c.model_error
+                .as_ref()
+                .map(|e| e.rmse.max(1e-3))
+                .unwrap_or(f64::NAN),
+        )
+    };
+    let mut series = Vec::new();
+    for shading in shadings_in(&cases) {
+        let of_shading: Vec<&CaseResult> = cases
+            .iter()
+            .copied()
+            .filter(|c| c.shading == shading)
+            .collect();
+        for (k, (_, group)) in families(&of_shading).into_iter().enumerate() {
+            series.push(Series {
+                label: (k == 0).then(|| shading_name(shading).to_string()),
+                colour: colour_of(shading),
+                dashed: false,
+                connect: true,
+                points: group.iter().map(|c| point(c)).collect(),
+            });
+        }
+    }
+    let points: Vec<(f64, f64)> = cases.iter().map(|c| point(c)).collect();
+    let front: Vec<(f64, f64)> = pareto_front(&points)
+        .into_iter()
+        .map(|i| points[i])
+        .collect();
+    loglog_chart(
+        path,
+        "GPU time vs model error (analytic shapes; Pareto front ringed)",
+        "compute GPU time per frame, ms (median)",
+        "RMSE vs analytic truth, 8-bit levels",
+        &series,
+        &front,
+    )
+}
+
+/// The family of a case's scene: `sphere` / `torus` for the analytic shapes (one
+/// tessellation curve each), the scene name for a mesh.
+fn family(c: &CaseResult) -> String {
+    if c.analytic {
+        c.scene.split('-').next().unwrap_or(&c.scene).to_string()
+    } else {
+        format!("mesh:{}", c.scene)
+    }
+}
+
+/// Cases grouped by [`family`], in first-seen order.
+fn families<'a>(cases: &[&'a CaseResult]) -> Vec<(String, Vec<&'a CaseResult>)> {
+    let mut out: Vec<(String, Vec<&'a CaseResult>)> = Vec::new();
+    for &c in cases {
+        let f = family(c);
+        match out.iter_mut().find(|(name, _)| *name == f) {
+            Some((_, v)) => v.push(c),
+            None => out.push((f, vec![c])),
+        }
+    }
+    out
+}
+
+/// Per shading model and backend (compute solid with circles, vk-graphics dashed with
+/// triangles), one series per family; analytic families joined, meshes as points.
+fn backend_series(cases: &[&CaseResult], x: impl Fn(&CaseResult) -> f64) -> Vec<Series> {
+    let mut out = Vec::new();
+    for s in shadings_in(cases) {
+        for (name, dashed) in [("compute", false), ("vk-graphics", true)] {
+            let mut labelled = false;
+            let of_shading: Vec<&CaseResult> =
+                cases.iter().copied().filter(|c| c.shading == s).collect();
+            for (fam, group) in families(&of_shading) {
+                let points: Vec<(f64, f64)> = group
+                    .iter()
+                    .filter_map(|c| {
+                        let b = if dashed { &c.graphics } else { &c.compute };
+                        b.as_ref().map(|b| (x(c), b.gpu_ms.median))
+                    })
+                    .collect();
+                if points.is_empty() {
+                    continue;
+                }
+                out.push(Series {
+                    label: (!labelled).then(|| format!("{name} {}", shading_name(s))),
+                    colour: colour_of(s),
+                    dashed,
+                    connect: !fam.starts_with("mesh:"),
+                    points,
+                });
+                labelled = true;
+            }
+        }
+    }
+    out
+}
+
+fn same_setup(c: &CaseResult, base: Option<&Case>) -> bool {
+    base.is_none_or(|b| {
+        (c.width, c.height, c.lights, c.terms) == (b.width, b.height, b.lights, b.terms)
+    })
+}
+
+/// GPU time vs triangle count (cases at the base size, lights and terms).
+pub fn time_vs_triangles(report: &Report, base: Option<&Case>, path: &Path) -> Result<()> {
+    let cases: Vec<&CaseResult> = report
+        .cases
+        .iter()
+        .filter(|c| same_setup(c, base) && c.triangles > 0)
+        .collect();
+    loglog_chart(
+        path,
+        "GPU time vs triangle count",
+        "triangles",
+        "GPU time per frame, ms (median)",
+        &backend_series(&cases, |c| c.triangles as f64),
+        &[],
+    )
+}
+
+/// GPU time vs pixel count (the base scene at every size).
+pub fn time_vs_pixels(report: &Report, base: Option<&Case>, path: &Path) -> Result<()> {
+    let cases: Vec<&CaseResult> = report
+        .cases
+        .iter()
+        .filter(|c| {
+            base.is_none_or(|b| {
+                c.scene == b.scene.to_string() && (c.lights, c.terms) == (b.lights, b.terms)
+            })
+        })
+        .collect();
+    loglog_chart(
+        path,
+        "GPU time vs image size",
+        "pixels",
+        "GPU time per frame, ms (median)",
+        &backend_series(&cases, |c| c.pixels as f64),
+        &[],
+    )
+}
+
+/// Stacked per-pass GPU time of the compute rasterizer per case.
+pub fn passes(report: &Report, path: &Path) -> Result<()> {
+    let text = font_available();
+    let cases: Vec<&CaseResult> = report
+        .cases
+        .iter()
+        .filter(|c| c.compute.is_some())
+        .collect();
+    let mut names: Vec<String> = Vec::new();
+    for c in &cases {
+        for p in c.compute.iter().flat_map(|b| b.passes.iter()) {
+            if !names.contains(&p.name) {
+                names.push(p.name.clone());
+            }
+        }
+    }
+    let total = |c: &CaseResult| -> f64 {
+        c.compute
+            .as_ref()
+            .map(|b| b.passes.iter().map(|p| p.ms.median.max(0.0)).sum())
+            .unwrap_or(0.0)
+    };
+    let y_max = cases
+        .iter()
+        .map(|c| {
+            total(c).max(
+                c.graphics
+                    .as_ref()
+                    .map(|g| g.gpu_ms.median)
+                    .filter(|v| v.is_finite())
+                    .unwrap_or(0.0),
+            )
+        })
+        .fold(0.0f64, f64::max)
+        .max(1e-3)
+        * 1.4;
+    let n = cases.len().max(1);
+    let height = (120 + 20 * n as u32).clamp(400, 4000);
+    let ids: Vec<String> = cases.iter().map(|c| c.id.clone()).collect();
+    // Case i is drawn at y = n − 1 − i: the first case on top.
+    let row = move |i: usize| (n - 1 - i) as f64;
+    render_png(path, (1100, height), |root| {
+        let e = |err: &dyn std::fmt::Display| chart_error(path, err);
+        let mut builder = ChartBuilder::on(root);
+        builder.margin(15);
+        if text {
+            builder
+                .caption(
+                    "Compute GPU time per pass (median; × = vk-graphics total)",
+                    (FONT, 20),
+                )
+                .x_label_area_size(40)
+                .y_label_area_size(270);
+        }
+        let mut chart = builder
+            .build_cartesian_2d(0.0f64..y_max, -0.5f64..(n as f64 - 0.5))
+            .map_err(|x| e(&x))?;
+        if text {
+            let label = |y: &f64| -> String {
+                let r = y.round();
+                if (y - r).abs() < 1e-6 && r >= 0.0 && (r as usize) < n {
+                    ids.get(n - 1 - r as usize).cloned().unwrap_or_default()
+                } else {
+                    String::new()
+                }
+            };
+            chart
+                .configure_mesh()
+                .disable_y_mesh()
+                .y_labels(n)
+                .y_label_formatter(&label)
+                .x_label_formatter(&|v| tick(*v))
+                .x_desc("GPU ms per frame")
+                .label_style((FONT, 12))
+                .draw()
+                .map_err(|x| e(&x))?;
+        }
+        for (k, name) in names.iter().enumerate() {
+            let colour = PASS_COLOURS[k % PASS_COLOURS.len()];
+            let bars: Vec<Rectangle<(f64, f64)>> = cases
+                .iter()
+                .enumerate()
+                .filter_map(|(i, c)| {
+                    let b = c.compute.as_ref()?;
+                    let before: f64 = b
+                        .passes
+                        .iter()
+                        .filter(|p| names.iter().position(|q| q == &p.name) < Some(k))
+                        .map(|p| p.ms.median.max(0.0))
+                        .sum();
+                    let own = b
+                        .passes
+                        .iter()
+                        .find(|p| &p.name == name)?
+                        .ms
+                        .median
+                        .max(0.0);
+                    let y = row(i);
+                    Some(Rectangle::new(
+                        [(before, y - 0.38), (before + own, y + 0.38)],
+                        colour.filled(),
+                    ))
+                })
+                .collect();
+            chart
+                .draw_series(bars)
+                .map_err(|x| e(&x))?
+                .label(name.clone())
+                .legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 5), (x + 12, y + 5)], colour.filled())
+                });
+        }
+        let crosses: Vec<(f64, f64)> = cases
+            .iter()
+            .enumerate()
+            .filter_map(|(i, c)| {
+                c.graphics
+                    .as_ref()
+                    .map(|g| (g.gpu_ms.median, row(i)))
+                    .filter(|p| p.0.is_finite())
+            })
+            .collect();
+        if !crosses.is_empty() {
+            chart
+                .draw_series(
+                    crosses
+                        .iter()
+                        .map(|&p| Cross::new(p, 5, BLACK.stroke_width(2))),
+                )
+                .map_err(|x| e(&x))?
+                .label("vk-graphics total")
+                .legend(|(x, y)| Cross::new((x + 6, y), 5, BLACK.stroke_width(2)));
+        }
+        if text {
+            chart
+                .configure_series_labels()
+                .label_font((FONT, 13))
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .position(SeriesLabelPosition::LowerRight)
+                .draw()
+                .map_err(|x| e(&x))?;
+        }
+        Ok(())
+    })
+}
+
+/// Writes every chart into `dir`; returns their paths.
+pub fn write_all(report: &Report, base: Option<&Case>, dir: &Path) -> Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(dir).map_err(|source| Error::Io {
+        path: dir.display().to_string(),
+        source,
+    })?;
+    let paths = [
+        "time_vs_error.png",
+        "time_vs_triangles.png",
+        "time_vs_pixels.png",
+        "passes.png",
+    ]
+    .map(|n| dir.join(n));
+    time_vs_error(report, base, &paths[0])?;
+    time_vs_triangles(report, base, &paths[1])?;
+    time_vs_pixels(report, base, &paths[2])?;
+    passes(report, &paths[3])?;
+    Ok(paths.to_vec())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bench::plan::{Preset, Sweep};
+    use crate::bench::report::tests::sample_report;
+
+    #[test]
+    fn pareto_front_of_known_points() {
+        let points = [
+            (1.0, 10.0), // front
+            (2.0, 5.0),  // front
+            (2.5, 6.0),  // beaten by (2, 5)
+            (3.0, 5.0),  // tie on y, slower: not on the front
+            (4.0, 1.0),  // front
+            (0.5, 20.0), // front (fastest)
+            (5.0, f64::NAN),
+        ];
+        assert_eq!(pareto_front(&points), vec![5, 0, 1, 4]);
+        assert!(pareto_front(&[]).is_empty());
+        assert_eq!(pareto_front(&[(1.0, 1.0), (1.0, 1.0)]), vec![0]);
+    }
+
+    #[test]
+    fn charts_are_valid_pngs() {
+        let dir =
+            std::env::temp_dir().join(format!("tileshade-bench-charts-{}", std::process::id()));
+        let report = sample_report();
+        let base = Sweep::preset(Preset::Quick).base_case();
+        let paths = write_all(&report, base.as_ref(), &dir).expect("charts are drawn");
+        assert_eq!(paths.len(), 4);
+        for p in &paths {
+            let img = image::open(p).expect("decodes as an image");
+            assert!(img.width() >= 800 && img.height() >= 400, "{}", p.display());
+            // Something other than the white background was drawn.
+            let rgb = img.to_rgb8();
+            assert!(
+                rgb.pixels().any(|px| px.0 != [255, 255, 255]),
+                "{}",
+                p.display()
+            );
+        }
+        // An empty report still draws (empty) charts.
+        let empty = Report::default();
+        write_all(&empty, None, &dir).expect("empty charts are drawn");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

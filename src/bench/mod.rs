@@ -1,0 +1,21 @@
+//! `tileshade bench`: how fast, how wrong, compared with what.
+//!
+//! - [`plan`]: the sweep axes, the presets and the list of cases (no GPU, no files);
+//! - [`scenes`]: the scene of each case (meshes, analytic shapes, light rig, terms);
+//! - [`backends`]: the renderers compared (compute kernels, vk-graphics baseline);
+//! - [`run`](mod@run): measuring every case (GPU time per pass, wall time, memory, errors);
+//! - [`results`]: what was measured, as plain data;
+//! - [`report`]: the stdout table, CSV and JSON;
+//! - [`charts`]: PNG charts.
+
+pub mod backends;
+pub mod charts;
+pub mod plan;
+pub mod report;
+pub mod results;
+pub mod run;
+pub mod scenes;
+
+pub use plan::{Case, Preset, Sweep};
+pub use results::Report;
+pub use run::{run, RunConfig};

@@ -1,0 +1,528 @@
+//! The report writers: a table for stdout, CSV and JSON files (written atomically).
+
+use super::plan::shading_name;
+use super::results::{CaseResult, ErrorSummary, Report};
+use crate::error::{Error, Result};
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::Path;
+
+/// Writes `bytes` to `path` through a temporary file in the same folder, then renames it;
+/// on error nothing is left behind and the error names `path`.
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
+    let name = path.display().to_string();
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => std::path::PathBuf::from("."),
+    };
+    let file_name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| String::from("out"));
+    let temp = dir.join(format!(".{file_name}.{}.tmp", std::process::id()));
+    let result = (|| -> std::io::Result<()> {
+        let mut file = std::fs::File::create(&temp)?;
+        file.write_all(bytes)?;
+        file.sync_all()?;
+        std::fs::rename(&temp, path)
+    })();
+    if let Err(source) = result {
+        let _ = std::fs::remove_file(&temp);
+        return Err(Error::Io { path: name, source });
+    }
+    Ok(())
+}
+
+fn opt<T: ToString>(v: Option<T>) -> String {
+    v.map(|x| x.to_string()).unwrap_or_default()
+}
+
+fn num(v: f64) -> String {
+    if v.is_nan() {
+        String::new()
+    } else if v.is_infinite() {
+        String::from(if v > 0.0 { "inf" } else { "-inf" })
+    } else {
+        format!("{v:.6}")
+    }
+}
+
+fn optnum(v: Option<f64>) -> String {
+    v.map(num).unwrap_or_default()
+}
+
+/// The pass names over all cases, in first-seen order.
+fn pass_names(report: &Report) -> Vec<String> {
+    let mut names: Vec<String> = Vec::new();
+    for c in &report.cases {
+        for b in [&c.compute, &c.graphics].into_iter().flatten() {
+            for p in &b.passes {
+                if !names.contains(&p.name) {
+                    names.push(p.name.clone());
+                }
+            }
+        }
+    }
+    names
+}
+
+fn csv_field(text: &str) -> String {
+    if text.contains([',', '"', '\n']) {
+        format!("\"{}\"", text.replace('"', "\"\""))
+    } else {
+        text.to_string()
+    }
+}
+
+const ERROR_COLUMNS: [&str; 5] = [
+    "rmse",
+    "psnr_db",
+    "max_abs",
+    "share_over_1",
+    "coverage_mismatches",
+];
+
+fn error_cells(e: &Option<ErrorSummary>) -> Vec<String> {
+    match e {
+        None => vec![String::new(); ERROR_COLUMNS.len()],
+        Some(e) => vec![
+            num(e.rmse),
+            num(e.psnr_db),
+            e.max_abs.to_string(),
+            num(e.share_over_one_level),
+            opt(e.coverage_mismatches),
+        ],
+    }
+}
+
+/// One row per case; the header names every column. Times in milliseconds, errors in
+/// 8-bit levels; empty cells where nothing was measured.
+pub fn csv(report: &Report) -> String {
+    let passes = pass_names(report);
+    let mut header: Vec<String> = [
+        "id",
+        "scene",
+        "analytic",
+        "triangles",
+        "shading",
+        "width",
+        "height",
+        "pixels",
+        "lights",
+        "specular",
+        "attenuation",
+        "depth_cue",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    for b in ["compute", "graphics"] {
+        for col in [
+            "gpu_ms_median",
+            "gpu_ms_min",
+            "gpu_ms_max",
+            "gpu_ms_p10",
+            "gpu_ms_p90",
+            "wall_ms_median",
+            "host_overhead_ms",
+            "gpu_buffer_bytes",
+        ] {
+            header.push(format!("{b}_{col}"));
+        }
+    }
+    for p in &passes {
+        header.push(format!("compute_pass_{p}_ms"));
+    }
+    for p in &passes {
+        header.push(format!("graphics_pass_{p}_ms"));
+    }
+    header.push("gpu_ratio_compute_over_graphics".into());
+    header.push("gpu_ratio_compute_over_graphics_draw".into());
+    header.push("wall_ratio_compute_over_graphics".into());
+    for e in [
+        "model_error",
+        "implementation_error",
+        "graphics_error",
+        "graphics_model_error",
+    ] {
+        for col in ERROR_COLUMNS {
+            header.push(format!("{e}_{col}"));
+        }
+    }
+    for col in [
+        "reference_seconds",
+        "reference_skipped",
+        "peak_rss_bytes",
+        "errors",
+    ] {
+        header.push(col.into());
+    }
+
+    let mut out = header.join(",");
+    out.push('\n');
+    for c in &report.cases {
+        let mut row: Vec<String> = vec![
+            c.id.clone(),
+            c.scene.clone(),
+            c.analytic.to_string(),
+            c.triangles.to_string(),
+            shading_name(c.shading).into(),
+            c.width.to_string(),
+            c.height.to_string(),
+            c.pixels.to_string(),
+            c.lights.to_string(),
+            c.terms.specular.to_string(),
+            c.terms.attenuation.to_string(),
+            c.terms.depth_cue.to_string(),
+        ];
+        for b in [&c.compute, &c.graphics] {
+            match b {
+                Some(b) => row.extend([
+                    num(b.gpu_ms.median),
+                    num(b.gpu_ms.min),
+                    num(b.gpu_ms.max),
+                    num(b.gpu_ms.p10),
+                    num(b.gpu_ms.p90),
+                    num(b.wall_ms.median),
+                    num(b.host_overhead_ms),
+                    opt(b.gpu_buffer_bytes),
+                ]),
+                None => row.extend(vec![String::new(); 8]),
+            }
+        }
+        for b in [&c.compute, &c.graphics] {
+            for p in &passes {
+                row.push(
+                    b.as_ref()
+                        .and_then(|b| b.passes.iter().find(|q| &q.name == p))
+                        .map(|q| num(q.ms.median))
+                        .unwrap_or_default(),
+                );
+            }
+        }
+        row.push(optnum(c.gpu_ratio));
+        row.push(optnum(c.gpu_ratio_draw_only));
+        row.push(optnum(c.wall_ratio));
+        for e in [
+            &c.model_error,
+            &c.implementation_error,
+            &c.graphics_error,
+            &c.graphics_model_error,
+        ] {
+            row.extend(error_cells(e));
+        }
+        row.push(optnum(c.reference_seconds));
+        row.push(opt(c.reference_skipped.clone()));
+        row.push(opt(c.peak_rss_bytes));
+        row.push(c.errors.join("; "));
+        let row: Vec<String> = row.iter().map(|f| csv_field(f)).collect();
+        out.push_str(&row.join(","));
+        out.push('\n');
+    }
+    out
+}
+
+/// The whole report as pretty JSON (infinite PSNRs become `null`).
+pub fn json(report: &Report) -> Result<String> {
+    serde_json::to_string_pretty(report)
+        .map_err(|e| Error::invalid(format!("internal: the report does not serialize: {e}")))
+}
+
+fn ms(v: Option<f64>) -> String {
+    match v {
+        Some(v) if v.is_finite() => {
+            if v >= 100.0 {
+                format!("{v:.0}")
+            } else if v >= 10.0 {
+                format!("{v:.1}")
+            } else {
+                format!("{v:.2}")
+            }
+        }
+        _ => String::from("-"),
+    }
+}
+
+fn err_cell(e: &Option<ErrorSummary>) -> String {
+    e.as_ref()
+        .map(|e| format!("{:.2}", e.rmse))
+        .unwrap_or_else(|| String::from("-"))
+}
+
+fn table_row(c: &CaseResult) -> Vec<String> {
+    let gpu = c.compute.as_ref().map(|b| &b.gpu_ms);
+    vec![
+        c.id.clone(),
+        c.triangles.to_string(),
+        ms(gpu.map(|s| s.median)),
+        match gpu {
+            Some(s) => format!("{}–{}", ms(Some(s.p10)), ms(Some(s.p90))),
+            None => String::from("-"),
+        },
+        ms(c.compute.as_ref().map(|b| b.wall_ms.median)),
+        ms(c.graphics.as_ref().map(|b| b.gpu_ms.median)),
+        c.gpu_ratio
+            .map(|r| format!("{r:.2}"))
+            .unwrap_or_else(|| String::from("-")),
+        err_cell(&c.model_error),
+        err_cell(&c.implementation_error),
+        err_cell(&c.graphics_error),
+        c.peak_rss_bytes
+            .map(|b| format!("{:.0}", b as f64 / (1024.0 * 1024.0)))
+            .unwrap_or_else(|| String::from("-")),
+        if c.errors.is_empty() {
+            String::new()
+        } else {
+            format!("FAILED: {}", c.errors.join("; "))
+        },
+    ]
+}
+
+/// A fixed-width text table: one line per case, then the notes.
+pub fn table(report: &Report) -> String {
+    let header: Vec<String> = [
+        "case",
+        "tris",
+        "gpu ms",
+        "p10–p90",
+        "wall ms",
+        "vkgfx ms",
+        "ratio",
+        "model",
+        "impl",
+        "vkgfx err",
+        "RSS MiB",
+        "",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    let rows: Vec<Vec<String>> = report.cases.iter().map(table_row).collect();
+    let columns = header.len();
+    let widths: Vec<usize> = (0..columns)
+        .map(|i| {
+            rows.iter()
+                .map(|r| r[i].chars().count())
+                .chain(std::iter::once(header[i].chars().count()))
+                .max()
+                .unwrap_or(0)
+        })
+        .collect();
+    let line = |cells: &[String]| -> String {
+        let mut s = String::new();
+        for (i, cell) in cells.iter().enumerate() {
+            let pad = widths[i].saturating_sub(cell.chars().count());
+            if i == 0 || i + 1 == columns {
+                s.push_str(cell);
+                s.push_str(&" ".repeat(pad));
+            } else {
+                s.push_str(&" ".repeat(pad));
+                s.push_str(cell);
+            }
+            s.push_str("  ");
+        }
+        s.trim_end().to_string()
+    };
+    let info = &report.info;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "tileshade bench ({} preset, {} build) on {}; baseline: {}; {} timed frames per case after {} warm-up; {} CPU cores ({}), {:.1} s",
+        info.preset,
+        info.build,
+        info.compute_device,
+        info.graphics_device
+            .clone()
+            .or_else(|| info.graphics_unavailable.as_ref().map(|w| format!("none ({w})")))
+            .unwrap_or_else(|| String::from("none")),
+        info.frames_per_case,
+        info.warmup_frames,
+        info.cpu_cores,
+        info.cpu_model,
+        info.total_seconds
+    );
+    out.push_str(&line(&header));
+    out.push('\n');
+    for r in &rows {
+        out.push_str(&line(r));
+        out.push('\n');
+    }
+    let _ = writeln!(
+        out,
+        "gpu ms: median GPU time (sum of the passes' timestamps) of the compute rasterizer; \
+         vkgfx: the Vulkan graphics-pipeline baseline; ratio = compute / vkgfx. Errors are \
+         RMSE in 8-bit levels: model = compute vs analytic truth, impl = compute vs f64 \
+         reference, vkgfx err = baseline vs f64 reference."
+    );
+    for n in &info.notes {
+        let _ = writeln!(out, "note: {n}");
+    }
+    out
+}
+
+/// Writes `results.csv` and `results.json` into `dir` (created when missing); returns
+/// their paths.
+pub fn write_files(report: &Report, dir: &Path) -> Result<Vec<std::path::PathBuf>> {
+    std::fs::create_dir_all(dir).map_err(|source| Error::Io {
+        path: dir.display().to_string(),
+        source,
+    })?;
+    let csv_path = dir.join("results.csv");
+    let json_path = dir.join("results.json");
+    write_atomically(&csv_path, csv(report).as_bytes())?;
+    write_atomically(&json_path, json(report)?.as_bytes())?;
+    Ok(vec![csv_path, json_path])
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use crate::bench::plan::{Case, Preset, Sweep};
+    use crate::bench::results::{BackendResult, PassSpread, Spread};
+
+    /// A report of every quick-preset case with made-up numbers.
+    pub(crate) fn sample_report() -> Report {
+        let cases = Sweep::preset(Preset::Quick).cases();
+        let backend = |scale: f64| BackendResult {
+            gpu_ms: Spread::of(&[scale, 2.0 * scale, 3.0 * scale]),
+            passes: vec![
+                PassSpread {
+                    name: "raster".into(),
+                    ms: Spread::of(&[scale]),
+                },
+                PassSpread {
+                    name: "shade".into(),
+                    ms: Spread::of(&[scale]),
+                },
+            ],
+            wall_ms: Spread::of(&[4.0 * scale]),
+            host_overhead_ms: 2.0 * scale,
+            gpu_buffer_bytes: Some(1 << 20),
+            pixels_shaded: Some(1000),
+        };
+        let results = cases
+            .iter()
+            .enumerate()
+            .map(|(i, case): (usize, &Case)| {
+                let mut r = CaseResult::empty(case, 100 * (i as u64 + 1));
+                r.compute = Some(backend(1.0 + i as f64));
+                r.graphics = Some(backend(0.5 + i as f64));
+                r.gpu_ratio = Some(1.5);
+                if case.scene.is_analytic() {
+                    r.model_error = Some(ErrorSummary {
+                        max_abs: 40,
+                        mean_abs: 1.0,
+                        rmse: 10.0 / (1.0 + i as f64),
+                        psnr_db: 30.0,
+                        share_over_one_level: 0.1,
+                        coverage_mismatches: Some(12),
+                        nan_pixels: Some(0),
+                    });
+                }
+                r.implementation_error = Some(ErrorSummary {
+                    max_abs: 0,
+                    mean_abs: 0.0,
+                    rmse: 0.0,
+                    psnr_db: f64::INFINITY,
+                    share_over_one_level: 0.0,
+                    coverage_mismatches: Some(0),
+                    nan_pixels: Some(0),
+                });
+                r.peak_rss_bytes = Some(64 << 20);
+                r
+            })
+            .collect();
+        let mut report = Report {
+            cases: results,
+            ..Report::default()
+        };
+        report.info.preset = "quick".into();
+        report.info.notes.push("a note, with a comma".into());
+        report.cases[1]
+            .errors
+            .push("graphics: failed, \"badly\"".into());
+        report
+    }
+
+    #[test]
+    fn csv_has_a_header_and_one_row_per_case() {
+        let report = sample_report();
+        let text = csv(&report);
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines.len(), 1 + report.cases.len());
+        let header: Vec<&str> = lines[0].split(',').collect();
+        assert_eq!(
+            &header[..5],
+            ["id", "scene", "analytic", "triangles", "shading"]
+        );
+        assert!(header.contains(&"compute_gpu_ms_median"));
+        assert!(header.contains(&"compute_pass_raster_ms"));
+        assert!(header.contains(&"graphics_pass_shade_ms"));
+        assert!(header.contains(&"gpu_ratio_compute_over_graphics"));
+        assert!(header.contains(&"model_error_rmse"));
+        assert_eq!(*header.last().unwrap_or(&""), "errors");
+        let first: Vec<&str> = lines[1].split(',').collect();
+        assert_eq!(first.len(), header.len());
+        assert_eq!(first[0], report.cases[0].id);
+        let median = header
+            .iter()
+            .position(|h| *h == "compute_gpu_ms_median")
+            .unwrap_or(0);
+        assert_eq!(first[median], "2.000000");
+        let psnr = header
+            .iter()
+            .position(|h| *h == "implementation_error_psnr_db")
+            .unwrap_or(0);
+        assert_eq!(first[psnr], "inf");
+        // The quoted error field keeps its commas and quotes.
+        assert!(lines[2].ends_with("\"graphics: failed, \"\"badly\"\"\""));
+    }
+
+    #[test]
+    fn json_parses_back() {
+        let report = sample_report();
+        let text = json(&report).expect("serializes");
+        let value: serde_json::Value = serde_json::from_str(&text).expect("valid JSON");
+        let cases = value["cases"].as_array().expect("cases array");
+        assert_eq!(cases.len(), report.cases.len());
+        assert_eq!(cases[0]["id"], report.cases[0].id.as_str());
+        assert_eq!(cases[0]["shading"], "flat");
+        assert_eq!(cases[0]["compute"]["gpu_ms"]["median"], 2.0);
+        assert!(cases[0]["implementation_error"]["psnr_db"].is_null());
+        assert_eq!(value["info"]["preset"], "quick");
+    }
+
+    #[test]
+    fn table_lines_up() {
+        let report = sample_report();
+        let text = table(&report);
+        let lines: Vec<&str> = text.lines().collect();
+        assert!(lines[1].starts_with("case"));
+        assert!(lines[1].contains("ratio"));
+        let row = lines[2];
+        assert!(row.starts_with(&report.cases[0].id));
+        assert!(row.contains("1.50"));
+        assert!(lines[3].contains("FAILED: graphics"));
+        // Right-aligned numeric columns end at the same character position.
+        let end_of = |line: &str, needle: &str| line.find(needle).map(|i| i + needle.len());
+        assert_eq!(end_of(lines[1], "ratio"), end_of(lines[2], "1.50"));
+        assert!(text.contains("note: a note, with a comma"));
+    }
+
+    #[test]
+    fn files_are_written() {
+        let dir =
+            std::env::temp_dir().join(format!("tileshade-bench-report-{}", std::process::id()));
+        let paths = write_files(&sample_report(), &dir).expect("writes");
+        for p in &paths {
+            assert!(p.is_file(), "{}", p.display());
+        }
+        let leftovers = std::fs::read_dir(&dir)
+            .expect("dir")
+            .filter_map(|e| e.ok())
+            .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+            .count();
+        assert_eq!(leftovers, 0);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
