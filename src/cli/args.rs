@@ -34,6 +34,9 @@ pub enum Backend {
     Compute,
     /// The f64 CPU reference renderer (same rules; needs no Vulkan).
     Reference,
+    /// Vulkan's own graphics pipeline (vertex + fragment shaders with the same model) on
+    /// the same device: the conformance cross-check and performance baseline.
+    VkGraphics,
 }
 
 /// `--shading`.

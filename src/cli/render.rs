@@ -7,7 +7,7 @@ use crate::frame::RenderOptions;
 use crate::gpu::DeviceSelector;
 use crate::png_file::{check_png_path, write_png_atomically};
 use crate::scene::{self, Interpolation, Scene, ShadingModel};
-use crate::{Renderer, RendererConfig};
+use crate::{GraphicsRenderer, Renderer, RendererConfig};
 use glam::Vec3;
 
 /// Default size for a mesh given on the command line.
@@ -106,6 +106,29 @@ fn assemble(args: &RenderArgs) -> Result<Assembled> {
     })
 }
 
+fn renderer_config(args: &RenderArgs) -> RendererConfig {
+    RendererConfig {
+        device: args
+            .device
+            .as_deref()
+            .map(DeviceSelector::parse)
+            .unwrap_or_default(),
+        validation: args.validation,
+    }
+}
+
+/// With `--validation`, any message of the layer fails the run.
+fn check_validation(messages: &[String]) -> Result<()> {
+    if messages.is_empty() {
+        return Ok(());
+    }
+    Err(crate::Error::invalid(format!(
+        "the validation layer reported {} problem(s):\n{}",
+        messages.len(),
+        messages.join("\n")
+    )))
+}
+
 /// Runs `tileshade render`.
 pub fn run(args: &RenderArgs) -> Result<()> {
     check_png_path(&args.output)?;
@@ -117,26 +140,29 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     let options = RenderOptions::new(width, height);
     let frame = match args.backend {
         Backend::Compute => {
-            let config = RendererConfig {
-                device: args
-                    .device
-                    .as_deref()
-                    .map(DeviceSelector::parse)
-                    .unwrap_or_default(),
-                validation: args.validation,
-            };
-            let mut renderer = Renderer::new(&config)?;
+            let mut renderer = Renderer::new(&renderer_config(args))?;
             let (frame, stats) = renderer.render(&assembled.scene, &options)?;
-            let messages = renderer.validation_messages();
-            if !messages.is_empty() {
-                return Err(crate::Error::invalid(format!(
-                    "the validation layer reported {} problem(s):\n{}",
-                    messages.len(),
-                    messages.join("\n")
-                )));
-            }
+            check_validation(&renderer.validation_messages())?;
             if args.stats {
                 println!("{stats}");
+            }
+            frame
+        }
+        Backend::VkGraphics => {
+            let mut renderer = GraphicsRenderer::new(&renderer_config(args))?;
+            let (frame, stats) = renderer.render(&assembled.scene, &options)?;
+            check_validation(&renderer.validation_messages())?;
+            if args.stats {
+                println!(
+                    "device: {}  image: {}x{}  (vk-graphics)\nGPU time of the draw: {:.3} ms, readback copy {:.3} ms\nwall time: {:.3} ms, {} triangles",
+                    stats.device,
+                    stats.width,
+                    stats.height,
+                    stats.draw_nanoseconds / 1e6,
+                    stats.readback_nanoseconds / 1e6,
+                    stats.wall_seconds * 1e3,
+                    stats.triangles
+                );
             }
             frame
         }

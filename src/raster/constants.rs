@@ -3,7 +3,7 @@
 // value is written exactly once.
 
 /// Edge of a square screen tile in pixels; one raster workgroup owns one tile.
-pub const TILE_SIZE: u32 = 16;
+pub const TILE_SIZE: u32 = 8;
 /// Invocations per workgroup of the one-dimensional kernels (vertex, setup, binning).
 pub const LINEAR_GROUP_SIZE: u32 = 64;
 /// Invocations of the single prefix-sum workgroup.

@@ -504,3 +504,79 @@ pub fn mesh_scene(path: &std::path::Path, shading: ShadingModel, width: u32, hei
             .unwrap_or_else(|e| panic!("cannot load {}: {e}", path.display()));
     scene
 }
+
+/// The Vulkan graphics-pipeline backend (the coverage oracle) on the default device with
+/// validation on, or `None` when there is no Vulkan device (never under `CI=true`; see
+/// [`gpu`]).
+pub fn graphics_gpu() -> Option<tileshade::GraphicsRenderer> {
+    let config = RendererConfig {
+        validation: true,
+        ..Default::default()
+    };
+    match tileshade::GraphicsRenderer::new(&config) {
+        Ok(renderer) => {
+            if on_ci() {
+                assert!(
+                    renderer.validation_enabled(),
+                    "CI=true but VK_LAYER_KHRONOS_validation is not active"
+                );
+            }
+            Some(renderer)
+        }
+        Err(Error::NoDevice(message)) if !on_ci() => {
+            eprintln!("skipping: no Vulkan device (install mesa-vulkan-drivers): {message}");
+            None
+        }
+        Err(e) => panic!("cannot create the graphics renderer: {e}"),
+    }
+}
+
+/// Renders with the graphics backend and checks its validation layer afterwards.
+pub fn render_graphics(
+    renderer: &mut tileshade::GraphicsRenderer,
+    scene: &Scene,
+    options: &RenderOptions,
+) -> Frame {
+    let (frame, _stats) = renderer
+        .render(scene, options)
+        .unwrap_or_else(|e| panic!("graphics render failed: {e}"));
+    let messages = renderer.validation_messages();
+    assert!(
+        messages.is_empty(),
+        "validation layer reported {} message(s) for the graphics backend:\n{}",
+        messages.len(),
+        messages.join("\n")
+    );
+    assert_eq!((frame.width, frame.height), (options.width, options.height));
+    frame
+}
+
+/// A tiny deterministic PRNG (splitmix64) for seeded test cases.
+#[derive(Clone, Debug)]
+pub struct SplitMix64(pub u64);
+
+impl SplitMix64 {
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in `[0, 1)`.
+    pub fn unit(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Uniform integer in `[lo, hi]` (inclusive).
+    pub fn range(&mut self, lo: i64, hi: i64) -> i64 {
+        assert!(lo <= hi);
+        lo + (self.next_u64() % ((hi - lo) as u64 + 1)) as i64
+    }
+
+    /// True with probability `p`.
+    pub fn chance(&mut self, p: f64) -> bool {
+        self.unit() < p
+    }
+}
