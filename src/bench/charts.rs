@@ -175,6 +175,7 @@ fn loglog_chart(
     y_desc: &str,
     series: &[Series],
     front: &[(f64, f64)],
+    legend_at: SeriesLabelPosition,
 ) -> Result<()> {
     let text = font_available();
     let all = || series.iter().flat_map(|s| s.points.iter());
@@ -263,7 +264,7 @@ fn loglog_chart(
                 .label_font((FONT, 14))
                 .background_style(WHITE.mix(0.85))
                 .border_style(BLACK)
-                .position(SeriesLabelPosition::UpperRight)
+                .position(legend_at)
                 .draw()
                 .map_err(|x| e(&x))?;
         }
@@ -334,6 +335,7 @@ pub fn time_vs_error(report: &Report, base: Option<&Case>, path: &Path) -> Resul
         "RMSE vs analytic truth, 8-bit levels",
         &series,
         &front,
+        SeriesLabelPosition::UpperRight,
     )
 }
 
@@ -362,7 +364,11 @@ fn families<'a>(cases: &[&'a CaseResult]) -> Vec<(String, Vec<&'a CaseResult>)> 
 
 /// Per shading model and backend (compute solid with circles, vk-graphics dashed with
 /// triangles), one series per family; analytic families joined, meshes as points.
-fn backend_series(cases: &[&CaseResult], x: impl Fn(&CaseResult) -> f64) -> Vec<Series> {
+fn backend_series(
+    cases: &[&CaseResult],
+    x: impl Fn(&CaseResult) -> f64,
+    connect_meshes: bool,
+) -> Vec<Series> {
     let mut out = Vec::new();
     for s in shadings_in(cases) {
         for (name, dashed) in [("compute", false), ("vk-graphics", true)] {
@@ -384,7 +390,7 @@ fn backend_series(cases: &[&CaseResult], x: impl Fn(&CaseResult) -> f64) -> Vec<
                     label: (!labelled).then(|| format!("{name} {}", shading_name(s))),
                     colour: colour_of(s),
                     dashed,
-                    connect: !fam.starts_with("mesh:"),
+                    connect: connect_meshes || !fam.starts_with("mesh:"),
                     points,
                 });
                 labelled = true;
@@ -412,8 +418,9 @@ pub fn time_vs_triangles(report: &Report, base: Option<&Case>, path: &Path) -> R
         "GPU time vs triangle count",
         "triangles",
         "GPU time per frame, ms (median)",
-        &backend_series(&cases, |c| c.triangles as f64),
+        &backend_series(&cases, |c| c.triangles as f64, false),
         &[],
+        SeriesLabelPosition::UpperLeft,
     )
 }
 
@@ -433,8 +440,9 @@ pub fn time_vs_pixels(report: &Report, base: Option<&Case>, path: &Path) -> Resu
         "GPU time vs image size",
         "pixels",
         "GPU time per frame, ms (median)",
-        &backend_series(&cases, |c| c.pixels as f64),
+        &backend_series(&cases, |c| c.pixels as f64, true),
         &[],
+        SeriesLabelPosition::UpperLeft,
     )
 }
 

@@ -8,9 +8,9 @@ use std::sync::Arc;
 
 const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
 
-const INSTALL_HINT: &str =
-    "install a Vulkan driver; for the CPU driver lavapipe on Debian/Ubuntu: \
-apt-get install mesa-vulkan-drivers libvulkan1";
+const INSTALL_HINT: &str = "install a Vulkan driver (for Mesa's CPU driver lavapipe on \
+Debian/Ubuntu: apt-get install mesa-vulkan-drivers libvulkan1), or render on the CPU with \
+--backend reference";
 
 /// How the user picks a device: `--device NAME|INDEX` or `TILESHADE_DEVICE`.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
