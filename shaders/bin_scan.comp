@@ -1,12 +1,17 @@
 #version 460
 // Binning, step 2: one workgroup; exclusive prefix sum of the tile counts into tile offsets
-// (and the scatter cursors), total list length into the counters, tiles touched.
+// (and the scatter cursors), total list length into the counters; the list of non-empty
+// tiles, in tile order, and the indirect-dispatch arguments of the raster pass.
 #extension GL_GOOGLE_include_directive : require
 #include "common.glsl"
 
 layout(local_size_x = SCAN_GROUP_SIZE) in;
 
 shared uint partial[SCAN_GROUP_SIZE];
+shared uint partial_active[SCAN_GROUP_SIZE];
+
+// The most workgroups a dispatch may have along x on every device.
+const uint MAX_GROUPS_X = 65535u;
 
 void main() {
     uint lid = gl_LocalInvocationIndex;
@@ -22,24 +27,37 @@ void main() {
         touched += (c != 0u) ? 1u : 0u;
     }
     partial[lid] = sum;
-    if (touched != 0u) {
-        atomicAdd(counters[COUNTER_TILES_TOUCHED], touched);
-    }
+    partial_active[lid] = touched;
     barrier();
     if (lid == 0u) {
         uint running = 0u;
+        uint running_active = 0u;
         for (uint i = 0u; i < SCAN_GROUP_SIZE; i++) {
             uint s = partial[i];
             partial[i] = running;
             running += s;
+            uint a = partial_active[i];
+            partial_active[i] = running_active;
+            running_active += a;
         }
         counters[COUNTER_LIST_ENTRIES] = running;
+        counters[COUNTER_TILES_TOUCHED] = running_active;
+        uint groups_x = min(running_active, MAX_GROUPS_X);
+        raster_dispatch[0] = groups_x;
+        raster_dispatch[1] = (groups_x == 0u) ? 1u : (running_active + groups_x - 1u) / groups_x;
+        raster_dispatch[2] = 1u;
+        raster_dispatch[3] = running_active;
     }
     barrier();
     uint running = partial[lid];
+    uint active_slot = partial_active[lid];
     for (uint t = begin; t < end; t++) {
         tile_offsets[t] = running;
         tile_cursors[t] = running;
-        running += tile_counts[t];
+        uint c = tile_counts[t];
+        running += c;
+        if (c != 0u) {
+            active_tiles[active_slot++] = t;
+        }
     }
 }

@@ -53,6 +53,11 @@ layout(std430, binding = 14) buffer VisibilityBuf { uint64_t visibility[]; };
 layout(std430, binding = 15) buffer Rgba8Buf { uint rgba8[]; };
 layout(std430, binding = 16) buffer LinearBuf { vec4 linear_rgb[]; };
 layout(std430, binding = 17) buffer CoverageBuf { uvec2 coverage[]; };
+// Tiles with a non-empty list, in tile order, written by bin_scan; raster runs one
+// workgroup per entry (an indirect dispatch), so empty tiles cost nothing.
+layout(std430, binding = 18) buffer ActiveTileBuf { uint active_tiles[]; };
+// vkCmdDispatchIndirect arguments of the raster pass (x, y, z) and the active tile count.
+layout(std430, binding = 19) buffer RasterDispatchBuf { uint raster_dispatch[4]; };
 
 // Sign tests of 64-bit integers through their high and low words. (Mesa 22.3's lavapipe
 // mis-handles a 64-bit comparison whose result selects 32-bit values, so kernels never

@@ -1,6 +1,7 @@
 #version 460
-// Raster: one workgroup per TILE_SIZE² tile, one invocation per pixel, writing the
-// visibility buffer.
+// Raster: one workgroup per non-empty TILE_SIZE² tile (an indirect dispatch over the list
+// bin_scan wrote; the visibility buffer starts cleared, so empty tiles cost nothing), one
+// invocation per pixel, writing the visibility buffer.
 //
 // Each subgroup walks the tile's list a subgroup-width at a time: every lane loads one
 // record and turns it into tile-local 32-bit edge equations (an edge that is non-negative
@@ -67,14 +68,20 @@ bool in_local_box(int packed_box, int lx, int ly) {
 }
 
 void main() {
-    uint tile = gl_WorkGroupID.y * params.tiles_x + gl_WorkGroupID.x;
+    uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
+    if (group >= raster_dispatch[3]) {
+        return;   // the last row of a dispatch split over y
+    }
+    uint tile = active_tiles[group];
+    uint tile_x = tile % params.tiles_x;
+    uint tile_y = tile / params.tiles_x;
     int lx = int(gl_LocalInvocationID.x);
     int ly = int(gl_LocalInvocationID.y);
-    uint px = gl_GlobalInvocationID.x;
-    uint py = gl_GlobalInvocationID.y;
+    uint px = tile_x * TILE_SIZE + uint(lx);
+    uint py = tile_y * TILE_SIZE + uint(ly);
     bool in_image = px < params.width && py < params.height;
-    int tile_x0 = int(gl_WorkGroupID.x * TILE_SIZE);
-    int tile_y0 = int(gl_WorkGroupID.y * TILE_SIZE);
+    int tile_x0 = int(tile_x * TILE_SIZE);
+    int tile_y0 = int(tile_y * TILE_SIZE);
     int64_t origin_x = int64_t(tile_x0) * SCALE + SCALE / 2;
     int64_t origin_y = int64_t(tile_y0) * SCALE + SCALE / 2;
     float origin_fx = float(tile_x0) + 0.5;

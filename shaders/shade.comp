@@ -6,7 +6,7 @@
 #include "common.glsl"
 #include "lighting.glsl"
 
-layout(local_size_x = TILE_SIZE, local_size_y = TILE_SIZE) in;
+layout(local_size_x = SHADE_GROUP_SIZE, local_size_y = SHADE_GROUP_SIZE) in;
 
 uint pack_rgba8(vec3 colour) {
     uvec3 c = uvec3(floor(colour * 255.0 + 0.5));
@@ -30,8 +30,9 @@ void main() {
     uint pixel = py * params.width + px;
     uint64_t key = visibility[pixel];
     vec3 colour = params.background.xyz;
-    if (key != EMPTY_KEY) {
-        uint tri = uint(key & 0xFFFFFFFFul);
+    uvec2 key_words = unpackUint2x32(key);   // 32-bit tests only (see common.glsl)
+    if (key_words.y != 0xFFFFFFFFu) {
+        uint tri = key_words.x;
         uint i0 = indices[3u * tri];
         uint i1 = indices[3u * tri + 1u];
         uint i2 = indices[3u * tri + 2u];

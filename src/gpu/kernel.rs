@@ -9,7 +9,7 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 /// Number of storage-buffer bindings in shaders/common.glsl.
-pub const BINDING_COUNT: u32 = 18;
+pub const BINDING_COUNT: u32 = 20;
 
 /// The kernels of one frame, in pass order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

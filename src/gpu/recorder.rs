@@ -178,17 +178,34 @@ impl<'a> Recorder<'a> {
         Ok(())
     }
 
-    /// Makes all writes of earlier transfers and kernels visible to later kernels.
+    /// Dispatches `kernel` with the workgroup counts a previous pass wrote into `args`
+    /// (three u32 at offset 0).
+    pub fn dispatch_indirect(&mut self, kernel: KernelId, spec: SpecValues, args: &Buffer) -> Result<()> {
+        let pipeline = self.kernels.pipeline(kernel, spec)?;
+        // SAFETY: recording state; pipeline compatible with the bound layout; `args` is live,
+        // created with INDIRECT_BUFFER usage, and made visible by the preceding barrier.
+        unsafe {
+            let device = &self.ctx.owner.device;
+            device.cmd_bind_pipeline(self.command_buffer, vk::PipelineBindPoint::COMPUTE, pipeline);
+            device.cmd_dispatch_indirect(self.command_buffer, args.buffer, 0);
+        }
+        Ok(())
+    }
+
+    /// Makes all writes of earlier transfers and kernels visible to later kernels and to
+    /// indirect-dispatch argument reads.
     fn barrier(&mut self) {
         let barrier = [vk::MemoryBarrier::default()
             .src_access_mask(vk::AccessFlags::SHADER_WRITE | vk::AccessFlags::TRANSFER_WRITE)
-            .dst_access_mask(vk::AccessFlags::SHADER_READ | vk::AccessFlags::SHADER_WRITE)];
+            .dst_access_mask(
+                vk::AccessFlags::SHADER_READ | vk::AccessFlags::SHADER_WRITE | vk::AccessFlags::INDIRECT_COMMAND_READ,
+            )];
         // SAFETY: recording state.
         unsafe {
             self.ctx.owner.device.cmd_pipeline_barrier(
                 self.command_buffer,
                 vk::PipelineStageFlags::TRANSFER | vk::PipelineStageFlags::COMPUTE_SHADER,
-                vk::PipelineStageFlags::COMPUTE_SHADER,
+                vk::PipelineStageFlags::COMPUTE_SHADER | vk::PipelineStageFlags::DRAW_INDIRECT,
                 vk::DependencyFlags::empty(),
                 &barrier,
                 &[],

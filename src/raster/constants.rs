@@ -4,6 +4,9 @@
 
 /// Edge of a square screen tile in pixels; one raster workgroup owns one tile.
 pub const TILE_SIZE: u32 = 8;
+/// Edge of the square workgroup of the shade kernel (independent of the tile size: a
+/// larger group means fewer workgroup launches over the whole image).
+pub const SHADE_GROUP_SIZE: u32 = 16;
 /// Invocations per workgroup of the one-dimensional kernels (vertex, setup, binning).
 pub const LINEAR_GROUP_SIZE: u32 = 64;
 /// Invocations of the single prefix-sum workgroup.
@@ -29,6 +32,7 @@ pub const COUNTER_SLOTS: u32 = 9;
 /// Every constant above, as handed to GLSL.
 pub const GLSL_DEFINES: &[(&str, u32)] = &[
     ("TILE_SIZE", TILE_SIZE),
+    ("SHADE_GROUP_SIZE", SHADE_GROUP_SIZE),
     ("LINEAR_GROUP_SIZE", LINEAR_GROUP_SIZE),
     ("SCAN_GROUP_SIZE", SCAN_GROUP_SIZE),
     ("SUBPIXEL_BITS", SUBPIXEL_BITS),

@@ -109,6 +109,8 @@ impl FrameBuffers {
             } else {
                 Buffer::new(ctx, 16, MemoryUse::DeviceOnly)?
             },
+            sized("the active tile list", bytes(tiles, 4), MemoryUse::DeviceOnly)?,
+            Buffer::new(ctx, 16, MemoryUse::DeviceOnly)?,
         ];
         Ok(FrameBuffers { all })
     }
@@ -130,6 +132,7 @@ const BINDING_VISIBILITY: usize = 14;
 const BINDING_RGBA8: usize = 15;
 const BINDING_LINEAR: usize = 16;
 const BINDING_COVERAGE: usize = 17;
+const BINDING_RASTER_DISPATCH: usize = 19;
 
 /// Renders `data` and returns the frame with its statistics.
 pub fn run_frame(
@@ -155,6 +158,11 @@ pub fn run_frame(
             let mut rec = Recorder::begin(ctx, kernels, &buffers.binding_refs()?, PASS_SLOTS)?;
             rec.fill(buffers.get(BINDING_COUNTERS), 0);
             rec.fill(buffers.get(BINDING_TILE_COUNTS), 0);
+            // Pixels of tiles no triangle reaches keep this: the raster pass skips those tiles.
+            rec.fill(buffers.get(BINDING_VISIBILITY), u32::MAX);
+            if options.count_coverage {
+                rec.fill(buffers.get(BINDING_COVERAGE), 0);
+            }
             rec.end_pass("clear")?;
             passes::vertex::record(&mut rec, spec, p.num_vertices)?;
             passes::setup::record(&mut rec, spec, p.num_triangles)?;
@@ -163,8 +171,8 @@ pub fn run_frame(
                 spec,
                 p.num_triangles.saturating_add(p.piece_capacity),
             )?;
-            passes::raster::record(&mut rec, spec, p.tiles_x, p.tiles_y)?;
-            passes::shade::record(&mut rec, spec, p.tiles_x, p.tiles_y)?;
+            passes::raster::record(&mut rec, spec, buffers.get(BINDING_RASTER_DISPATCH))?;
+            passes::shade::record(&mut rec, spec, p.width, p.height)?;
             rec.submit_and_wait()?
         };
         let counters: Vec<u32> = buffers.get(BINDING_COUNTERS).read(COUNTER_SLOTS as usize)?;

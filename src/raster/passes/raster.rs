@@ -1,10 +1,11 @@
-//! Raster (shaders/raster.comp): one workgroup per tile, one invocation per pixel, writes
-//! the visibility buffer.
+//! Raster (shaders/raster.comp): one workgroup per non-empty tile, one invocation per
+//! pixel, writes the visibility buffer. The workgroup count comes from bin_scan through an
+//! indirect dispatch, so empty tiles launch nothing.
 
 use crate::error::Result;
-use crate::gpu::{KernelId, Recorder, SpecValues};
+use crate::gpu::{Buffer, KernelId, Recorder, SpecValues};
 
-pub fn record(rec: &mut Recorder<'_>, spec: SpecValues, tiles_x: u32, tiles_y: u32) -> Result<()> {
-    rec.dispatch(KernelId::Raster, spec, [tiles_x, tiles_y, 1])?;
+pub fn record(rec: &mut Recorder<'_>, spec: SpecValues, dispatch_args: &Buffer) -> Result<()> {
+    rec.dispatch_indirect(KernelId::Raster, spec, dispatch_args)?;
     rec.end_pass("raster")
 }

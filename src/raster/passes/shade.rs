@@ -1,9 +1,12 @@
-//! Shade (shaders/shade.comp): one invocation per pixel; lights covered pixels only.
+//! Shade (shaders/shade.comp): one invocation per pixel, in SHADE_GROUP_SIZE² workgroups;
+//! lights covered pixels only.
 
 use crate::error::Result;
 use crate::gpu::{KernelId, Recorder, SpecValues};
+use crate::raster::constants::SHADE_GROUP_SIZE;
 
-pub fn record(rec: &mut Recorder<'_>, spec: SpecValues, tiles_x: u32, tiles_y: u32) -> Result<()> {
-    rec.dispatch(KernelId::Shade, spec, [tiles_x, tiles_y, 1])?;
+pub fn record(rec: &mut Recorder<'_>, spec: SpecValues, width: u32, height: u32) -> Result<()> {
+    let groups = [width.div_ceil(SHADE_GROUP_SIZE), height.div_ceil(SHADE_GROUP_SIZE), 1];
+    rec.dispatch(KernelId::Shade, spec, groups)?;
     rec.end_pass("shade")
 }
