@@ -87,6 +87,20 @@ void main() {
     float origin_fx = float(tile_x0) + 0.5;
     float origin_fy = float(tile_y0) + 0.5;
 
+    uint pixel = py * params.width + px;
+    if (in_image) {
+        // Earlier chunks of a chunked frame left their nearest triangle here (the buffer
+        // starts cleared to the empty key).
+        uvec2 previous = unpackUint2x32(visibility[pixel]);
+        best_id = previous.x;
+        best_depth = previous.y;
+        if (COUNT_COVERAGE) {
+            uvec2 hits = coverage[pixel];
+            front_hits = hits.x;
+            back_hits = hits.y;
+        }
+    }
+
     uint offset = tile_offsets[tile];
     uint count = tile_counts[tile];
     count = (offset < params.list_capacity) ? min(count, params.list_capacity - offset) : 0u;
@@ -138,16 +152,10 @@ void main() {
         }
     }
 
-    bool hit = best_id != 0xFFFFFFFFu;
-    uint covered_pixels = subgroupAdd((in_image && hit) ? 1u : 0u);
-    if (subgroupElect() && covered_pixels != 0u) {
-        atomicAdd(counters[COUNTER_PIXELS_COVERED], covered_pixels);
-    }
     if (!in_image) {
         return;
     }
-    uint pixel = py * params.width + px;
-    visibility[pixel] = hit ? ((uint64_t(best_depth) << 32) | uint64_t(best_id)) : EMPTY_KEY;
+    visibility[pixel] = packUint2x32(uvec2(best_id, best_depth));
     if (COUNT_COVERAGE) {
         coverage[pixel] = uvec2(front_hits, back_hits);
     }

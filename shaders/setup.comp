@@ -245,6 +245,6 @@ void main() {
             }
             record_index = params.num_triangles + slot;
         }
-        emit(record_index, tri, poly[0], poly[i], poly[i + 1u]);
+        emit(record_index, params.triangle_base + tri, poly[0], poly[i], poly[i + 1u]);
     }
 }

@@ -3,6 +3,8 @@
 // triangle. Perspective-correct (or affine) barycentrics of the original triangle from its
 // clip coordinates (docs/RULES.md §6), then flat / Gouraud / Phong, depth cue, clamp → RGBA8.
 #extension GL_GOOGLE_include_directive : require
+#extension GL_KHR_shader_subgroup_arithmetic : require
+#extension GL_KHR_shader_subgroup_basic : require
 #include "common.glsl"
 #include "lighting.glsl"
 
@@ -28,11 +30,19 @@ void main() {
         return;
     }
     uint pixel = py * params.width + px;
-    uint64_t key = visibility[pixel];
+    uvec2 key_words = unpackUint2x32(visibility[pixel]);   // 32-bit tests only (see common.glsl)
+    bool empty = key_words.y == 0xFFFFFFFFu;
+    bool mine = !empty && key_words.x >= params.shade_begin && key_words.x < params.shade_end;
+    uint shaded = subgroupAdd(mine ? 1u : 0u);
+    if (subgroupElect() && shaded != 0u) {
+        atomicAdd(counters[COUNTER_PIXELS_COVERED], shaded);
+    }
+    if (!mine && !(empty && params.write_background != 0u)) {
+        return;   // another chunk of a chunked frame shades this pixel
+    }
     vec3 colour = params.background.xyz;
-    uvec2 key_words = unpackUint2x32(key);   // 32-bit tests only (see common.glsl)
-    if (key_words.y != 0xFFFFFFFFu) {
-        uint tri = key_words.x;
+    if (mine) {
+        uint tri = key_words.x - params.triangle_base;
         uint i0 = indices[3u * tri];
         uint i1 = indices[3u * tri + 1u];
         uint i2 = indices[3u * tri + 2u];

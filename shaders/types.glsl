@@ -33,6 +33,14 @@ struct FrameParams {
     uint num_triangles;
     uint piece_capacity;
     uint list_capacity;
+    // Chunked frames (meshes larger than one storage buffer): this chunk's triangles are
+    // ids triangle_base .. triangle_base + num_triangles - 1 of the whole scene; shade
+    // lights the pixels whose visible id is in [shade_begin, shade_end), and the
+    // background too when write_background != 0.
+    uint triangle_base;
+    uint shade_begin;
+    uint shade_end;
+    uint write_background;
 };
 
 struct VertexIn {

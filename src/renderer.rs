@@ -19,13 +19,18 @@ pub struct Renderer {
     // Field order is drop order: pipelines before the device.
     kernels: KernelCache,
     ctx: GpuContext,
+    max_chunk_triangles: Option<u32>,
 }
 
 impl Renderer {
     pub fn new(config: &RendererConfig) -> Result<Self> {
         let ctx = GpuContext::new(&config.device, config.validation)?;
         let kernels = KernelCache::new(&ctx)?;
-        Ok(Renderer { kernels, ctx })
+        Ok(Renderer {
+            kernels,
+            ctx,
+            max_chunk_triangles: None,
+        })
     }
 
     /// Name of the device in use.
@@ -53,7 +58,20 @@ impl Renderer {
                 scene.materials.len()
             )));
         }
-        run_frame(&self.ctx, &mut self.kernels, &mut data, options)
+        run_frame(
+            &self.ctx,
+            &mut self.kernels,
+            &mut data,
+            options,
+            self.max_chunk_triangles,
+        )
+    }
+
+    /// Splits frames into chunks of at most `n` triangles even when the device's buffers
+    /// could hold more (`None`: only as the device's `maxStorageBufferRange` demands).
+    /// Chunked frames render the same image; tests use this to exercise the chunked path.
+    pub fn set_max_chunk_triangles(&mut self, n: Option<u32>) {
+        self.max_chunk_triangles = n.map(|n| n.max(1));
     }
 
     /// What the validation layer reported so far (empty when it is off or silent).

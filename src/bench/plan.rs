@@ -203,7 +203,7 @@ pub enum Design {
 pub enum Preset {
     /// About a minute on a 2-core lavapipe machine (release build): a smoke test.
     Quick,
-    /// Every mesh, spheres and tori up to 1M triangles, sizes up to 3840×2160.
+    /// Every mesh, spheres and tori up to 2M triangles, sizes up to 3840×2160.
     Full,
 }
 
@@ -286,9 +286,9 @@ impl Sweep {
                 design: Design::OneAtATime,
                 meshes: ALL_MESHES.iter().map(|s| s.to_string()).collect(),
                 shapes: vec![Shape::Sphere, Shape::Torus],
-                // 2M triangles need 204 MB of triangle records, more than lavapipe's
-                // 128 MiB maxStorageBufferRange: the compute path refuses them there.
-                triangle_counts: vec![100, 2_000, 20_000, 200_000, 1_000_000],
+                // 2M triangles exceed lavapipe's 128 MiB maxStorageBufferRange: the
+                // compute path renders them in chunks.
+                triangle_counts: vec![100, 2_000, 20_000, 200_000, 1_000_000, 2_000_000],
                 extra_scenes: Vec::new(),
                 shadings: ALL_SHADINGS.to_vec(),
                 sizes: vec![
@@ -553,13 +553,13 @@ mod tests {
     #[test]
     fn full_preset_cases() {
         let sweep = Sweep::preset(Preset::Full);
-        assert_eq!(sweep.scenes().len(), 8 + 2 * 5);
+        assert_eq!(sweep.scenes().len(), 8 + 2 * 6);
         let cases = sweep.cases();
-        // 18 × 3 + 4 more sizes × 3 + 3 more light counts + 4 more term sets.
-        assert_eq!(cases.len(), 54 + 12 + 3 + 4);
+        // 20 × 3 + 4 more sizes × 3 + 3 more light counts + 4 more term sets.
+        assert_eq!(cases.len(), 60 + 12 + 3 + 4);
         assert!(cases
             .iter()
-            .any(|c| c.id() == "sphere-1M/phong/1280x720/L2/SAD"));
+            .any(|c| c.id() == "sphere-2M/phong/1280x720/L2/SAD"));
         assert!(cases
             .iter()
             .any(|c| c.id() == "bunny/flat/3840x2160/L2/SAD"));

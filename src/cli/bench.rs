@@ -15,7 +15,7 @@ use std::path::PathBuf;
 pub enum PresetArg {
     /// About a minute on a 2-core lavapipe machine (release build); CI's smoke test.
     Quick,
-    /// Every mesh, spheres and tori from 100 to 1M triangles, sizes 256² to 3840×2160,
+    /// Every mesh, spheres and tori from 100 to 2M triangles, sizes 256² to 3840×2160,
     /// 1–8 lights, every model term on and off.
     Full,
 }

@@ -14,7 +14,8 @@
 
 use super::buffer::{Buffer, MemoryUse};
 use super::context::{DeviceOwner, GpuContext};
-use super::kernel::SpecValues;
+use super::kernel::{create_shader_module, single_pipeline, SpecValues};
+use super::submission::{err, Submission};
 use crate::error::{Error, Result};
 use ash::vk;
 use std::collections::HashMap;
@@ -31,17 +32,6 @@ const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 
 /// Timestamp slots: before the render pass, after it, after the copies.
 const TIMESTAMPS: u32 = 3;
-
-fn err(call: &'static str) -> impl Fn(vk::Result) -> Error {
-    move |result| Error::Vulkan { call, result }
-}
-
-fn spirv_words(bytes: &[u8]) -> Vec<u32> {
-    bytes
-        .chunks_exact(4)
-        .map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]]))
-        .collect()
-}
 
 const VERTEX_SPV: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/graphics.vert.spv"));
 /// Indexed by `keep_linear as usize`.
@@ -328,13 +318,6 @@ impl Drop for GraphicsEngine {
     }
 }
 
-fn create_module(device: &ash::Device, bytes: &[u8]) -> Result<vk::ShaderModule> {
-    let words = spirv_words(bytes);
-    let info = vk::ShaderModuleCreateInfo::default().code(&words);
-    // SAFETY: SPIR-V produced by glslang at build time; the caller destroys the module.
-    unsafe { device.create_shader_module(&info, None) }.map_err(err("vkCreateShaderModule"))
-}
-
 fn create_render_pass(device: &ash::Device, keep_linear: bool) -> Result<vk::RenderPass> {
     let colour_attachment = |format: vk::Format| {
         vk::AttachmentDescription::default()
@@ -447,9 +430,9 @@ impl GraphicsEngine {
         // SAFETY: valid create info referencing a live set layout; destroyed in Drop.
         this.pipeline_layout = unsafe { device.create_pipeline_layout(&layout_info, None) }
             .map_err(err("vkCreatePipelineLayout"))?;
-        this.vertex_module = create_module(device, VERTEX_SPV)?;
+        this.vertex_module = create_shader_module(device, VERTEX_SPV)?;
         for (slot, bytes) in this.fragment_modules.iter_mut().zip(FRAGMENT_SPV) {
-            *slot = create_module(device, bytes)?;
+            *slot = create_shader_module(device, bytes)?;
         }
         for (slot, keep_linear) in this.render_passes.iter_mut().zip([false, true]) {
             *slot = create_render_pass(device, keep_linear)?;
@@ -467,18 +450,10 @@ impl GraphicsEngine {
         if let Some(p) = self.pipelines.get(&key) {
             return Ok(*p);
         }
-        let entries: Vec<vk::SpecializationMapEntry> = (0..draw.spec.0.len() as u32)
-            .map(|i| {
-                vk::SpecializationMapEntry::default()
-                    .constant_id(i)
-                    .offset(i * 4)
-                    .size(4)
-            })
-            .collect();
-        let data: &[u8] = bytemuck::cast_slice(&draw.spec.0);
+        let entries = draw.spec.map_entries();
         let spec_info = vk::SpecializationInfo::default()
             .map_entries(&entries)
-            .data(data);
+            .data(draw.spec.bytes());
         let fragment = self.fragment_modules[usize::from(draw.keep_linear)];
         let stages = [
             vk::PipelineShaderStageCreateInfo::default()
@@ -546,19 +521,12 @@ impl GraphicsEngine {
             .subpass(0)];
         // SAFETY: every struct the create info points to lives until the call returns; the
         // modules, layout and render pass are live. The pipeline is destroyed in Drop.
-        let pipelines = unsafe {
+        let created = unsafe {
             self.owner
                 .device
                 .create_graphics_pipelines(vk::PipelineCache::null(), &info, None)
-        }
-        .map_err(|(_, result)| Error::Vulkan {
-            call: "vkCreateGraphicsPipelines",
-            result,
-        })?;
-        let pipeline = pipelines.first().copied().ok_or(Error::Vulkan {
-            call: "vkCreateGraphicsPipelines",
-            result: vk::Result::ERROR_UNKNOWN,
-        })?;
+        };
+        let pipeline = single_pipeline("vkCreateGraphicsPipelines", created)?;
         self.pipelines.insert(key, pipeline);
         Ok(pipeline)
     }
@@ -591,16 +559,20 @@ impl GraphicsEngine {
             .as_ref()
             .ok_or_else(|| Error::invalid("internal: no render target"))?;
         let render_pass = self.render_passes[usize::from(draw.keep_linear)];
-        let mut frame = FrameSubmission::new(ctx, self.set_layout, &draw.inputs)?;
-        frame.record(
-            pipeline,
-            self.pipeline_layout,
-            render_pass,
-            target,
-            draw,
-            vertex_count,
-        )?;
-        let stamps = frame.submit_and_wait()?;
+        let stamps = {
+            let mut frame = Submission::new(ctx, self.set_layout, &draw.inputs, TIMESTAMPS)?;
+            record_draw(
+                &frame,
+                pipeline,
+                self.pipeline_layout,
+                render_pass,
+                target,
+                draw,
+                vertex_count,
+            );
+            frame.submit_and_wait()?;
+            frame.timestamps(TIMESTAMPS)?
+        };
         let period = f64::from(ctx.info.timestamp_period_ns);
         let pixels = draw.width as usize * draw.height as usize;
         let rgba8 = target.colour_readback.read::<u8>(pixels * 4)?;
@@ -623,307 +595,144 @@ impl GraphicsEngine {
     }
 }
 
-/// The command buffer, descriptor set, query pool and fence of one draw; freed on drop.
-struct FrameSubmission<'a> {
-    ctx: &'a GpuContext,
-    command_buffer: vk::CommandBuffer,
-    descriptor_pool: vk::DescriptorPool,
-    descriptor_set: vk::DescriptorSet,
-    query_pool: vk::QueryPool,
-    fence: vk::Fence,
-}
-
-impl Drop for FrameSubmission<'_> {
-    fn drop(&mut self) {
-        let device = &self.ctx.owner.device;
-        // SAFETY: the fence (if submitted) was waited on; waiting for idle covers an error
-        // path between submit and wait. Null handles are skipped.
-        unsafe {
-            let _ = device.device_wait_idle();
-            if self.command_buffer != vk::CommandBuffer::null() {
-                device.free_command_buffers(self.ctx.command_pool, &[self.command_buffer]);
-            }
-            if self.fence != vk::Fence::null() {
-                device.destroy_fence(self.fence, None);
-            }
-            if self.query_pool != vk::QueryPool::null() {
-                device.destroy_query_pool(self.query_pool, None);
-            }
-            if self.descriptor_pool != vk::DescriptorPool::null() {
-                device.destroy_descriptor_pool(self.descriptor_pool, None);
-            }
-        }
-    }
-}
-
-impl<'a> FrameSubmission<'a> {
-    fn new(
-        ctx: &'a GpuContext,
-        set_layout: vk::DescriptorSetLayout,
-        inputs: &[&Buffer; GRAPHICS_BINDING_COUNT],
-    ) -> Result<Self> {
-        let device = &ctx.owner.device;
-        let mut this = FrameSubmission {
-            ctx,
-            command_buffer: vk::CommandBuffer::null(),
-            descriptor_pool: vk::DescriptorPool::null(),
-            descriptor_set: vk::DescriptorSet::null(),
-            query_pool: vk::QueryPool::null(),
-            fence: vk::Fence::null(),
-        };
-        let pool_sizes = [vk::DescriptorPoolSize::default()
-            .ty(vk::DescriptorType::STORAGE_BUFFER)
-            .descriptor_count(GRAPHICS_BINDING_COUNT as u32)];
-        let pool_info = vk::DescriptorPoolCreateInfo::default()
-            .max_sets(1)
-            .pool_sizes(&pool_sizes);
-        // SAFETY: valid create info; destroyed in Drop.
-        this.descriptor_pool = unsafe { device.create_descriptor_pool(&pool_info, None) }
-            .map_err(err("vkCreateDescriptorPool"))?;
-        let layouts = [set_layout];
-        let alloc = vk::DescriptorSetAllocateInfo::default()
-            .descriptor_pool(this.descriptor_pool)
-            .set_layouts(&layouts);
-        // SAFETY: pool and layout are live; the set is freed with the pool.
-        this.descriptor_set = unsafe { device.allocate_descriptor_sets(&alloc) }
-            .map_err(err("vkAllocateDescriptorSets"))?
-            .first()
-            .copied()
-            .ok_or(Error::Vulkan {
-                call: "vkAllocateDescriptorSets",
-                result: vk::Result::ERROR_UNKNOWN,
-            })?;
-        let infos: Vec<[vk::DescriptorBufferInfo; 1]> = inputs
-            .iter()
-            .map(|b| {
-                [vk::DescriptorBufferInfo::default()
-                    .buffer(b.buffer)
-                    .offset(0)
-                    .range(vk::WHOLE_SIZE)]
-            })
-            .collect();
-        let writes: Vec<vk::WriteDescriptorSet> = infos
-            .iter()
-            .enumerate()
-            .map(|(i, info)| {
-                vk::WriteDescriptorSet::default()
-                    .dst_set(this.descriptor_set)
-                    .dst_binding(i as u32)
-                    .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
-                    .buffer_info(info)
-            })
-            .collect();
-        // SAFETY: the set and all buffers are live; the writes point into `infos`, alive here.
-        unsafe { device.update_descriptor_sets(&writes, &[]) };
-        let query_info = vk::QueryPoolCreateInfo::default()
-            .query_type(vk::QueryType::TIMESTAMP)
-            .query_count(TIMESTAMPS);
-        // SAFETY: valid create info; destroyed in Drop.
-        this.query_pool = unsafe { device.create_query_pool(&query_info, None) }
-            .map_err(err("vkCreateQueryPool"))?;
-        // SAFETY: valid create info; destroyed in Drop.
-        this.fence = unsafe { device.create_fence(&vk::FenceCreateInfo::default(), None) }
-            .map_err(err("vkCreateFence"))?;
-        let cb_info = vk::CommandBufferAllocateInfo::default()
-            .command_pool(ctx.command_pool)
-            .level(vk::CommandBufferLevel::PRIMARY)
-            .command_buffer_count(1);
-        // SAFETY: the pool is live; the buffer is freed in Drop.
-        this.command_buffer = unsafe { device.allocate_command_buffers(&cb_info) }
-            .map_err(err("vkAllocateCommandBuffers"))?
-            .first()
-            .copied()
-            .ok_or(Error::Vulkan {
-                call: "vkAllocateCommandBuffers",
-                result: vk::Result::ERROR_UNKNOWN,
-            })?;
-        Ok(this)
-    }
-
-    fn record(
-        &mut self,
-        pipeline: vk::Pipeline,
-        pipeline_layout: vk::PipelineLayout,
-        render_pass: vk::RenderPass,
-        target: &Target,
-        draw: &GraphicsDraw<'_>,
-        vertex_count: u32,
-    ) -> Result<()> {
-        let device = &self.ctx.owner.device;
-        let cb = self.command_buffer;
-        let extent = vk::Extent2D {
-            width: draw.width,
-            height: draw.height,
-        };
-        let mut clears = vec![
-            vk::ClearValue {
-                color: vk::ClearColorValue {
-                    float32: draw.background,
-                },
+/// Records one draw into `frame`'s command buffer: timestamp 0, the render pass, timestamp 1,
+/// the attachment copies and a host barrier, timestamp 2.
+fn record_draw(
+    frame: &Submission<'_>,
+    pipeline: vk::Pipeline,
+    pipeline_layout: vk::PipelineLayout,
+    render_pass: vk::RenderPass,
+    target: &Target,
+    draw: &GraphicsDraw<'_>,
+    vertex_count: u32,
+) {
+    let device = frame.device();
+    let cb = frame.command_buffer();
+    let query_pool = frame.query_pool();
+    let extent = vk::Extent2D {
+        width: draw.width,
+        height: draw.height,
+    };
+    let mut clears = vec![
+        vk::ClearValue {
+            color: vk::ClearColorValue {
+                float32: draw.background,
             },
-            vk::ClearValue {
-                color: vk::ClearColorValue {
-                    uint32: [u32::MAX; 4],
-                },
+        },
+        vk::ClearValue {
+            color: vk::ClearColorValue {
+                uint32: [u32::MAX; 4],
             },
-        ];
-        if draw.keep_linear {
-            clears.push(vk::ClearValue {
-                color: vk::ClearColorValue {
-                    float32: draw.background,
-                },
-            });
-        }
+        },
+    ];
+    if draw.keep_linear {
         clears.push(vk::ClearValue {
-            depth_stencil: vk::ClearDepthStencilValue {
-                depth: 1.0,
-                stencil: 0,
+            color: vk::ClearColorValue {
+                float32: draw.background,
             },
         });
-        let pass_begin = vk::RenderPassBeginInfo::default()
-            .render_pass(render_pass)
-            .framebuffer(target.framebuffer)
-            .render_area(vk::Rect2D {
-                offset: vk::Offset2D { x: 0, y: 0 },
-                extent,
-            })
-            .clear_values(&clears);
-        // Framebuffer convention of docs/RULES.md §3: no y flip here, the projection has it.
-        let viewport = [vk::Viewport {
-            x: 0.0,
-            y: 0.0,
-            width: draw.width as f32,
-            height: draw.height as f32,
-            min_depth: 0.0,
-            max_depth: 1.0,
-        }];
-        let scissor = [vk::Rect2D {
+    }
+    clears.push(vk::ClearValue {
+        depth_stencil: vk::ClearDepthStencilValue {
+            depth: 1.0,
+            stencil: 0,
+        },
+    });
+    let pass_begin = vk::RenderPassBeginInfo::default()
+        .render_pass(render_pass)
+        .framebuffer(target.framebuffer)
+        .render_area(vk::Rect2D {
             offset: vk::Offset2D { x: 0, y: 0 },
             extent,
-        }];
-        let copy = |image: vk::Image, buffer: &Buffer| {
-            let region = [vk::BufferImageCopy::default()
-                .buffer_offset(0)
-                .buffer_row_length(0)
-                .buffer_image_height(0)
-                .image_subresource(
-                    vk::ImageSubresourceLayers::default()
-                        .aspect_mask(vk::ImageAspectFlags::COLOR)
-                        .layer_count(1),
-                )
-                .image_extent(vk::Extent3D {
-                    width: draw.width,
-                    height: draw.height,
-                    depth: 1,
-                })];
-            // SAFETY: recording state; the image is in TRANSFER_SRC_OPTIMAL (the render
-            // pass's final layout) and the buffer holds width × height texels.
-            unsafe {
-                device.cmd_copy_image_to_buffer(
-                    cb,
-                    image,
-                    vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                    buffer.buffer,
-                    &region,
-                )
-            };
-        };
-        let begin = vk::CommandBufferBeginInfo::default()
-            .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
-        // SAFETY: fresh command buffer recorded on this thread; every handle is live and the
-        // pipeline was made for this render pass and layout.
-        unsafe {
-            device
-                .begin_command_buffer(cb, &begin)
-                .map_err(err("vkBeginCommandBuffer"))?;
-            device.cmd_reset_query_pool(cb, self.query_pool, 0, TIMESTAMPS);
-            device.cmd_write_timestamp(cb, vk::PipelineStageFlags::TOP_OF_PIPE, self.query_pool, 0);
-            device.cmd_begin_render_pass(cb, &pass_begin, vk::SubpassContents::INLINE);
-            device.cmd_bind_pipeline(cb, vk::PipelineBindPoint::GRAPHICS, pipeline);
-            device.cmd_bind_descriptor_sets(
-                cb,
-                vk::PipelineBindPoint::GRAPHICS,
-                pipeline_layout,
-                0,
-                &[self.descriptor_set],
-                &[],
-            );
-            device.cmd_set_viewport(cb, 0, &viewport);
-            device.cmd_set_scissor(cb, 0, &scissor);
-            if vertex_count > 0 {
-                device.cmd_draw(cb, vertex_count, 1, 0, 0);
-            }
-            device.cmd_end_render_pass(cb);
-            device.cmd_write_timestamp(
-                cb,
-                vk::PipelineStageFlags::BOTTOM_OF_PIPE,
-                self.query_pool,
-                1,
-            );
-        }
-        copy(target.colour.image, &target.colour_readback);
-        if draw.keep_visibility {
-            copy(target.ids.image, &target.id_readback);
-        }
-        if let (true, Some(image), Some(buffer)) = (
-            draw.keep_linear,
-            target.linear.as_ref(),
-            target.linear_readback.as_ref(),
-        ) {
-            copy(image.image, buffer);
-        }
-        let host_barrier = [vk::MemoryBarrier::default()
-            .src_access_mask(vk::AccessFlags::TRANSFER_WRITE)
-            .dst_access_mask(vk::AccessFlags::HOST_READ)];
-        // SAFETY: recording state.
-        unsafe {
-            device.cmd_pipeline_barrier(
-                cb,
-                vk::PipelineStageFlags::TRANSFER,
-                vk::PipelineStageFlags::HOST,
-                vk::DependencyFlags::empty(),
-                &host_barrier,
-                &[],
-                &[],
-            );
-            device.cmd_write_timestamp(
-                cb,
-                vk::PipelineStageFlags::BOTTOM_OF_PIPE,
-                self.query_pool,
-                2,
-            );
-            device
-                .end_command_buffer(cb)
-                .map_err(err("vkEndCommandBuffer"))?;
-        }
-        Ok(())
-    }
-
-    /// Submits, waits, and returns the raw timestamps.
-    fn submit_and_wait(self) -> Result<Vec<u64>> {
-        let device = &self.ctx.owner.device;
-        let buffers = [self.command_buffer];
-        let submit = [vk::SubmitInfo::default().command_buffers(&buffers)];
-        // SAFETY: a fully recorded command buffer, submitted once and waited on here.
-        unsafe {
-            device
-                .queue_submit(self.ctx.queue, &submit, self.fence)
-                .map_err(err("vkQueueSubmit"))?;
-            device
-                .wait_for_fences(&[self.fence], true, u64::MAX)
-                .map_err(err("vkWaitForFences"))?;
-        }
-        let mut stamps = vec![0u64; TIMESTAMPS as usize];
-        // SAFETY: the frame completed; all queries were written.
-        unsafe {
-            device.get_query_pool_results(
-                self.query_pool,
-                0,
-                &mut stamps,
-                vk::QueryResultFlags::TYPE_64 | vk::QueryResultFlags::WAIT,
+        })
+        .clear_values(&clears);
+    // Framebuffer convention of docs/RULES.md §3: no y flip here, the projection has it.
+    let viewport = [vk::Viewport {
+        x: 0.0,
+        y: 0.0,
+        width: draw.width as f32,
+        height: draw.height as f32,
+        min_depth: 0.0,
+        max_depth: 1.0,
+    }];
+    let scissor = [vk::Rect2D {
+        offset: vk::Offset2D { x: 0, y: 0 },
+        extent,
+    }];
+    let copy = |image: vk::Image, buffer: &Buffer| {
+        let region = [vk::BufferImageCopy::default()
+            .buffer_offset(0)
+            .buffer_row_length(0)
+            .buffer_image_height(0)
+            .image_subresource(
+                vk::ImageSubresourceLayers::default()
+                    .aspect_mask(vk::ImageAspectFlags::COLOR)
+                    .layer_count(1),
             )
+            .image_extent(vk::Extent3D {
+                width: draw.width,
+                height: draw.height,
+                depth: 1,
+            })];
+        // SAFETY: recording state; the image is in TRANSFER_SRC_OPTIMAL (the render
+        // pass's final layout) and the buffer holds width × height texels.
+        unsafe {
+            device.cmd_copy_image_to_buffer(
+                cb,
+                image,
+                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                buffer.buffer,
+                &region,
+            )
+        };
+    };
+    // SAFETY: recording state (begun, queries reset, by `Submission::new`) on this thread;
+    // every handle is live and the pipeline was made for this render pass and layout.
+    unsafe {
+        device.cmd_write_timestamp(cb, vk::PipelineStageFlags::TOP_OF_PIPE, query_pool, 0);
+        device.cmd_begin_render_pass(cb, &pass_begin, vk::SubpassContents::INLINE);
+        device.cmd_bind_pipeline(cb, vk::PipelineBindPoint::GRAPHICS, pipeline);
+        device.cmd_bind_descriptor_sets(
+            cb,
+            vk::PipelineBindPoint::GRAPHICS,
+            pipeline_layout,
+            0,
+            &[frame.descriptor_set()],
+            &[],
+        );
+        device.cmd_set_viewport(cb, 0, &viewport);
+        device.cmd_set_scissor(cb, 0, &scissor);
+        if vertex_count > 0 {
+            device.cmd_draw(cb, vertex_count, 1, 0, 0);
         }
-        .map_err(err("vkGetQueryPoolResults"))?;
-        Ok(stamps)
+        device.cmd_end_render_pass(cb);
+        device.cmd_write_timestamp(cb, vk::PipelineStageFlags::BOTTOM_OF_PIPE, query_pool, 1);
+    }
+    copy(target.colour.image, &target.colour_readback);
+    if draw.keep_visibility {
+        copy(target.ids.image, &target.id_readback);
+    }
+    if let (true, Some(image), Some(buffer)) = (
+        draw.keep_linear,
+        target.linear.as_ref(),
+        target.linear_readback.as_ref(),
+    ) {
+        copy(image.image, buffer);
+    }
+    let host_barrier = [vk::MemoryBarrier::default()
+        .src_access_mask(vk::AccessFlags::TRANSFER_WRITE)
+        .dst_access_mask(vk::AccessFlags::HOST_READ)];
+    // SAFETY: recording state.
+    unsafe {
+        device.cmd_pipeline_barrier(
+            cb,
+            vk::PipelineStageFlags::TRANSFER,
+            vk::PipelineStageFlags::HOST,
+            vk::DependencyFlags::empty(),
+            &host_barrier,
+            &[],
+            &[],
+        );
+        device.cmd_write_timestamp(cb, vk::PipelineStageFlags::BOTTOM_OF_PIPE, query_pool, 2);
     }
 }

@@ -3,6 +3,7 @@
 //! bindings are the storage buffers declared in shaders/common.glsl.
 
 use super::context::{DeviceOwner, GpuContext};
+use super::submission::err;
 use crate::error::{Error, Result};
 use ash::vk;
 use std::collections::HashMap;
@@ -82,6 +83,52 @@ impl KernelId {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub struct SpecValues(pub [u32; 9]);
 
+impl SpecValues {
+    /// One map entry per value: `constant_id = i` at byte offset `4 i` of [`Self::bytes`].
+    pub(super) fn map_entries(&self) -> Vec<vk::SpecializationMapEntry> {
+        (0..self.0.len() as u32)
+            .map(|i| {
+                vk::SpecializationMapEntry::default()
+                    .constant_id(i)
+                    .offset(i * 4)
+                    .size(4)
+            })
+            .collect()
+    }
+
+    /// The values as specialization data.
+    pub(super) fn bytes(&self) -> &[u8] {
+        bytemuck::cast_slice(&self.0)
+    }
+}
+
+/// A shader module from SPIR-V bytes (little-endian words, as glslang writes them); the
+/// caller destroys it.
+pub(super) fn create_shader_module(device: &ash::Device, spirv: &[u8]) -> Result<vk::ShaderModule> {
+    let words: Vec<u32> = spirv
+        .chunks_exact(4)
+        .map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+        .collect();
+    let info = vk::ShaderModuleCreateInfo::default().code(&words);
+    // SAFETY: the SPIR-V was produced by glslang at build time; the caller destroys the module.
+    unsafe { device.create_shader_module(&info, None) }.map_err(err("vkCreateShaderModule"))
+}
+
+/// The one pipeline that `vkCreate*Pipelines` (named `call`) built from one create info.
+pub(super) fn single_pipeline(
+    call: &'static str,
+    created: std::result::Result<Vec<vk::Pipeline>, (Vec<vk::Pipeline>, vk::Result)>,
+) -> Result<vk::Pipeline> {
+    created
+        .map_err(|(_, result)| Error::Vulkan { call, result })?
+        .first()
+        .copied()
+        .ok_or(Error::Vulkan {
+            call,
+            result: vk::Result::ERROR_UNKNOWN,
+        })
+}
+
 /// Shared layouts plus the cache of built pipelines; destroys them on drop.
 pub struct KernelCache {
     owner: Arc<DeviceOwner>,
@@ -139,20 +186,8 @@ impl KernelCache {
         if let Some(m) = self.modules.get(&kernel) {
             return Ok(*m);
         }
-        let bytes = kernel.spirv();
-        let words: Vec<u32> = bytes
-            .chunks_exact(4)
-            .map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]]))
-            .collect();
-        let info = vk::ShaderModuleCreateInfo::default().code(&words);
-        // SAFETY: the SPIR-V was produced by glslang at build time; destroyed in Drop.
-        let module =
-            unsafe { self.owner.device.create_shader_module(&info, None) }.map_err(|result| {
-                Error::Vulkan {
-                    call: "vkCreateShaderModule",
-                    result,
-                }
-            })?;
+        // Destroyed in Drop.
+        let module = create_shader_module(&self.owner.device, kernel.spirv())?;
         self.modules.insert(kernel, module);
         Ok(module)
     }
@@ -169,18 +204,10 @@ impl KernelCache {
             return Ok(*p);
         }
         let module = self.module(kernel)?;
-        let entries: Vec<vk::SpecializationMapEntry> = (0..spec.0.len() as u32)
-            .map(|i| {
-                vk::SpecializationMapEntry::default()
-                    .constant_id(i)
-                    .offset(i * 4)
-                    .size(4)
-            })
-            .collect();
-        let data: &[u8] = bytemuck::cast_slice(&spec.0);
+        let entries = spec.map_entries();
         let spec_info = vk::SpecializationInfo::default()
             .map_entries(&entries)
-            .data(data);
+            .data(spec.bytes());
         let stage = vk::PipelineShaderStageCreateInfo::default()
             .stage(vk::ShaderStageFlags::COMPUTE)
             .module(module)
@@ -190,19 +217,12 @@ impl KernelCache {
             .stage(stage)
             .layout(self.pipeline_layout)];
         // SAFETY: valid create info referencing live module and layout; destroyed in Drop.
-        let pipelines = unsafe {
+        let created = unsafe {
             self.owner
                 .device
                 .create_compute_pipelines(vk::PipelineCache::null(), &info, None)
-        }
-        .map_err(|(_, result)| Error::Vulkan {
-            call: "vkCreateComputePipelines",
-            result,
-        })?;
-        let pipeline = pipelines.first().copied().ok_or(Error::Vulkan {
-            call: "vkCreateComputePipelines",
-            result: vk::Result::ERROR_UNKNOWN,
-        })?;
+        };
+        let pipeline = single_pipeline("vkCreateComputePipelines", created)?;
         self.pipelines.insert((kernel, spec), pipeline);
         Ok(pipeline)
     }

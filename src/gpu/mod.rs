@@ -6,6 +6,7 @@ mod context;
 mod graphics;
 mod kernel;
 mod recorder;
+mod submission;
 mod validation;
 
 pub use buffer::{Buffer, MemoryUse};

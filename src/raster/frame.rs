@@ -1,34 +1,70 @@
-//! One frame on the GPU: allocate the buffers, record every pass into one command buffer,
+//! One frame on the GPU: allocate the buffers, record the passes into a command buffer,
 //! run it, grow and re-run when a tile-list or piece buffer overflowed, read back.
+//!
+//! A scene whose buffers would exceed the device's `maxStorageBufferRange` is rendered in
+//! chunks of triangles (src/raster/chunks.rs): every chunk is rasterized into the one
+//! visibility buffer (nearest triangle wins across chunks as within one), then every chunk
+//! shades the pixels its triangles won. One chunk — the common case — is one submission.
 
+use super::chunks::{self, Chunk};
 use super::constants::*;
-use super::layout::{TRI_RECORD_SIZE, VERTEX_OUT_SIZE};
+use super::layout::{GpuFrameParams, GpuVertexIn, TRI_RECORD_SIZE, VERTEX_OUT_SIZE};
 use super::passes;
 use super::scene_data::SceneData;
 use super::stats::FrameStats;
 use crate::error::{Error, Result};
 use crate::frame::{Frame, RenderOptions, NO_TRIANGLE};
-use crate::gpu::{Buffer, GpuContext, KernelCache, MemoryUse, Recorder, BINDING_COUNT};
+use crate::gpu::{
+    Buffer, GpuContext, KernelCache, MemoryUse, PassTiming, Recorder, SpecValues, BINDING_COUNT,
+};
 
 /// Timestamp slots: clear + vertex + setup + 3 binning + raster + shade.
 const PASS_SLOTS: u32 = 8;
 /// At most this many re-runs after growing an overflowing buffer.
 const MAX_RETRIES: u32 = 4;
+/// Smallest piece capacity (clipped triangles) of a frame.
+const MIN_PIECES: u32 = 256;
 
-/// Initial capacity guesses; both grow to what a frame reports it needed.
-fn initial_capacities(data: &SceneData) -> (u32, u32) {
-    let tris = data.params.num_triangles;
-    let tiles = data.params.tiles_x * data.params.tiles_y;
-    let pieces = (tris / 16).max(256);
-    let lists = tris
+/// Piece capacity for `triangles`; grows when a frame reports it needed more.
+fn initial_pieces(triangles: u32) -> u32 {
+    (triangles / 16).max(MIN_PIECES)
+}
+
+/// Initial tile-list capacity; grows to what a frame reports it needed.
+fn initial_list_entries(triangles: u32, tiles: u32) -> u32 {
+    triangles
         .saturating_mul(3)
         .max(tiles.saturating_mul(2))
-        .max(1 << 16);
-    (pieces, lists)
+        .max(1 << 16)
+}
+
+/// Most triangles one chunk may hold so that its records (with the initial piece
+/// capacity) fit in one storage buffer of `limit` bytes.
+fn chunk_triangle_limit(limit: u64) -> u32 {
+    let records = limit / TRI_RECORD_SIZE;
+    let triangles = records * 16 / 17;
+    u32::try_from(triangles.saturating_sub(u64::from(MIN_PIECES))).unwrap_or(u32::MAX)
 }
 
 fn bytes(count: u64, size: u64) -> u64 {
     count.max(1) * size
+}
+
+/// The part of the scene one submission works on.
+struct ChunkView<'a> {
+    triangle_base: u32,
+    vertices: &'a [GpuVertexIn],
+    indices: &'a [u32],
+}
+
+impl ChunkView<'_> {
+    fn triangles(&self) -> u32 {
+        (self.indices.len() / 3) as u32
+    }
+
+    fn vertex_count(&self) -> u32 {
+        self.vertices.len() as u32
+    }
 }
 
 struct FrameBuffers {
@@ -36,8 +72,14 @@ struct FrameBuffers {
 }
 
 impl FrameBuffers {
-    fn allocate(ctx: &GpuContext, data: &SceneData, options: &RenderOptions) -> Result<Self> {
-        let p = &data.params;
+    /// Buffers for chunks of up to `p.num_vertices` vertices and `p.num_triangles`
+    /// triangles; the vertex and index buffers are filled by [`FrameBuffers::upload`].
+    fn allocate(
+        ctx: &GpuContext,
+        data: &SceneData,
+        p: &GpuFrameParams,
+        options: &RenderOptions,
+    ) -> Result<Self> {
         let pixels = u64::from(p.width) * u64::from(p.height);
         let tiles = u64::from(p.tiles_x) * u64::from(p.tiles_y);
         let records = u64::from(p.num_triangles) + u64::from(p.piece_capacity);
@@ -63,12 +105,23 @@ impl FrameBuffers {
             Buffer::new(ctx, check(what, size)?, usage)
         };
         let all = vec![
-            Buffer::with_data(ctx, std::slice::from_ref(&data.params))?,
-            Buffer::with_data(ctx, &data.vertices)?,
+            Buffer::with_data(ctx, std::slice::from_ref(p))?,
+            sized(
+                "the vertices",
+                bytes(
+                    u64::from(p.num_vertices),
+                    std::mem::size_of::<GpuVertexIn>() as u64,
+                ),
+                MemoryUse::Upload,
+            )?,
             Buffer::with_data(ctx, &data.instances)?,
             Buffer::with_data(ctx, &data.materials)?,
             Buffer::with_data(ctx, &data.lights)?,
-            Buffer::with_data(ctx, &data.indices)?,
+            sized(
+                "the indices",
+                bytes(u64::from(p.num_triangles), 12),
+                MemoryUse::Upload,
+            )?,
             sized(
                 "the vertex outputs",
                 bytes(u64::from(p.num_vertices), VERTEX_OUT_SIZE),
@@ -109,10 +162,23 @@ impl FrameBuffers {
             } else {
                 Buffer::new(ctx, 16, MemoryUse::DeviceOnly)?
             },
-            sized("the active tile list", bytes(tiles, 4), MemoryUse::DeviceOnly)?,
+            sized(
+                "the active tile list",
+                bytes(tiles, 4),
+                MemoryUse::DeviceOnly,
+            )?,
             Buffer::new(ctx, 16, MemoryUse::DeviceOnly)?,
         ];
         Ok(FrameBuffers { all })
+    }
+
+    /// Writes one chunk's frame parameters, vertices and indices.
+    fn upload(&self, params: &GpuFrameParams, chunk: &ChunkView<'_>) -> Result<()> {
+        self.get(BINDING_PARAMS).write(bytemuck::bytes_of(params))?;
+        self.get(BINDING_VERTICES)
+            .write(bytemuck::cast_slice(chunk.vertices))?;
+        self.get(BINDING_INDICES)
+            .write(bytemuck::cast_slice(chunk.indices))
     }
 
     fn binding_refs(&self) -> Result<[&Buffer; BINDING_COUNT as usize]> {
@@ -126,6 +192,9 @@ impl FrameBuffers {
     }
 }
 
+const BINDING_PARAMS: usize = 0;
+const BINDING_VERTICES: usize = 1;
+const BINDING_INDICES: usize = 5;
 const BINDING_COUNTERS: usize = 9;
 const BINDING_TILE_COUNTS: usize = 10;
 const BINDING_VISIBILITY: usize = 14;
@@ -134,84 +203,248 @@ const BINDING_LINEAR: usize = 16;
 const BINDING_COVERAGE: usize = 17;
 const BINDING_RASTER_DISPATCH: usize = 19;
 
-/// Renders `data` and returns the frame with its statistics.
+/// Per-pass GPU times summed over the submissions of a frame.
+fn add_timings(total: &mut Vec<PassTiming>, more: Vec<PassTiming>) {
+    for t in more {
+        match total.iter_mut().find(|p| p.name == t.name) {
+            Some(p) => p.nanoseconds += t.nanoseconds,
+            None => total.push(t),
+        }
+    }
+}
+
+/// Records vertex, setup, binning and raster for the uploaded chunk.
+fn record_geometry(
+    rec: &mut Recorder<'_>,
+    spec: SpecValues,
+    p: &GpuFrameParams,
+    buffers: &FrameBuffers,
+) -> Result<()> {
+    passes::vertex::record(rec, spec, p.num_vertices)?;
+    passes::setup::record(rec, spec, p.num_triangles)?;
+    passes::binning::record(rec, spec, p.num_triangles.saturating_add(p.piece_capacity))?;
+    passes::raster::record(rec, spec, buffers.get(BINDING_RASTER_DISPATCH))
+}
+
+/// Clears the per-frame buffers (and, for the first chunk, the visibility).
+fn record_clear(
+    rec: &mut Recorder<'_>,
+    buffers: &FrameBuffers,
+    first: bool,
+    options: &RenderOptions,
+) -> Result<()> {
+    rec.fill(buffers.get(BINDING_COUNTERS), 0);
+    rec.fill(buffers.get(BINDING_TILE_COUNTS), 0);
+    if first {
+        // Pixels of tiles no triangle reaches keep this: the raster pass skips those tiles.
+        rec.fill(buffers.get(BINDING_VISIBILITY), u32::MAX);
+        if options.count_coverage {
+            rec.fill(buffers.get(BINDING_COVERAGE), 0);
+        }
+    }
+    rec.end_pass("clear")
+}
+
+/// What the submissions of one attempt at a frame found.
+struct Attempt {
+    timings: Vec<PassTiming>,
+    /// Counter slots summed over the chunks' geometry submissions.
+    counters: Vec<u64>,
+    /// The largest piece and list demand of any chunk.
+    pieces_needed: u32,
+    entries_needed: u32,
+}
+
+impl Attempt {
+    fn new() -> Self {
+        Attempt {
+            timings: Vec::new(),
+            counters: vec![0; COUNTER_SLOTS as usize],
+            pieces_needed: 0,
+            entries_needed: 0,
+        }
+    }
+
+    fn add_counters(&mut self, counters: &[u32]) {
+        for (total, c) in self.counters.iter_mut().zip(counters) {
+            *total += u64::from(*c);
+        }
+        self.pieces_needed = self.pieces_needed.max(counters[COUNTER_PIECES as usize]);
+        self.entries_needed = self
+            .entries_needed
+            .max(counters[COUNTER_LIST_ENTRIES as usize]);
+    }
+
+    fn overflowed(&self, p: &GpuFrameParams) -> bool {
+        self.pieces_needed > p.piece_capacity || self.entries_needed > p.list_capacity
+    }
+}
+
+/// Runs every submission of one attempt; stops early when a chunk overflowed.
+fn run_attempt(
+    ctx: &GpuContext,
+    kernels: &mut KernelCache,
+    spec: SpecValues,
+    base: &GpuFrameParams,
+    views: &[ChunkView<'_>],
+    buffers: &FrameBuffers,
+    options: &RenderOptions,
+) -> Result<Attempt> {
+    let mut attempt = Attempt::new();
+    let chunk_params = |view: &ChunkView<'_>| GpuFrameParams {
+        triangle_base: view.triangle_base,
+        num_vertices: view.vertex_count(),
+        num_triangles: view.triangles(),
+        shade_begin: view.triangle_base,
+        shade_end: view.triangle_base + view.triangles(),
+        write_background: u32::from(view.triangle_base == 0),
+        ..*base
+    };
+    if let [view] = views {
+        // One chunk: the whole frame is one command buffer.
+        let p = chunk_params(view);
+        buffers.upload(&p, view)?;
+        let mut rec = Recorder::begin(ctx, kernels, &buffers.binding_refs()?, PASS_SLOTS)?;
+        record_clear(&mut rec, buffers, true, options)?;
+        record_geometry(&mut rec, spec, &p, buffers)?;
+        passes::shade::record(&mut rec, spec, p.width, p.height)?;
+        attempt.timings = rec.submit_and_wait()?;
+        attempt.add_counters(
+            &buffers
+                .get(BINDING_COUNTERS)
+                .read::<u32>(COUNTER_SLOTS as usize)?,
+        );
+        return Ok(attempt);
+    }
+    // Several chunks: rasterize them all into the visibility buffer ...
+    for (k, view) in views.iter().enumerate() {
+        let p = chunk_params(view);
+        buffers.upload(&p, view)?;
+        let mut rec = Recorder::begin(ctx, kernels, &buffers.binding_refs()?, PASS_SLOTS)?;
+        record_clear(&mut rec, buffers, k == 0, options)?;
+        record_geometry(&mut rec, spec, &p, buffers)?;
+        add_timings(&mut attempt.timings, rec.submit_and_wait()?);
+        let mut counters = buffers
+            .get(BINDING_COUNTERS)
+            .read::<u32>(COUNTER_SLOTS as usize)?;
+        counters[COUNTER_PIXELS_COVERED as usize] = 0;
+        attempt.add_counters(&counters);
+        if attempt.overflowed(&p) {
+            return Ok(attempt);
+        }
+    }
+    // ... then let each chunk shade the pixels its triangles won (vertex outputs and flat
+    // colours are recomputed for it).
+    let flat = spec.0[0] & (1 << crate::scene::ShadingModel::Flat.index()) != 0;
+    for view in views {
+        let p = chunk_params(view);
+        buffers.upload(&p, view)?;
+        let mut rec = Recorder::begin(ctx, kernels, &buffers.binding_refs()?, PASS_SLOTS)?;
+        rec.fill(buffers.get(BINDING_COUNTERS), 0);
+        rec.end_pass("clear")?;
+        passes::vertex::record(&mut rec, spec, p.num_vertices)?;
+        if flat {
+            passes::setup::record(&mut rec, spec, p.num_triangles)?;
+        }
+        passes::shade::record(&mut rec, spec, p.width, p.height)?;
+        add_timings(&mut attempt.timings, rec.submit_and_wait()?);
+        let counters = buffers
+            .get(BINDING_COUNTERS)
+            .read::<u32>(COUNTER_SLOTS as usize)?;
+        attempt.counters[COUNTER_PIXELS_COVERED as usize] +=
+            u64::from(counters[COUNTER_PIXELS_COVERED as usize]);
+    }
+    Ok(attempt)
+}
+
+/// Renders `data` and returns the frame with its statistics. `max_chunk_triangles`
+/// lowers the chunk size below what the device's buffer limit allows (tests use it).
 pub fn run_frame(
     ctx: &GpuContext,
     kernels: &mut KernelCache,
     data: &mut SceneData,
     options: &RenderOptions,
+    max_chunk_triangles: Option<u32>,
 ) -> Result<(Frame, FrameStats)> {
     let start = std::time::Instant::now();
     data.features.keep_linear = options.keep_linear;
     data.features.count_coverage = options.count_coverage;
     let spec = data.features.spec_values();
-    let (mut piece_capacity, mut list_capacity) = initial_capacities(data);
+    let limit = ctx.info.max_storage_buffer_range;
+    let max_triangles = chunk_triangle_limit(limit).min(max_chunk_triangles.unwrap_or(u32::MAX));
+    let max_vertices = u32::try_from(limit / VERTEX_OUT_SIZE).unwrap_or(u32::MAX);
+    let owned: Vec<Chunk>;
+    let views: Vec<ChunkView<'_>> =
+        if data.params.num_triangles <= max_triangles && data.params.num_vertices <= max_vertices {
+            vec![ChunkView {
+                triangle_base: 0,
+                vertices: &data.vertices,
+                indices: &data.indices,
+            }]
+        } else {
+            owned = chunks::split(&data.vertices, &data.indices, max_triangles, max_vertices);
+            owned
+                .iter()
+                .map(|c| ChunkView {
+                    triangle_base: c.triangle_base,
+                    vertices: &c.vertices,
+                    indices: &c.indices,
+                })
+                .collect()
+        };
+    let mut capacity = data.params;
+    capacity.num_vertices = views.iter().map(ChunkView::vertex_count).max().unwrap_or(0);
+    capacity.num_triangles = views.iter().map(ChunkView::triangles).max().unwrap_or(0);
+    capacity.piece_capacity = initial_pieces(capacity.num_triangles);
+    capacity.list_capacity =
+        initial_list_entries(capacity.num_triangles, capacity.tiles_x * capacity.tiles_y);
     let mut retries = 0;
     loop {
-        data.params.piece_capacity = piece_capacity;
-        data.params.list_capacity = list_capacity;
         let upload_start = std::time::Instant::now();
-        let buffers = FrameBuffers::allocate(ctx, data, options)?;
+        let buffers = FrameBuffers::allocate(ctx, data, &capacity, options)?;
         let upload_seconds = upload_start.elapsed().as_secs_f64();
-        let p = data.params;
-        let timings = {
-            let mut rec = Recorder::begin(ctx, kernels, &buffers.binding_refs()?, PASS_SLOTS)?;
-            rec.fill(buffers.get(BINDING_COUNTERS), 0);
-            rec.fill(buffers.get(BINDING_TILE_COUNTS), 0);
-            // Pixels of tiles no triangle reaches keep this: the raster pass skips those tiles.
-            rec.fill(buffers.get(BINDING_VISIBILITY), u32::MAX);
-            if options.count_coverage {
-                rec.fill(buffers.get(BINDING_COVERAGE), 0);
-            }
-            rec.end_pass("clear")?;
-            passes::vertex::record(&mut rec, spec, p.num_vertices)?;
-            passes::setup::record(&mut rec, spec, p.num_triangles)?;
-            passes::binning::record(
-                &mut rec,
-                spec,
-                p.num_triangles.saturating_add(p.piece_capacity),
-            )?;
-            passes::raster::record(&mut rec, spec, buffers.get(BINDING_RASTER_DISPATCH))?;
-            passes::shade::record(&mut rec, spec, p.width, p.height)?;
-            rec.submit_and_wait()?
-        };
-        let counters: Vec<u32> = buffers.get(BINDING_COUNTERS).read(COUNTER_SLOTS as usize)?;
-        let pieces_needed = counters[COUNTER_PIECES as usize];
-        let entries_needed = counters[COUNTER_LIST_ENTRIES as usize];
-        if pieces_needed > piece_capacity || entries_needed > list_capacity {
+        let attempt = run_attempt(ctx, kernels, spec, &capacity, &views, &buffers, options)?;
+        if attempt.overflowed(&capacity) {
             retries += 1;
             if retries > MAX_RETRIES {
                 return Err(Error::invalid(
                     "internal: tile lists kept overflowing after growing them",
                 ));
             }
-            piece_capacity = piece_capacity.max(pieces_needed.saturating_add(pieces_needed / 4));
-            if pieces_needed > piece_capacity / 2 {
+            let pieces = attempt.pieces_needed;
+            if pieces > capacity.piece_capacity {
+                capacity.piece_capacity = pieces.saturating_add(pieces / 4);
                 // More pieces mean more list entries on the next run too.
-                list_capacity = list_capacity.saturating_mul(2);
+                capacity.list_capacity = capacity.list_capacity.saturating_mul(2);
             }
-            list_capacity = list_capacity.max(entries_needed.saturating_add(entries_needed / 4));
+            let entries = attempt.entries_needed;
+            capacity.list_capacity = capacity
+                .list_capacity
+                .max(entries.saturating_add(entries / 4));
             continue;
         }
         let readback_start = std::time::Instant::now();
-        let frame = read_frame(&buffers, data, options)?;
+        let frame = read_frame(&buffers, &capacity, options)?;
         let readback_seconds = readback_start.elapsed().as_secs_f64();
+        let count = |slot: u32| attempt.counters[slot as usize];
+        let p = &data.params;
         let stats = FrameStats {
             device: ctx.info.name.clone(),
             width: p.width,
             height: p.height,
-            passes: timings,
+            passes: attempt.timings,
             triangles_in: u64::from(p.num_triangles),
-            triangles_clipped: u64::from(counters[COUNTER_CLIPPED as usize]),
-            clipped_pieces: u64::from(pieces_needed),
-            culled_zero_area: u64::from(counters[COUNTER_CULLED_ZERO_AREA as usize]),
-            culled_back_facing: u64::from(counters[COUNTER_CULLED_BACK as usize]),
-            culled_off_screen: u64::from(counters[COUNTER_CULLED_OFFSCREEN as usize]),
-            culled_no_pixel_centre: u64::from(counters[COUNTER_CULLED_NO_SAMPLE as usize]),
+            chunks: views.len() as u32,
+            triangles_clipped: count(COUNTER_CLIPPED),
+            clipped_pieces: count(COUNTER_PIECES),
+            culled_zero_area: count(COUNTER_CULLED_ZERO_AREA),
+            culled_back_facing: count(COUNTER_CULLED_BACK),
+            culled_off_screen: count(COUNTER_CULLED_OFFSCREEN),
+            culled_no_pixel_centre: count(COUNTER_CULLED_NO_SAMPLE),
             tiles_total: u64::from(p.tiles_x) * u64::from(p.tiles_y),
-            tiles_touched: u64::from(counters[COUNTER_TILES_TOUCHED as usize]),
-            tile_list_entries: u64::from(entries_needed),
-            pixels_shaded: u64::from(counters[COUNTER_PIXELS_COVERED as usize]),
+            tiles_touched: count(COUNTER_TILES_TOUCHED),
+            tile_list_entries: count(COUNTER_LIST_ENTRIES),
+            pixels_shaded: count(COUNTER_PIXELS_COVERED),
             retries,
             wall_seconds: start.elapsed().as_secs_f64(),
             upload_seconds,
@@ -222,8 +455,12 @@ pub fn run_frame(
     }
 }
 
-fn read_frame(buffers: &FrameBuffers, data: &SceneData, options: &RenderOptions) -> Result<Frame> {
-    let pixels = data.params.width as usize * data.params.height as usize;
+fn read_frame(
+    buffers: &FrameBuffers,
+    p: &GpuFrameParams,
+    options: &RenderOptions,
+) -> Result<Frame> {
+    let pixels = p.width as usize * p.height as usize;
     let packed: Vec<u32> = buffers.get(BINDING_RGBA8).read(pixels)?;
     let rgba8: Vec<u8> = packed.iter().flat_map(|p| p.to_le_bytes()).collect();
     let linear_rgb = if options.keep_linear {
@@ -254,8 +491,8 @@ fn read_frame(buffers: &FrameBuffers, data: &SceneData, options: &RenderOptions)
         None
     };
     Ok(Frame {
-        width: data.params.width,
-        height: data.params.height,
+        width: p.width,
+        height: p.height,
         rgba8,
         linear_rgb,
         visibility,

@@ -21,10 +21,17 @@ pub struct GpuFrameParams {
     pub num_triangles: u32,
     pub piece_capacity: u32,
     pub list_capacity: u32,
+    /// Id of this chunk's first triangle in the whole scene.
+    pub triangle_base: u32,
+    /// Shade lights pixels whose visible id is in `[shade_begin, shade_end)` ...
+    pub shade_begin: u32,
+    pub shade_end: u32,
+    /// ... and the uncovered pixels when this is not 0.
+    pub write_background: u32,
 }
 
 #[repr(C)]
-#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct GpuVertexIn {
     pub position_object: [f32; 3],
     pub instance: u32,
@@ -64,7 +71,7 @@ pub const VERTEX_OUT_SIZE: u64 = 64;
 /// Size of `TriRecord` in GLSL.
 pub const TRI_RECORD_SIZE: u64 = 96;
 
-const _: () = assert!(std::mem::size_of::<GpuFrameParams>() == 176);
+const _: () = assert!(std::mem::size_of::<GpuFrameParams>() == 192);
 const _: () = assert!(std::mem::size_of::<GpuVertexIn>() == 32);
 const _: () = assert!(std::mem::size_of::<GpuInstance>() == 144);
 const _: () = assert!(std::mem::size_of::<GpuMaterial>() == 48);

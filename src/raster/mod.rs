@@ -1,6 +1,7 @@
 //! Host side of the compute rasterizer: the `#[repr(C)]` mirrors of the GLSL structs, the
 //! scene → buffer conversion, one small module per pass, and the frame loop.
 
+mod chunks;
 pub mod constants;
 mod frame;
 pub mod layout;

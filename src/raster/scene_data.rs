@@ -181,6 +181,10 @@ impl SceneData {
             num_triangles,
             piece_capacity: 0,
             list_capacity: 0,
+            triangle_base: 0,
+            shade_begin: 0,
+            shade_end: num_triangles,
+            write_background: 1,
         };
         Ok(SceneData {
             params,

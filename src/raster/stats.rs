@@ -11,6 +11,8 @@ pub struct FrameStats {
     pub height: u32,
     pub passes: Vec<PassTiming>,
     pub triangles_in: u64,
+    /// Chunks the frame was split into (1 unless a buffer would exceed the device limit).
+    pub chunks: u32,
     pub triangles_clipped: u64,
     pub clipped_pieces: u64,
     pub culled_zero_area: u64,
@@ -77,6 +79,13 @@ impl fmt::Display for FrameStats {
             self.culled_off_screen,
             self.culled_no_pixel_centre
         )?;
+        if self.chunks > 1 {
+            writeln!(
+                f,
+                "chunks: {} (the scene exceeds one storage buffer of this device)",
+                self.chunks
+            )?;
+        }
         writeln!(
             f,
             "tiles: {} of {} touched, {} tile-list entries",

@@ -6,7 +6,11 @@ use crate::gpu::{KernelId, Recorder, SpecValues};
 use crate::raster::constants::SHADE_GROUP_SIZE;
 
 pub fn record(rec: &mut Recorder<'_>, spec: SpecValues, width: u32, height: u32) -> Result<()> {
-    let groups = [width.div_ceil(SHADE_GROUP_SIZE), height.div_ceil(SHADE_GROUP_SIZE), 1];
+    let groups = [
+        width.div_ceil(SHADE_GROUP_SIZE),
+        height.div_ceil(SHADE_GROUP_SIZE),
+        1,
+    ];
     rec.dispatch(KernelId::Shade, spec, groups)?;
     rec.end_pass("shade")
 }
