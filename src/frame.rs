@@ -45,7 +45,46 @@ pub struct Frame {
     pub coverage: Option<Vec<[u32; 2]>>,
 }
 
+/// What a CPU renderer (the f64 reference, the analytic ray caster) found at one pixel.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PixelSample {
+    /// Final colour, clamped to [0, 1].
+    pub colour: [f32; 3],
+    pub rgb8: [u8; 3],
+    /// Visible triangle id, or [`NO_TRIANGLE`].
+    pub id: u32,
+    /// Front- and back-facing triangles covering the pixel.
+    pub hits: [u32; 2],
+}
+
 impl Frame {
+    /// Assembles a frame from per-pixel samples (row-major, row 0 at the top), keeping the
+    /// extra outputs `options` asks for.
+    pub fn from_samples(
+        width: u32,
+        height: u32,
+        samples: &[PixelSample],
+        options: &RenderOptions,
+    ) -> Frame {
+        Frame {
+            width,
+            height,
+            rgba8: samples
+                .iter()
+                .flat_map(|p| [p.rgb8[0], p.rgb8[1], p.rgb8[2], 255])
+                .collect(),
+            linear_rgb: options
+                .keep_linear
+                .then(|| samples.iter().map(|p| p.colour).collect()),
+            visibility: options
+                .keep_visibility
+                .then(|| samples.iter().map(|p| p.id).collect()),
+            coverage: options
+                .count_coverage
+                .then(|| samples.iter().map(|p| p.hits).collect()),
+        }
+    }
+
     /// The 8-bit RGB of pixel `(x, y)`.
     pub fn rgb8(&self, x: u32, y: u32) -> [u8; 3] {
         let i = ((y * self.width + x) * 4) as usize;

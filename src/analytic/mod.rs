@@ -288,14 +288,8 @@ fn pixel_ray(view: &View, clip_to_world_rel: &glam::DMat4, px: u32, py: u32) -> 
     (dir, dir.dot(view.forward_world))
 }
 
-/// What [`render`] finds at a pixel.
-#[derive(Clone, Copy, Debug, Default)]
-struct Pixel {
-    colour: [f32; 3],
-    rgb8: [u8; 3],
-    id: u32,
-    hits: [u32; 2],
-}
+/// What the per-pixel stage produces.
+type Pixel = crate::frame::PixelSample;
 
 /// Ray-casts `scene` at the options' size (see the module docs for the conventions).
 ///
@@ -371,23 +365,7 @@ pub fn render(scene: &AnalyticScene, options: &RenderOptions) -> Result<Frame> {
             }
         });
 
-    Ok(Frame {
-        width,
-        height,
-        rgba8: pixels
-            .iter()
-            .flat_map(|p| [p.rgb8[0], p.rgb8[1], p.rgb8[2], 255])
-            .collect(),
-        linear_rgb: options
-            .keep_linear
-            .then(|| pixels.iter().map(|p| p.colour).collect()),
-        visibility: options
-            .keep_visibility
-            .then(|| pixels.iter().map(|p| p.id).collect()),
-        coverage: options
-            .count_coverage
-            .then(|| pixels.iter().map(|p| p.hits).collect()),
-    })
+    Ok(Frame::from_samples(width, height, &pixels, options))
 }
 
 #[cfg(test)]

@@ -248,15 +248,7 @@ impl Bins {
 }
 
 /// What the per-pixel stage produces.
-#[derive(Clone, Copy, Debug, Default)]
-struct Pixel {
-    /// Final colour, clamped to [0, 1].
-    colour: [f32; 3],
-    rgb8: [u8; 3],
-    id: u32,
-    /// Front- and back-facing triangles covering the pixel.
-    hits: [u32; 2],
-}
+type Pixel = crate::frame::PixelSample;
 
 /// The visible piece at a pixel: smallest depth, then lowest id.
 #[derive(Clone, Copy)]
@@ -349,23 +341,7 @@ fn render_tiled(scene: &Scene, options: &RenderOptions, tile: u32) -> Result<Fra
             }
         });
 
-    Ok(Frame {
-        width,
-        height,
-        rgba8: pixels
-            .iter()
-            .flat_map(|p| [p.rgb8[0], p.rgb8[1], p.rgb8[2], 255])
-            .collect(),
-        linear_rgb: options
-            .keep_linear
-            .then(|| pixels.iter().map(|p| p.colour).collect()),
-        visibility: options
-            .keep_visibility
-            .then(|| pixels.iter().map(|p| p.id).collect()),
-        coverage: options
-            .count_coverage
-            .then(|| pixels.iter().map(|p| p.hits).collect()),
-    })
+    Ok(Frame::from_samples(width, height, &pixels, options))
 }
 
 #[cfg(test)]
