@@ -4,9 +4,7 @@ use super::args::{parse_size, ShadingArg};
 use crate::bench::plan::{parse_count, parse_scene_arg, Design, Preset, SceneArg, Sweep, Terms};
 use crate::bench::{charts, report, run, RunConfig};
 use crate::error::{Error, Result};
-use crate::gpu::DeviceSelector;
 use crate::scene::ShadingModel;
-use crate::RendererConfig;
 use clap::ValueEnum;
 use std::path::PathBuf;
 
@@ -185,14 +183,7 @@ pub fn run_bench(args: &BenchArgs) -> Result<()> {
     let config = RunConfig {
         meshes_dir: args.meshes.clone().unwrap_or_else(default_meshes_dir),
         scenes_explicit: args.scenes.is_some(),
-        renderer: RendererConfig {
-            device: args
-                .device
-                .as_deref()
-                .map(DeviceSelector::parse)
-                .unwrap_or_default(),
-            validation: args.validation,
-        },
+        renderer: super::renderer_config(args.device.as_deref(), args.validation),
         graphics: !args.no_graphics,
         reference: !args.no_reference,
         progress: true,

@@ -4,10 +4,9 @@
 use super::args::{Backend, InterpolationArg, RenderArgs, ShadingArg};
 use crate::error::Result;
 use crate::frame::RenderOptions;
-use crate::gpu::DeviceSelector;
 use crate::png_file::{check_png_path, write_png_atomically};
 use crate::scene::{self, Interpolation, Scene, ShadingModel};
-use crate::{GraphicsRenderer, Renderer, RendererConfig};
+use crate::{GraphicsRenderer, Renderer};
 use glam::Vec3;
 
 /// Default size for a mesh given on the command line.
@@ -106,17 +105,6 @@ fn assemble(args: &RenderArgs) -> Result<Assembled> {
     })
 }
 
-fn renderer_config(args: &RenderArgs) -> RendererConfig {
-    RendererConfig {
-        device: args
-            .device
-            .as_deref()
-            .map(DeviceSelector::parse)
-            .unwrap_or_default(),
-        validation: args.validation,
-    }
-}
-
 /// With `--validation`, any message of the layer fails the run.
 fn check_validation(messages: &[String]) -> Result<()> {
     if messages.is_empty() {
@@ -140,7 +128,10 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     let options = RenderOptions::new(width, height);
     let frame = match args.backend {
         Backend::Compute => {
-            let mut renderer = Renderer::new(&renderer_config(args))?;
+            let mut renderer = Renderer::new(&super::renderer_config(
+                args.device.as_deref(),
+                args.validation,
+            ))?;
             let (frame, stats) = renderer.render(&assembled.scene, &options)?;
             check_validation(&renderer.validation_messages())?;
             if args.stats {
@@ -149,7 +140,10 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             frame
         }
         Backend::VkGraphics => {
-            let mut renderer = GraphicsRenderer::new(&renderer_config(args))?;
+            let mut renderer = GraphicsRenderer::new(&super::renderer_config(
+                args.device.as_deref(),
+                args.validation,
+            ))?;
             let (frame, stats) = renderer.render(&assembled.scene, &options)?;
             check_validation(&renderer.validation_messages())?;
             if args.stats {
