@@ -798,9 +798,12 @@ fn toml_error(path: &str, text: &str, e: &toml::de::Error) -> Error {
     let before = &text[line_start..start];
     if let Some(eq) = before.rfind('=') {
         let key = before[..eq].trim_end();
+        // Just after the last character that cannot be part of a key (which may take
+        // several bytes in UTF-8).
         let key_start = key
-            .rfind(|c: char| !(c.is_alphanumeric() || c == '_' || c == '-' || c == '.'))
-            .map_or(0, |i| i + 1);
+            .char_indices()
+            .rfind(|&(_, c)| !(c.is_alphanumeric() || c == '_' || c == '-' || c == '.'))
+            .map_or(0, |(i, c)| i + c.len_utf8());
         let key = &key[key_start..];
         if !key.is_empty() && !message.contains(&format!("`{key}`")) {
             message = format!("`{key}`: {message}");
