@@ -363,7 +363,7 @@ fn ground_plane_1e7_crossing_the_near_plane() {
         ShadingModel::Gouraud,
         ShadingModel::Phong,
     ] {
-        let s = one_instance_scene(ground.clone(), shading, cam.clone());
+        let s = one_instance_scene(ground.clone(), shading, cam);
         let what = format!("1e7 ground plane ({shading:?})");
         let (gpu, _refr, stats) = check(&mut r, &s, (48, 32), &what);
         assert!(stats.triangles_clipped >= 1);
@@ -499,7 +499,7 @@ fn near_plane_behind_camera_and_eye_plane() {
             ShadingModel::Gouraud,
             ShadingModel::Phong,
         ] {
-            let s = one_instance_scene(m.clone(), shading, cam.clone());
+            let s = one_instance_scene(m.clone(), shading, cam);
             let what = format!("{what} ({shading:?})");
             let (gpu, _refr, stats) = check(&mut r, &s, size, &what);
             assert_eq!(covered_pixels(&gpu) > 0, visible, "{what}: coverage");
@@ -545,11 +545,7 @@ fn vertices_on_pixel_centres_and_tile_borders() {
                 }
             }
         }
-        let s = one_instance_scene(
-            flat_mesh(positions, tris),
-            ShadingModel::Gouraud,
-            cam.clone(),
-        );
+        let s = one_instance_scene(flat_mesh(positions, tris), ShadingModel::Gouraud, cam);
         let (gpu, _refr, _stats) = check(&mut r, &s, size, what);
         let (lo, hi) = (coords[0], coords[n - 1]);
         for y in 0..48u32 {
@@ -643,7 +639,7 @@ fn coplanar_overlaps_lower_id_wins() {
             ],
             mats.clone(),
             vec![key_light()],
-            cam.clone(),
+            cam,
         );
         s.ambient = Vec3::splat(0.3);
         s

@@ -141,7 +141,7 @@ fn ten_million_triangles_render_in_chunks_with_exact_coverage() {
 /// 5,000 large triangles (each 80–256 pixels across, so each spans hundreds of 8×8 tiles)
 /// at distinct depths, in shuffled depth order, with vertices on whole pixels.
 fn overlapping_scene(count: usize, size: u32) -> tileshade::Scene {
-    let mut rng = common::SplitMix64(0x5eed_0f_7113);
+    let mut rng = common::SplitMix64(0x005e_ed0f_7113);
     let mut order: Vec<usize> = (0..count).collect();
     for i in (1..count).rev() {
         order.swap(i, rng.range(0, i as i64) as usize);
