@@ -2,50 +2,10 @@
 //! flag, file or line, a non-zero exit and no output file; the same scene renders to the
 //! same bytes whatever lavapipe's thread count.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn tileshade() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_tileshade"))
-}
-
-fn scratch_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("tileshade-cli-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-/// True when a Vulkan device is usable; under CI=true a missing device is a failure.
-fn have_vulkan() -> bool {
-    let ok = tileshade::gpu::list_devices()
-        .map(|d| d.iter().any(|d| d.suitable.is_ok()))
-        .unwrap_or(false);
-    if !ok {
-        assert!(
-            std::env::var("CI").as_deref() != Ok("true"),
-            "no usable Vulkan device under CI=true: install mesa-vulkan-drivers"
-        );
-        eprintln!("skipping: no Vulkan device (install mesa-vulkan-drivers libvulkan1)");
-    }
-    ok
-}
-
-fn assert_fails_naming(out: &Output, needle: &str, output_file: &Path) {
-    assert!(
-        !out.status.success(),
-        "expected failure, stderr: {}",
-        stderr(out)
-    );
-    let err = stderr(out);
-    assert!(err.contains(needle), "stderr should name '{needle}': {err}");
-    assert!(!err.contains("panicked"), "no panics: {err}");
-    assert!(!output_file.exists(), "no output file may be left behind");
-}
+use common::cli::{assert_fails_naming, have_vulkan, scratch_dir, stderr, tileshade};
+use std::path::Path;
 
 #[test]
 fn bad_flags_are_named_and_leave_no_file() {
@@ -56,16 +16,24 @@ fn bad_flags_are_named_and_leave_no_file() {
         cmd.arg("render").args(args).arg("-o").arg(&out_png);
         cmd.output().unwrap()
     };
-    assert_fails_naming(&out(&["--size", "0x0"]), "--size", &out_png);
-    assert_fails_naming(&out(&["--size", "12"]), "--size", &out_png);
-    assert_fails_naming(&out(&["--fov", "-10"]), "--fov", &out_png);
-    assert_fails_naming(&out(&["--fov", "180"]), "--fov", &out_png);
-    assert_fails_naming(&out(&["--shading", "toon"]), "--shading", &out_png);
-    assert_fails_naming(&out(&["--eye", "1,2"]), "--eye", &out_png);
-    assert_fails_naming(&out(&["--crease-angle", "400"]), "--crease-angle", &out_png);
-    assert_fails_naming(&out(&["--size", "100000x10"]), "--size", &out_png);
+    assert_fails_naming(&out(&["--size", "0x0"]), &["--size"], &out_png);
+    assert_fails_naming(&out(&["--size", "12"]), &["--size"], &out_png);
+    assert_fails_naming(&out(&["--fov", "-10"]), &["--fov"], &out_png);
+    assert_fails_naming(&out(&["--fov", "180"]), &["--fov"], &out_png);
+    assert_fails_naming(&out(&["--shading", "toon"]), &["--shading"], &out_png);
+    assert_fails_naming(&out(&["--eye", "1,2"]), &["--eye"], &out_png);
+    assert_fails_naming(
+        &out(&["--crease-angle", "400"]),
+        &["--crease-angle"],
+        &out_png,
+    );
+    assert_fails_naming(&out(&["--size", "100000x10"]), &["--size"], &out_png);
     let missing = dir.join("missing.obj");
-    assert_fails_naming(&out(&[missing.to_str().unwrap()]), "missing.obj", &out_png);
+    assert_fails_naming(
+        &out(&[missing.to_str().unwrap()]),
+        &["missing.obj"],
+        &out_png,
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -77,7 +45,7 @@ fn bad_output_paths_are_named() {
         .unwrap();
     assert_fails_naming(
         &out,
-        "--output /no/such/folder/x.png",
+        &["--output /no/such/folder/x.png"],
         Path::new("/no/such/folder/x.png"),
     );
     let dir = scratch_dir("jpg");
@@ -87,7 +55,7 @@ fn bad_output_paths_are_named() {
         .arg(&jpg)
         .output()
         .unwrap();
-    assert_fails_naming(&out, ".png", &jpg);
+    assert_fails_naming(&out, &[".png"], &jpg);
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -112,7 +80,7 @@ fn bad_scene_files_name_the_line_and_key() {
             .arg(&out_png)
             .output()
             .unwrap();
-        assert_fails_naming(&out, needle, &out_png);
+        assert_fails_naming(&out, &[needle], &out_png);
         assert!(
             stderr(&out).contains(name),
             "the error names the file: {}",
@@ -135,7 +103,7 @@ fn malformed_obj_names_file_and_line() {
         .arg(&out_png)
         .output()
         .unwrap();
-    assert_fails_naming(&out, "broken.obj:4", &out_png);
+    assert_fails_naming(&out, &["broken.obj:4"], &out_png);
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

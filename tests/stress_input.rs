@@ -7,51 +7,11 @@
 //! TOML syntax errors and out-of-range face indices; src/scene/obj.rs unit-tests the
 //! loader itself on many of these files.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn tileshade() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_tileshade"))
-}
-
-fn scratch_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!(
-        "tileshade-stress-input-{name}-{}",
-        std::process::id()
-    ));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-/// True when a Vulkan device is usable; under CI=true a missing device is a failure.
-fn have_vulkan() -> bool {
-    let ok = tileshade::gpu::list_devices()
-        .map(|d| d.iter().any(|d| d.suitable.is_ok()))
-        .unwrap_or(false);
-    if !ok {
-        assert!(
-            std::env::var("CI").as_deref() != Ok("true"),
-            "no usable Vulkan device under CI=true: install mesa-vulkan-drivers"
-        );
-        eprintln!("no Vulkan device: rendering with --backend reference instead");
-    }
-    ok
-}
-
-fn assert_fails_naming(out: &Output, needles: &[&str], output_file: &Path) {
-    let err = stderr(out);
-    assert!(!out.status.success(), "expected failure, stderr: {err}");
-    for needle in needles {
-        assert!(err.contains(needle), "stderr should name '{needle}': {err}");
-    }
-    assert!(!err.contains("panicked"), "no panics: {err}");
-    assert!(!output_file.exists(), "no output file may be left behind");
-}
+use common::cli::{assert_fails_naming, have_vulkan, scratch_dir, stderr, tileshade};
+use std::path::Path;
+use std::process::Output;
 
 /// `tileshade render MESH -o OUT --size 64x48` (on the reference backend without Vulkan).
 fn render_mesh(mesh: &Path, out_png: &Path) -> Output {

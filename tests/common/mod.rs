@@ -6,6 +6,8 @@
 
 #![allow(dead_code)]
 
+pub mod cli;
+
 use glam::{DVec3, Mat4, Vec3};
 use std::path::PathBuf;
 use tileshade::{
