@@ -23,6 +23,18 @@ uint shading_model_of(uint vertex_index) {
     return instances[vertices_in[vertex_index].instance].info.x;
 }
 
+// Camera-relative world direction of the pixel ray, scaled to reach view depth 1.
+vec3 pixel_ray(vec3 p_ndc) {
+    return params.forward_world.xyz + p_ndc.x * params.ray_right.xyz + p_ndc.y * params.ray_down.xyz;
+}
+
+// View depth of a depth-buffer value (Vulkan: z = 0 at near, 1 at far).
+float view_depth_of(float z) {
+    float n = params.clip_range.x;
+    float f = params.clip_range.y;
+    return n * f / (f - z * (f - n));
+}
+
 void main() {
     uint px = gl_GlobalInvocationID.x;
     uint py = gl_GlobalInvocationID.y;
@@ -73,6 +85,12 @@ void main() {
             intensity = bary.x * v0.gouraud.xyz + bary.y * v1.gouraud.xyz + bary.z * v2.gouraud.xyz;
         } else {
             vec3 p_world_rel = bary.x * v0.world_rel.xyz + bary.y * v1.world_rel.xyz + bary.z * v2.world_rel.xyz;
+            float reach = max(length(v0.world_rel.xyz), max(length(v1.world_rel.xyz), length(v2.world_rel.xyz)));
+            if (reach > 1e4 * max(length(p_world_rel), params.clip_range.x)) {
+                // Vertices far away, point near the eye: the sum above cancelled in f32.
+                // Rebuild the point from the pixel ray and the depth the raster kept.
+                p_world_rel = pixel_ray(p_ndc) * view_depth_of(uintBitsToFloat(key_words.y));
+            }
             vec3 n = bary.x * v0.normal_world.xyz + bary.y * v1.normal_world.xyz + bary.z * v2.normal_world.xyz;
             float n_len = length(n);
             if (n_len > 0.0) {

@@ -41,6 +41,11 @@ struct FrameParams {
     uint shade_begin;
     uint shade_end;
     uint write_background;
+    // The pixel ray in camera-relative world space: forward_world + x_ndc ray_right +
+    // y_ndc ray_down reaches view depth 1; clip_range: near, far.
+    vec4 ray_right;
+    vec4 ray_down;
+    vec4 clip_range;
 };
 
 struct VertexIn {

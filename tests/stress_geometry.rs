@@ -330,7 +330,6 @@ fn triangles_much_larger_than_the_screen() {
 
 /// Phong shading of a triangle with coordinates of ±1e7 (the same triangle as above).
 #[test]
-#[ignore = "bug: Phong shading of triangles with coordinates >= 1e5 differs from the reference (f32 interpolation of world positions)"]
 fn phong_triangle_with_coordinates_1e7() {
     let mut r = gpu_or_skip!();
     for k in [1e5f32, 1e6, 1e7] {

@@ -28,6 +28,13 @@ pub struct GpuFrameParams {
     pub shade_end: u32,
     /// ... and the uncovered pixels when this is not 0.
     pub write_background: u32,
+    /// Camera right · tan(fov/2) · aspect: the pixel ray is
+    /// `forward + x_ndc ray_right + y_ndc ray_down` (view depth 1).
+    pub ray_right: [f32; 4],
+    /// Camera down · tan(fov/2).
+    pub ray_down: [f32; 4],
+    /// near, far
+    pub clip_range: [f32; 4],
 }
 
 #[repr(C)]
@@ -71,7 +78,7 @@ pub const VERTEX_OUT_SIZE: u64 = 64;
 /// Size of `TriRecord` in GLSL.
 pub const TRI_RECORD_SIZE: u64 = 96;
 
-const _: () = assert!(std::mem::size_of::<GpuFrameParams>() == 192);
+const _: () = assert!(std::mem::size_of::<GpuFrameParams>() == 240);
 const _: () = assert!(std::mem::size_of::<GpuVertexIn>() == 32);
 const _: () = assert!(std::mem::size_of::<GpuInstance>() == 144);
 const _: () = assert!(std::mem::size_of::<GpuMaterial>() == 48);

@@ -163,6 +163,13 @@ impl SceneData {
             cull_back: scene.cull_back_faces,
         };
 
+        // The pixel ray, consistent with Camera::view_to_clip (y points down the image).
+        let forward = camera.forward_world();
+        let right = forward.cross(camera.up_world).normalize_or_zero();
+        let up = right.cross(forward);
+        let tan_half = (camera.fov_y_degrees.to_radians() * 0.5).tan();
+        let ray_right = right * (tan_half * aspect);
+        let ray_down = -up * tan_half;
         let cue = scene.depth_cue;
         let params = GpuFrameParams {
             world_rel_to_clip: mat4_cols(camera.world_rel_to_clip(aspect)),
@@ -185,6 +192,9 @@ impl SceneData {
             shade_begin: 0,
             shade_end: num_triangles,
             write_background: 1,
+            ray_right: vec4(ray_right, 0.0),
+            ray_down: vec4(ray_down, 0.0),
+            clip_range: [camera.near, camera.far, 0.0, 0.0],
         };
         Ok(SceneData {
             params,
