@@ -15,6 +15,23 @@ pub struct RenderOptions {
 }
 
 impl RenderOptions {
+    /// Errors naming `--size` unless both sides are at least 1 and at most `max_side`
+    /// (the device's largest viewport; `u32::MAX` for the CPU renderers).
+    pub fn check_size(&self, max_side: u32) -> crate::Result<()> {
+        let (w, h) = (self.width, self.height);
+        if w == 0 || h == 0 {
+            return Err(crate::Error::invalid(format!(
+                "--size {w}x{h}: width and height must be at least 1"
+            )));
+        }
+        if w > max_side || h > max_side {
+            return Err(crate::Error::invalid(format!(
+                "--size {w}x{h}: this device renders at most {max_side} pixels on a side"
+            )));
+        }
+        Ok(())
+    }
+
     /// Options for an image of `width × height` with no extra outputs.
     pub fn new(width: u32, height: u32) -> Self {
         RenderOptions {

@@ -58,7 +58,7 @@ impl GraphicsRenderer {
         options: &RenderOptions,
     ) -> Result<(Frame, GraphicsStats)> {
         let start = std::time::Instant::now();
-        check_size(options, self.ctx.info.max_image_dimension)?;
+        options.check_size(self.ctx.info.max_image_dimension)?;
         if let Some(bad) = scene
             .instances
             .iter()
@@ -148,22 +148,6 @@ impl GraphicsRenderer {
 fn quantized_background(background: [f32; 4]) -> [f32; 4] {
     let q = |c: f32| (c.clamp(0.0, 1.0) * 255.0 + 0.5).floor() / 255.0;
     [q(background[0]), q(background[1]), q(background[2]), 1.0]
-}
-
-fn check_size(options: &RenderOptions, max_dimension: u32) -> Result<()> {
-    if options.width == 0 || options.height == 0 {
-        return Err(Error::invalid(format!(
-            "--size {}x{}: width and height must be at least 1",
-            options.width, options.height
-        )));
-    }
-    if options.width > max_dimension || options.height > max_dimension {
-        return Err(Error::invalid(format!(
-            "--size {}x{}: this device renders at most {max_dimension} pixels on a side",
-            options.width, options.height
-        )));
-    }
-    Ok(())
 }
 
 #[cfg(test)]

@@ -44,7 +44,7 @@ impl Renderer {
         scene: &Scene,
         options: &RenderOptions,
     ) -> Result<(Frame, FrameStats)> {
-        check_size(options, self.ctx.info.max_image_dimension)?;
+        options.check_size(self.ctx.info.max_image_dimension)?;
         let mut data = SceneData::new(scene, options.width, options.height)?;
         if let Some(bad) = scene
             .instances
@@ -83,20 +83,4 @@ impl Renderer {
     pub fn validation_enabled(&self) -> bool {
         self.ctx.validation_enabled()
     }
-}
-
-fn check_size(options: &RenderOptions, max_dimension: u32) -> Result<()> {
-    if options.width == 0 || options.height == 0 {
-        return Err(Error::invalid(format!(
-            "--size {}x{}: width and height must be at least 1",
-            options.width, options.height
-        )));
-    }
-    if options.width > max_dimension || options.height > max_dimension {
-        return Err(Error::invalid(format!(
-            "--size {}x{}: this device renders at most {max_dimension} pixels on a side",
-            options.width, options.height
-        )));
-    }
-    Ok(())
 }

@@ -301,11 +301,7 @@ type Pixel = crate::frame::PixelSample;
 /// Errors: a width or height of 0, an invalid surface, camera, light or material.
 pub fn render(scene: &AnalyticScene, options: &RenderOptions) -> Result<Frame> {
     let (width, height) = (options.width, options.height);
-    if width == 0 || height == 0 {
-        return Err(Error::invalid(format!(
-            "--size {width}x{height}: width and height must be at least 1"
-        )));
-    }
+    options.check_size(u32::MAX)?;
     scene.surface.validate()?;
     let lighting = scene.lighting_scene();
     crate::scene::validate(&lighting)?;

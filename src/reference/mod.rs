@@ -128,13 +128,7 @@ struct Prepared {
 }
 
 fn validate_options(options: &RenderOptions) -> Result<()> {
-    if options.width == 0 || options.height == 0 {
-        return Err(Error::invalid(format!(
-            "--size {}x{}: width and height must be at least 1",
-            options.width, options.height
-        )));
-    }
-    Ok(())
+    options.check_size(u32::MAX)
 }
 
 /// Checks the mesh invariants the renderer relies on (instead of panicking on them).
