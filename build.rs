@@ -45,11 +45,16 @@ fn stage_of(path: &Path) -> Option<ShaderStage> {
     }
 }
 
+/// Extra builds of a shader with one more `#define`: (file name, variant suffix, define).
+/// The variant lands in `$OUT_DIR/<file>.<suffix>.spv`.
+const VARIANTS: &[(&str, &str, &str)] = &[("setup.comp", "f64", "CLIP_F64")];
+
 fn compile(
     compiler: &Compiler,
     dir: &Path,
     path: &Path,
     stage: ShaderStage,
+    extra_define: Option<&str>,
 ) -> Result<Vec<u32>, String> {
     let text = fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let source = ShaderSource::from(text);
@@ -69,11 +74,14 @@ fn compile(
         .iter()
         .map(|(_, v)| format!("{v}u"))
         .collect();
-    let defines: Vec<(&str, Option<&str>)> = constants::GLSL_DEFINES
+    let mut defines: Vec<(&str, Option<&str>)> = constants::GLSL_DEFINES
         .iter()
         .zip(&values)
         .map(|((name, _), value)| (*name, Some(value.as_str())))
         .collect();
+    if let Some(name) = extra_define {
+        defines.push((name, Some("1")));
+    }
     let input = ShaderInput::new(
         &source,
         stage,
@@ -115,16 +123,24 @@ fn main() {
         let Some(stage) = stage_of(path) else {
             continue;
         };
-        match compile(compiler, &dir, path, stage) {
-            Ok(words) => {
-                let name = path
-                    .file_name()
-                    .and_then(|n| n.to_str())
-                    .unwrap_or("shader");
-                let bytes: Vec<u8> = words.iter().flat_map(|w| w.to_le_bytes()).collect();
-                fs::write(out_dir.join(format!("{name}.spv")), bytes).expect("OUT_DIR is writable");
+        let name = path
+            .file_name()
+            .and_then(|n| n.to_str())
+            .unwrap_or("shader");
+        let mut builds = vec![(format!("{name}.spv"), None)];
+        for (file, suffix, define) in VARIANTS {
+            if *file == name {
+                builds.push((format!("{name}.{suffix}.spv"), Some(*define)));
             }
-            Err(message) => failures.push(with_file_names(&message, path)),
+        }
+        for (output, define) in builds {
+            match compile(compiler, &dir, path, stage, define) {
+                Ok(words) => {
+                    let bytes: Vec<u8> = words.iter().flat_map(|w| w.to_le_bytes()).collect();
+                    fs::write(out_dir.join(output), bytes).expect("OUT_DIR is writable");
+                }
+                Err(message) => failures.push(with_file_names(&message, path)),
+            }
         }
     }
     if !failures.is_empty() {

@@ -5,6 +5,18 @@
 // flat shading, the one colour of the triangle. Rules: docs/RULES.md §2–§5, §7.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
+// Built twice (build.rs): plain, and with CLIP_F64 for devices with shaderFloat64, where a
+// triangle that needs clipping has its clip coordinates recomputed, clipped, projected and
+// snapped in f64: clip coordinates of vertices ~1e7 away are only good to about ±0.5 in
+// f32, too coarse to place a cut at the near plane (w = near).
+#ifdef CLIP_F64
+#extension GL_EXT_shader_explicit_arithmetic_types_float64 : require
+#define CLIP_VEC dvec4
+#define CLIP_FLOAT double
+#else
+#define CLIP_VEC vec4
+#define CLIP_FLOAT float
+#endif
 #include "common.glsl"
 #include "lighting.glsl"
 
@@ -33,9 +45,11 @@ void write_empty(uint record_index, uint tri_id) {
 int64_t floor_subpixel(int64_t v) { return v >> SUBPIXEL_BITS; }
 int64_t ceil_subpixel(int64_t v) { return -((-v) >> SUBPIXEL_BITS); }
 
-// Sets up one (possibly clipped) triangle in record slot `record_index`.
-void emit(uint record_index, uint tri_id, vec4 clip0, vec4 clip1, vec4 clip2) {
-    vec4 clip[3] = vec4[3](clip0, clip1, clip2);
+// Sets up one (possibly clipped) triangle in record slot `record_index`. An unclipped
+// triangle (`clipped` false) is projected and snapped in f32 exactly as RULES §3 says;
+// clipped pieces in CLIP_FLOAT.
+void emit(uint record_index, uint tri_id, CLIP_VEC clip0, CLIP_VEC clip1, CLIP_VEC clip2, bool clipped) {
+    CLIP_VEC clip[3] = CLIP_VEC[3](clip0, clip1, clip2);
     float half_w = 0.5 * float(params.width);
     float half_h = 0.5 * float(params.height);
     int64_t sx[3];
@@ -47,11 +61,20 @@ void emit(uint record_index, uint tri_id, vec4 clip0, vec4 clip1, vec4 clip2) {
             atomicAdd(counters[COUNTER_CULLED_ZERO_AREA], 1u);
             return;
         }
-        float x_fb = (clip[i].x / clip[i].w) * half_w + half_w;
-        float y_fb = (clip[i].y / clip[i].w) * half_h + half_h;
-        depth_fb[i] = clip[i].z / clip[i].w;
-        sx[i] = int64_t(roundEven(x_fb * SUBPIXEL_SCALE));
-        sy[i] = int64_t(roundEven(y_fb * SUBPIXEL_SCALE));
+        if (clipped) {
+            CLIP_FLOAT x_fb = (clip[i].x / clip[i].w) * CLIP_FLOAT(half_w) + CLIP_FLOAT(half_w);
+            CLIP_FLOAT y_fb = (clip[i].y / clip[i].w) * CLIP_FLOAT(half_h) + CLIP_FLOAT(half_h);
+            depth_fb[i] = float(clip[i].z / clip[i].w);
+            sx[i] = int64_t(roundEven(x_fb * CLIP_FLOAT(SUBPIXEL_SCALE)));
+            sy[i] = int64_t(roundEven(y_fb * CLIP_FLOAT(SUBPIXEL_SCALE)));
+        } else {
+            vec4 c = vec4(clip[i]);
+            float x_fb = (c.x / c.w) * half_w + half_w;
+            float y_fb = (c.y / c.w) * half_h + half_h;
+            depth_fb[i] = c.z / c.w;
+            sx[i] = int64_t(roundEven(x_fb * SUBPIXEL_SCALE));
+            sy[i] = int64_t(roundEven(y_fb * SUBPIXEL_SCALE));
+        }
     }
     int64_t area2 = (sx[1] - sx[0]) * (sy[2] - sy[0]) - (sx[2] - sx[0]) * (sy[1] - sy[0]);
     if (i64_zero(area2)) {
@@ -135,14 +158,14 @@ void emit(uint record_index, uint tri_id, vec4 clip0, vec4 clip1, vec4 clip2) {
     records[record_index] = rec;
 }
 
-float plane_distance(vec4 v, uint plane) {
+CLIP_FLOAT plane_distance(CLIP_VEC v, uint plane) {
     switch (plane) {
         case 0u: return v.z;
         case 1u: return v.w - v.z;
-        case 2u: return v.x + GUARD * v.w;
-        case 3u: return GUARD * v.w - v.x;
-        case 4u: return v.y + GUARD * v.w;
-        default: return GUARD * v.w - v.y;
+        case 2u: return v.x + CLIP_FLOAT(GUARD) * v.w;
+        case 3u: return CLIP_FLOAT(GUARD) * v.w - v.x;
+        case 4u: return v.y + CLIP_FLOAT(GUARD) * v.w;
+        default: return CLIP_FLOAT(GUARD) * v.w - v.y;
     }
 }
 
@@ -200,32 +223,44 @@ void main() {
         return;
     }
     bool needs_clip = false;
+    CLIP_VEC d0 = CLIP_VEC(c0);
+    CLIP_VEC d1 = CLIP_VEC(c1);
+    CLIP_VEC d2 = CLIP_VEC(c2);
     for (uint plane = 0u; plane < 6u; plane++) {
-        needs_clip = needs_clip || plane_distance(c0, plane) < 0.0 || plane_distance(c1, plane) < 0.0
-            || plane_distance(c2, plane) < 0.0;
+        needs_clip = needs_clip || plane_distance(d0, plane) < 0.0 || plane_distance(d1, plane) < 0.0
+            || plane_distance(d2, plane) < 0.0;
     }
-    vec4 poly[MAX_POLY];
-    poly[0] = c0;
-    poly[1] = c1;
-    poly[2] = c2;
+#ifdef CLIP_F64
+    if (needs_clip) {
+        // The same transform as vertex.comp, in f64.
+        dmat4 to_clip = dmat4(params.world_rel_to_clip);
+        d0 = to_clip * dvec4(dvec3(vertices_out[i0].world_rel.xyz), 1.0);
+        d1 = to_clip * dvec4(dvec3(vertices_out[i1].world_rel.xyz), 1.0);
+        d2 = to_clip * dvec4(dvec3(vertices_out[i2].world_rel.xyz), 1.0);
+    }
+#endif
+    CLIP_VEC poly[MAX_POLY];
+    poly[0] = d0;
+    poly[1] = d1;
+    poly[2] = d2;
     uint count = 3u;
     if (needs_clip) {
         // Sutherland–Hodgman against the six planes; the pieces go after the originals.
         write_empty(tri, tri);
         atomicAdd(counters[COUNTER_CLIPPED], 1u);
-        vec4 next[MAX_POLY];
+        CLIP_VEC next[MAX_POLY];
         [[dont_unroll]] for (uint plane = 0u; plane < 6u; plane++) {
             uint out_count = 0u;
             [[dont_unroll]] for (uint i = 0u; i < count; i++) {
-                vec4 a = poly[i];
-                vec4 b = poly[(i + 1u) % count];
-                float da = plane_distance(a, plane);
-                float db = plane_distance(b, plane);
+                CLIP_VEC a = poly[i];
+                CLIP_VEC b = poly[(i + 1u) % count];
+                CLIP_FLOAT da = plane_distance(a, plane);
+                CLIP_FLOAT db = plane_distance(b, plane);
                 if (da >= 0.0 && out_count < MAX_POLY) {
                     next[out_count++] = a;
                 }
                 if ((da >= 0.0) != (db >= 0.0) && out_count < MAX_POLY) {
-                    float t = da / (da - db);
+                    CLIP_FLOAT t = da / (da - db);
                     next[out_count++] = a + t * (b - a);
                 }
             }
@@ -245,6 +280,6 @@ void main() {
             }
             record_index = params.num_triangles + slot;
         }
-        emit(record_index, params.triangle_base + tri, poly[0], poly[i], poly[i + 1u]);
+        emit(record_index, params.triangle_base + tri, poly[0], poly[i], poly[i + 1u], needs_clip);
     }
 }

@@ -337,9 +337,11 @@ fn phong_triangle_with_coordinates_1e7() {
     }
 }
 
-/// A ±1e7 ground plane seen at a grazing angle, crossing the near plane.
+/// A ±1e7 ground plane seen at a grazing angle, crossing the near plane. Its f32 clip
+/// coordinates (good to ±0.5) cannot place the near-plane cut at w = 0.05: setup
+/// recomputes and clips such triangles in f64 where the device has shaderFloat64 (lavapipe
+/// has), which this test needs.
 #[test]
-#[ignore = "bug: a ±1e7 ground quad crossing near and far planes loses most of its pixels on the GPU (1056 of 1536 px uncovered)"]
 fn ground_plane_1e7_crossing_the_near_plane() {
     let mut r = gpu_or_skip!();
     let g = 1e7f32;

@@ -47,6 +47,8 @@ pub struct DeviceInfo {
     pub subpixel_bits: u32,
     pub timestamp_period_ns: f32,
     pub suitable: std::result::Result<(), String>,
+    /// `shaderFloat64`: setup then clips in f64 (see shaders/setup.comp).
+    pub shader_float64: bool,
 }
 
 /// Owns the instance (and the debug messenger); destroyed last.
@@ -217,6 +219,9 @@ fn describe(instance: &ash::Instance, index: usize, physical: vk::PhysicalDevice
         subpixel_bits: props.limits.sub_pixel_precision_bits,
         timestamp_period_ns: props.limits.timestamp_period,
         suitable: check_suitable(instance, physical, &props),
+        // SAFETY: feature query on an enumerated physical device.
+        shader_float64: unsafe { instance.get_physical_device_features(physical) }.shader_float64
+            == vk::TRUE,
     }
 }
 
@@ -355,7 +360,9 @@ impl GpuContext {
         let queue_info = [vk::DeviceQueueCreateInfo::default()
             .queue_family_index(queue_family)
             .queue_priorities(&priorities)];
-        let features = vk::PhysicalDeviceFeatures::default().shader_int64(true);
+        let features = vk::PhysicalDeviceFeatures::default()
+            .shader_int64(true)
+            .shader_float64(info.shader_float64);
         let device_info = vk::DeviceCreateInfo::default()
             .queue_create_infos(&queue_info)
             .enabled_features(&features);

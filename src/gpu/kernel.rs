@@ -63,9 +63,13 @@ impl KernelId {
         }
     }
 
-    fn spirv(self) -> &'static [u8] {
+    /// The SPIR-V of the kernel; `float64` picks setup's variant that clips in f64.
+    fn spirv(self, float64: bool) -> &'static [u8] {
         match self {
             KernelId::Vertex => include_bytes!(concat!(env!("OUT_DIR"), "/vertex.comp.spv")),
+            KernelId::Setup if float64 => {
+                include_bytes!(concat!(env!("OUT_DIR"), "/setup.comp.f64.spv"))
+            }
             KernelId::Setup => include_bytes!(concat!(env!("OUT_DIR"), "/setup.comp.spv")),
             KernelId::BinCount => include_bytes!(concat!(env!("OUT_DIR"), "/bin_count.comp.spv")),
             KernelId::BinScan => include_bytes!(concat!(env!("OUT_DIR"), "/bin_scan.comp.spv")),
@@ -136,6 +140,8 @@ pub struct KernelCache {
     pub(crate) pipeline_layout: vk::PipelineLayout,
     pipelines: HashMap<(KernelId, SpecValues), vk::Pipeline>,
     modules: HashMap<KernelId, vk::ShaderModule>,
+    /// The device has shaderFloat64 (enabled at device creation).
+    float64: bool,
 }
 
 impl KernelCache {
@@ -179,6 +185,7 @@ impl KernelCache {
             pipeline_layout,
             pipelines: HashMap::new(),
             modules: HashMap::new(),
+            float64: ctx.info.shader_float64,
         })
     }
 
@@ -187,7 +194,7 @@ impl KernelCache {
             return Ok(*m);
         }
         // Destroyed in Drop.
-        let module = create_shader_module(&self.owner.device, kernel.spirv())?;
+        let module = create_shader_module(&self.owner.device, kernel.spirv(self.float64))?;
         self.modules.insert(kernel, module);
         Ok(module)
     }
