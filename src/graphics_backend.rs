@@ -59,18 +59,6 @@ impl GraphicsRenderer {
     ) -> Result<(Frame, GraphicsStats)> {
         let start = std::time::Instant::now();
         options.check_size(self.ctx.info.max_image_dimension)?;
-        if let Some(bad) = scene
-            .instances
-            .iter()
-            .find(|i| i.mesh.material as usize >= scene.materials.len())
-        {
-            return Err(Error::invalid(format!(
-                "mesh '{}' uses material {} but the scene has {} materials",
-                bad.mesh.name,
-                bad.mesh.material,
-                scene.materials.len()
-            )));
-        }
         let mut data = SceneData::new(scene, options.width, options.height)?;
         data.features.keep_linear = options.keep_linear;
         data.features.count_coverage = false;

@@ -1,6 +1,6 @@
 //! The public entry point of the compute rasterizer.
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::frame::{Frame, RenderOptions};
 use crate::gpu::{DeviceSelector, GpuContext, KernelCache};
 use crate::raster::{run_frame, FrameStats, SceneData};
@@ -46,18 +46,6 @@ impl Renderer {
     ) -> Result<(Frame, FrameStats)> {
         options.check_size(self.ctx.info.max_image_dimension)?;
         let mut data = SceneData::new(scene, options.width, options.height)?;
-        if let Some(bad) = scene
-            .instances
-            .iter()
-            .find(|i| i.mesh.material as usize >= scene.materials.len())
-        {
-            return Err(Error::invalid(format!(
-                "mesh '{}' uses material {} but the scene has {} materials",
-                bad.mesh.name,
-                bad.mesh.material,
-                scene.materials.len()
-            )));
-        }
         run_frame(
             &self.ctx,
             &mut self.kernels,

@@ -24,7 +24,7 @@ pub use intersect::{ray_hits, Hit};
 pub use tessellate::tessellate;
 
 use crate::error::{Error, Result};
-use crate::frame::{Frame, RenderOptions, NO_TRIANGLE};
+use crate::frame::{Frame, RenderOptions};
 use crate::reference::geometry::View;
 use crate::reference::interpolation::pixel_ndc;
 use crate::reference::{shade_point, shading};
@@ -309,15 +309,7 @@ pub fn render(scene: &AnalyticScene, options: &RenderOptions) -> Result<Frame> {
     let view = View::new(&scene.camera, width, height);
     let clip_to_world_rel = view.world_rel_to_clip.inverse();
     let (near, far) = (f64::from(scene.camera.near), f64::from(scene.camera.far));
-    let background = {
-        let c = shading::final_colour(scene.background.as_dvec3());
-        Pixel {
-            colour: c.as_vec3().to_array(),
-            rgb8: c.to_array().map(shading::quantize),
-            id: NO_TRIANGLE,
-            hits: [0, 0],
-        }
-    };
+    let background = shading::background_sample(scene.background);
 
     let shade_pixel = |px: u32, py: u32| -> Pixel {
         let (dir, depth_per_t) = pixel_ray(&view, &clip_to_world_rel, px, py);

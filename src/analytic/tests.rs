@@ -2,6 +2,7 @@
 //! renderers against them.
 
 use super::*;
+use crate::frame::NO_TRIANGLE;
 use crate::metrics::compare;
 use crate::reference;
 

@@ -70,7 +70,21 @@ fn count_u32(n: usize, what: &str) -> Result<u32> {
 }
 
 impl SceneData {
+    /// Errors when a mesh names a material the scene lacks (the kernels index the
+    /// material buffer with it).
     pub fn new(scene: &Scene, width: u32, height: u32) -> Result<Self> {
+        if let Some(bad) = scene
+            .instances
+            .iter()
+            .find(|i| i.mesh.material as usize >= scene.materials.len())
+        {
+            return Err(Error::invalid(format!(
+                "mesh '{}' uses material {} but the scene has {} materials",
+                bad.mesh.name,
+                bad.mesh.material,
+                scene.materials.len()
+            )));
+        }
         let camera = &scene.camera;
         let eye = camera.eye_world.as_dvec3();
         let aspect = width as f32 / height as f32;

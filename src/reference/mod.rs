@@ -315,15 +315,7 @@ fn render_tiled(scene: &Scene, options: &RenderOptions, tile: u32) -> Result<Fra
     let prepared = prepare(scene, width, height)?;
     let bins = Bins::new(&prepared.pieces, width, height, tile);
 
-    let background = {
-        let c = shading::final_colour(scene.background.as_dvec3());
-        Pixel {
-            colour: c.as_vec3().to_array(),
-            rgb8: c.to_array().map(shading::quantize),
-            id: NO_TRIANGLE,
-            hits: [0, 0],
-        }
-    };
+    let background = shading::background_sample(scene.background);
     let mut pixels = vec![Pixel::default(); width as usize * height as usize];
     pixels
         .par_chunks_mut(width as usize)

@@ -2,6 +2,7 @@
 //!
 //! All positions are camera-relative world positions: the eye is at the origin.
 
+use crate::frame::{PixelSample, NO_TRIANGLE};
 use crate::scene::{DepthCue, Light, LightKind, Material, Scene};
 use glam::DVec3;
 
@@ -105,6 +106,17 @@ pub fn final_colour(i: DVec3) -> DVec3 {
 /// The 8-bit value `floor(255 c + 0.5)` of a channel in `[0, 1]`.
 pub fn quantize(c: f64) -> u8 {
     (255.0 * c + 0.5).floor() as u8
+}
+
+/// The sample of a pixel no surface covers: the background colour, not depth-cued.
+pub fn background_sample(background: glam::Vec3) -> PixelSample {
+    let c = final_colour(background.as_dvec3());
+    PixelSample {
+        colour: c.as_vec3().to_array(),
+        rgb8: c.to_array().map(quantize),
+        id: NO_TRIANGLE,
+        hits: [0, 0],
+    }
 }
 
 #[cfg(test)]
