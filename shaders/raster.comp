@@ -88,9 +88,10 @@ void main() {
     float origin_fy = float(tile_y0) + 0.5;
 
     uint pixel = py * params.width + px;
-    if (in_image) {
+    if (in_image && (params.frame_flags & FRAME_MERGE_VISIBILITY) != 0u) {
         // Earlier chunks of a chunked frame left their nearest triangle here (the buffer
-        // starts cleared to the empty key).
+        // starts cleared to the empty key). A frame of one chunk starts from the empty key: the
+        // buffer is then not cleared, and only the tiles raster writes are ever read.
         uvec2 previous = unpackUint2x32(visibility[pixel]);
         best_id = previous.x;
         best_depth = previous.y;

@@ -1,6 +1,11 @@
 #version 460
-// Shade: one invocation per pixel, doing work only where the visibility buffer holds a
-// triangle. Perspective-correct (or affine) barycentrics of the original triangle from its
+// Shade: one workgroup per tile, one invocation per pixel, doing work only where the
+// visibility buffer holds a triangle. By default the workgroups are the active tiles of
+// bin_scan's list (the same indirect dispatch as raster; the host has filled the image with
+// the background, so empty tiles cost nothing); with FRAME_SHADE_ALL_TILES every tile of the
+// image. (llvmpipe runs the branches of a SIMD row under a mask rather than skipping them, so
+// a pixel nobody covers costs as much as a lit one when it shares a row with one: launching
+// only the active tiles is what makes empty image area free.) Perspective-correct (or affine) barycentrics of the original triangle from its
 // clip coordinates (docs/RULES.md §6), then flat / Gouraud / Phong, depth cue, clamp → RGBA8.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
@@ -8,7 +13,7 @@
 #include "common.glsl"
 #include "lighting.glsl"
 
-layout(local_size_x = SHADE_GROUP_SIZE, local_size_y = SHADE_GROUP_SIZE) in;
+layout(local_size_x = TILE_SIZE, local_size_y = TILE_SIZE) in;
 
 uint pack_rgba8(vec3 colour) {
     uvec3 c = uvec3(floor(colour * 255.0 + 0.5));
@@ -36,8 +41,18 @@ float view_depth_of(float z) {
 }
 
 void main() {
-    uint px = gl_GlobalInvocationID.x;
-    uint py = gl_GlobalInvocationID.y;
+    uint tile;
+    if ((params.frame_flags & FRAME_SHADE_ALL_TILES) != 0u) {
+        tile = gl_WorkGroupID.y * params.tiles_x + gl_WorkGroupID.x;
+    } else {
+        uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
+        if (group >= raster_dispatch[3]) {
+            return;   // the last row of a dispatch split over y
+        }
+        tile = active_tiles[group];
+    }
+    uint px = (tile % params.tiles_x) * TILE_SIZE + gl_LocalInvocationID.x;
+    uint py = (tile / params.tiles_x) * TILE_SIZE + gl_LocalInvocationID.y;
     if (px >= params.width || py >= params.height) {
         return;
     }
@@ -49,7 +64,7 @@ void main() {
     if (subgroupElect() && shaded != 0u) {
         atomicAdd(counters[COUNTER_PIXELS_COVERED], shaded);
     }
-    if (!mine && !(empty && params.write_background != 0u)) {
+    if (!mine && !(empty && (params.frame_flags & FRAME_WRITE_BACKGROUND) != 0u)) {
         return;   // another chunk of a chunked frame shades this pixel
     }
     vec3 colour = params.background.xyz;

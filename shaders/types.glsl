@@ -35,12 +35,13 @@ struct FrameParams {
     uint list_capacity;
     // Chunked frames (meshes larger than one storage buffer): this chunk's triangles are
     // ids triangle_base .. triangle_base + num_triangles - 1 of the whole scene; shade
-    // lights the pixels whose visible id is in [shade_begin, shade_end), and the
-    // background too when write_background != 0.
+    // lights the pixels whose visible id is in [shade_begin, shade_end). frame_flags: the
+    // FRAME_* bits of src/raster/constants.rs (background, which tiles shade visits,
+    // whether raster starts from the visibility an earlier chunk left).
     uint triangle_base;
     uint shade_begin;
     uint shade_end;
-    uint write_background;
+    uint frame_flags;
     // The pixel ray in camera-relative world space: forward_world + x_ndc ray_right +
     // y_ndc ray_down reaches view depth 1; clip_range: near, far.
     vec4 ray_right;

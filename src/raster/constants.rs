@@ -4,9 +4,6 @@
 
 /// Edge of a square screen tile in pixels; one raster workgroup owns one tile.
 pub const TILE_SIZE: u32 = 8;
-/// Edge of the square workgroup of the shade kernel (independent of the tile size: a
-/// larger group means fewer workgroup launches over the whole image).
-pub const SHADE_GROUP_SIZE: u32 = 16;
 /// Invocations per workgroup of the one-dimensional kernels (vertex, setup, binning).
 pub const LINEAR_GROUP_SIZE: u32 = 64;
 /// Invocations of the single prefix-sum workgroup.
@@ -29,10 +26,20 @@ pub const COUNTER_PIXELS_COVERED: u32 = 7;
 pub const COUNTER_CULLED_NO_SAMPLE: u32 = 8;
 pub const COUNTER_SLOTS: u32 = 9;
 
+/// Bits of `GpuFrameParams::frame_flags`.
+/// Shade writes the background colour at uncovered pixels of the tiles it visits.
+pub const FRAME_WRITE_BACKGROUND: u32 = 1;
+/// Shade visits every tile of the image (chunked frames, whose active-tile list is the
+/// last chunk's, and frames that keep the float image); otherwise only the tiles of the
+/// active list bin_scan wrote, and the host fills the rest of the image with the background.
+pub const FRAME_SHADE_ALL_TILES: u32 = 2;
+/// Raster starts from the nearest triangle an earlier chunk left in the visibility buffer
+/// (otherwise from the empty key, and the buffer need not be cleared).
+pub const FRAME_MERGE_VISIBILITY: u32 = 4;
+
 /// Every constant above, as handed to GLSL.
 pub const GLSL_DEFINES: &[(&str, u32)] = &[
     ("TILE_SIZE", TILE_SIZE),
-    ("SHADE_GROUP_SIZE", SHADE_GROUP_SIZE),
     ("LINEAR_GROUP_SIZE", LINEAR_GROUP_SIZE),
     ("SCAN_GROUP_SIZE", SCAN_GROUP_SIZE),
     ("SUBPIXEL_BITS", SUBPIXEL_BITS),
@@ -47,4 +54,7 @@ pub const GLSL_DEFINES: &[(&str, u32)] = &[
     ("COUNTER_PIXELS_COVERED", COUNTER_PIXELS_COVERED),
     ("COUNTER_CULLED_NO_SAMPLE", COUNTER_CULLED_NO_SAMPLE),
     ("COUNTER_SLOTS", COUNTER_SLOTS),
+    ("FRAME_WRITE_BACKGROUND", FRAME_WRITE_BACKGROUND),
+    ("FRAME_SHADE_ALL_TILES", FRAME_SHADE_ALL_TILES),
+    ("FRAME_MERGE_VISIBILITY", FRAME_MERGE_VISIBILITY),
 ];

@@ -9,7 +9,7 @@
 use super::chunks::{self, Chunk};
 use super::constants::*;
 use super::layout::{GpuFrameParams, GpuVertexIn, TRI_RECORD_SIZE, VERTEX_OUT_SIZE};
-use super::passes;
+use super::passes::{self, shade::ShadeTiles};
 use super::scene_data::SceneData;
 use super::stats::FrameStats;
 use crate::error::{Error, Result};
@@ -226,20 +226,66 @@ fn record_geometry(
     passes::raster::record(rec, spec, buffers.get(BINDING_RASTER_DISPATCH))
 }
 
-/// Clears the per-frame buffers (and, for the first chunk, the visibility).
+/// How one submission treats the image: which tiles shade visits and what is cleared.
+#[derive(Clone, Copy)]
+struct ImagePlan {
+    /// Shade every tile (else only bin_scan's active tiles, the rest filled by the host).
+    shade_all_tiles: bool,
+    /// Clear the visibility buffer up front (chunked frames merge into it; a read-back
+    /// visibility must hold the empty key outside the active tiles).
+    clear_visibility: bool,
+}
+
+impl ImagePlan {
+    fn new(chunked: bool, options: &RenderOptions) -> Self {
+        ImagePlan {
+            shade_all_tiles: chunked || options.keep_linear,
+            clear_visibility: chunked || options.keep_visibility,
+        }
+    }
+
+    fn shade_tiles<'a>(&self, p: &GpuFrameParams, buffers: &'a FrameBuffers) -> ShadeTiles<'a> {
+        if self.shade_all_tiles {
+            ShadeTiles::All {
+                tiles_x: p.tiles_x,
+                tiles_y: p.tiles_y,
+            }
+        } else {
+            ShadeTiles::Active(buffers.get(BINDING_RASTER_DISPATCH))
+        }
+    }
+}
+
+/// The background as shade.comp packs it: `floor(255 clamp(c, 0, 1) + 0.5)`, alpha 255.
+fn packed_background(p: &GpuFrameParams) -> u32 {
+    let channel = |c: f32| (c.clamp(0.0, 1.0) * 255.0 + 0.5).floor() as u32;
+    channel(p.background[0])
+        | (channel(p.background[1]) << 8)
+        | (channel(p.background[2]) << 16)
+        | (255 << 24)
+}
+
+/// Clears the per-frame buffers; for the first chunk also the visibility (when the plan
+/// needs it), the coverage counts, and the image outside the tiles shade will visit.
 fn record_clear(
     rec: &mut Recorder<'_>,
     buffers: &FrameBuffers,
+    p: &GpuFrameParams,
     first: bool,
+    plan: ImagePlan,
     options: &RenderOptions,
 ) -> Result<()> {
     rec.fill(buffers.get(BINDING_COUNTERS), 0);
     rec.fill(buffers.get(BINDING_TILE_COUNTS), 0);
     if first {
-        // Pixels of tiles no triangle reaches keep this: the raster pass skips those tiles.
-        rec.fill(buffers.get(BINDING_VISIBILITY), u32::MAX);
+        if plan.clear_visibility {
+            rec.fill(buffers.get(BINDING_VISIBILITY), u32::MAX);
+        }
         if options.count_coverage {
             rec.fill(buffers.get(BINDING_COVERAGE), 0);
+        }
+        if !plan.shade_all_tiles {
+            rec.fill(buffers.get(BINDING_RGBA8), packed_background(p));
         }
     }
     rec.end_pass("clear")
@@ -291,23 +337,36 @@ fn run_attempt(
     options: &RenderOptions,
 ) -> Result<Attempt> {
     let mut attempt = Attempt::new();
-    let chunk_params = |view: &ChunkView<'_>| GpuFrameParams {
-        triangle_base: view.triangle_base,
-        num_vertices: view.vertex_count(),
-        num_triangles: view.triangles(),
-        shade_begin: view.triangle_base,
-        shade_end: view.triangle_base + view.triangles(),
-        write_background: u32::from(view.triangle_base == 0),
-        ..*base
+    let plan = ImagePlan::new(views.len() > 1, options);
+    let chunk_params = |view: &ChunkView<'_>| {
+        let mut frame_flags = 0;
+        if view.triangle_base == 0 {
+            frame_flags |= FRAME_WRITE_BACKGROUND;
+        }
+        if plan.shade_all_tiles {
+            frame_flags |= FRAME_SHADE_ALL_TILES;
+        }
+        if views.len() > 1 {
+            frame_flags |= FRAME_MERGE_VISIBILITY;
+        }
+        GpuFrameParams {
+            triangle_base: view.triangle_base,
+            num_vertices: view.vertex_count(),
+            num_triangles: view.triangles(),
+            shade_begin: view.triangle_base,
+            shade_end: view.triangle_base + view.triangles(),
+            frame_flags,
+            ..*base
+        }
     };
     if let [view] = views {
         // One chunk: the whole frame is one command buffer.
         let p = chunk_params(view);
         buffers.upload(&p, view)?;
         let mut rec = Recorder::begin(ctx, kernels, &buffers.binding_refs()?, PASS_SLOTS)?;
-        record_clear(&mut rec, buffers, true, options)?;
+        record_clear(&mut rec, buffers, &p, true, plan, options)?;
         record_geometry(&mut rec, spec, &p, buffers)?;
-        passes::shade::record(&mut rec, spec, p.width, p.height)?;
+        passes::shade::record(&mut rec, spec, plan.shade_tiles(&p, buffers))?;
         attempt.timings = rec.submit_and_wait()?;
         attempt.add_counters(
             &buffers
@@ -321,7 +380,7 @@ fn run_attempt(
         let p = chunk_params(view);
         buffers.upload(&p, view)?;
         let mut rec = Recorder::begin(ctx, kernels, &buffers.binding_refs()?, PASS_SLOTS)?;
-        record_clear(&mut rec, buffers, k == 0, options)?;
+        record_clear(&mut rec, buffers, &p, k == 0, plan, options)?;
         record_geometry(&mut rec, spec, &p, buffers)?;
         add_timings(&mut attempt.timings, rec.submit_and_wait()?);
         let mut counters = buffers
@@ -346,7 +405,7 @@ fn run_attempt(
         if flat {
             passes::setup::record(&mut rec, spec, p.num_triangles)?;
         }
-        passes::shade::record(&mut rec, spec, p.width, p.height)?;
+        passes::shade::record(&mut rec, spec, plan.shade_tiles(&p, buffers))?;
         add_timings(&mut attempt.timings, rec.submit_and_wait()?);
         let counters = buffers
             .get(BINDING_COUNTERS)

@@ -26,8 +26,8 @@ pub struct GpuFrameParams {
     /// Shade lights pixels whose visible id is in `[shade_begin, shade_end)` ...
     pub shade_begin: u32,
     pub shade_end: u32,
-    /// ... and the uncovered pixels when this is not 0.
-    pub write_background: u32,
+    /// `FRAME_*` bits of `constants.rs`: background, tiles to shade, visibility merge.
+    pub frame_flags: u32,
     /// Camera right · tan(fov/2) · aspect: the pixel ray is
     /// `forward + x_ndc ray_right + y_ndc ray_down` (view depth 1).
     pub ray_right: [f32; 4],

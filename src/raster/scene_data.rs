@@ -1,7 +1,7 @@
 //! Turns a [`Scene`] into the arrays the kernels read, and decides which model terms the
 //! scene needs (the specialization constants).
 
-use super::constants::TILE_SIZE;
+use super::constants::{FRAME_WRITE_BACKGROUND, TILE_SIZE};
 use super::layout::{GpuFrameParams, GpuInstance, GpuLight, GpuMaterial, GpuVertexIn};
 use crate::error::{Error, Result};
 use crate::gpu::SpecValues;
@@ -205,7 +205,7 @@ impl SceneData {
             triangle_base: 0,
             shade_begin: 0,
             shade_end: num_triangles,
-            write_background: 1,
+            frame_flags: FRAME_WRITE_BACKGROUND,
             ray_right: vec4(ray_right, 0.0),
             ray_down: vec4(ray_down, 0.0),
             clip_range: [camera.near, camera.far, 0.0, 0.0],

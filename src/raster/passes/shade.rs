@@ -1,16 +1,26 @@
-//! Shade (shaders/shade.comp): one invocation per pixel, in SHADE_GROUP_SIZE² workgroups;
-//! lights covered pixels only.
+//! Shade (shaders/shade.comp): one workgroup per tile, one invocation per pixel; lights
+//! covered pixels only. Either the active tiles of bin_scan's list (the indirect dispatch
+//! raster used) or every tile of the image (`FRAME_SHADE_ALL_TILES`).
 
 use crate::error::Result;
-use crate::gpu::{KernelId, Recorder, SpecValues};
-use crate::raster::constants::SHADE_GROUP_SIZE;
+use crate::gpu::{Buffer, KernelId, Recorder, SpecValues};
 
-pub fn record(rec: &mut Recorder<'_>, spec: SpecValues, width: u32, height: u32) -> Result<()> {
-    let groups = [
-        width.div_ceil(SHADE_GROUP_SIZE),
-        height.div_ceil(SHADE_GROUP_SIZE),
-        1,
-    ];
-    rec.dispatch(KernelId::Shade, spec, groups)?;
+/// Which tiles the shade workgroups visit.
+pub enum ShadeTiles<'a> {
+    /// The tiles bin_scan listed, through its indirect dispatch arguments.
+    Active(&'a Buffer),
+    /// Every tile of a `tiles_x × tiles_y` image.
+    All { tiles_x: u32, tiles_y: u32 },
+}
+
+pub fn record(rec: &mut Recorder<'_>, spec: SpecValues, tiles: ShadeTiles<'_>) -> Result<()> {
+    match tiles {
+        ShadeTiles::Active(dispatch_args) => {
+            rec.dispatch_indirect(KernelId::Shade, spec, dispatch_args)?
+        }
+        ShadeTiles::All { tiles_x, tiles_y } => {
+            rec.dispatch(KernelId::Shade, spec, [tiles_x, tiles_y, 1])?
+        }
+    }
     rec.end_pass("shade")
 }
