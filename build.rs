@@ -47,7 +47,7 @@ fn stage_of(path: &Path) -> Option<ShaderStage> {
 
 /// Extra builds of a shader with one more `#define`: (file name, variant suffix, define).
 /// The variant lands in `$OUT_DIR/<file>.<suffix>.spv`.
-const VARIANTS: &[(&str, &str, &str)] = &[("setup.comp", "f64", "CLIP_F64")];
+const VARIANTS: &[(&str, &str, &str)] = &[("setup_clip.comp", "f64", "CLIP_F64")];
 
 fn compile(
     compiler: &Compiler,

@@ -58,6 +58,8 @@ layout(std430, binding = 17) buffer CoverageBuf { uvec2 coverage[]; };
 layout(std430, binding = 18) buffer ActiveTileBuf { uint active_tiles[]; };
 // vkCmdDispatchIndirect arguments of the raster pass (x, y, z) and the active tile count.
 layout(std430, binding = 19) buffer RasterDispatchBuf { uint raster_dispatch[4]; };
+// Triangles setup found crossing a clip plane, for setup_clip (COUNTER_CLIPPED of them).
+layout(std430, binding = 20) buffer ClipListBuf { uint clip_list[]; };
 
 // Sign tests of 64-bit integers through their high and low words. (Mesa 22.3's lavapipe
 // mis-handles a 64-bit comparison whose result selects 32-bit values, so kernels never

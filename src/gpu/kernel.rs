@@ -10,13 +10,14 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 /// Number of storage-buffer bindings in shaders/common.glsl.
-pub const BINDING_COUNT: u32 = 20;
+pub const BINDING_COUNT: u32 = 21;
 
 /// The kernels of one frame, in pass order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum KernelId {
     Vertex,
     Setup,
+    SetupClip,
     BinCount,
     BinScan,
     BinScatter,
@@ -29,6 +30,7 @@ impl KernelId {
         match self {
             KernelId::Vertex => "vertex",
             KernelId::Setup => "setup",
+            KernelId::SetupClip => "setup_clip",
             KernelId::BinCount => "bin_count",
             KernelId::BinScan => "bin_scan",
             KernelId::BinScatter => "bin_scatter",
@@ -57,20 +59,24 @@ impl KernelId {
         match self {
             KernelId::Vertex => lighting,
             KernelId::Setup => lighting || id == CULL_BACK,
+            KernelId::SetupClip => id == CULL_BACK,
             KernelId::BinCount | KernelId::BinScan | KernelId::BinScatter => false,
             KernelId::Raster => id == COUNT_COVERAGE,
             KernelId::Shade => lighting || matches!(id, HAS_DEPTH_CUE | AFFINE | KEEP_LINEAR),
         }
     }
 
-    /// The SPIR-V of the kernel; `float64` picks setup's variant that clips in f64.
+    /// The SPIR-V of the kernel; `float64` picks setup_clip's variant that clips in f64.
     fn spirv(self, float64: bool) -> &'static [u8] {
         match self {
             KernelId::Vertex => include_bytes!(concat!(env!("OUT_DIR"), "/vertex.comp.spv")),
-            KernelId::Setup if float64 => {
-                include_bytes!(concat!(env!("OUT_DIR"), "/setup.comp.f64.spv"))
-            }
             KernelId::Setup => include_bytes!(concat!(env!("OUT_DIR"), "/setup.comp.spv")),
+            KernelId::SetupClip if float64 => {
+                include_bytes!(concat!(env!("OUT_DIR"), "/setup_clip.comp.f64.spv"))
+            }
+            KernelId::SetupClip => {
+                include_bytes!(concat!(env!("OUT_DIR"), "/setup_clip.comp.spv"))
+            }
             KernelId::BinCount => include_bytes!(concat!(env!("OUT_DIR"), "/bin_count.comp.spv")),
             KernelId::BinScan => include_bytes!(concat!(env!("OUT_DIR"), "/bin_scan.comp.spv")),
             KernelId::BinScatter => {

@@ -6,6 +6,8 @@
 pub const TILE_SIZE: u32 = 8;
 /// Invocations per workgroup of the one-dimensional kernels (vertex, setup, binning).
 pub const LINEAR_GROUP_SIZE: u32 = 64;
+/// Workgroups of the clipping kernel, which stride over the list of triangles to clip.
+pub const CLIP_GROUPS: u32 = 32;
 /// Invocations of the single prefix-sum workgroup.
 pub const SCAN_GROUP_SIZE: u32 = 1024;
 /// Subpixel bits of the snapped vertex positions (lavapipe's `subPixelPrecisionBits`).
@@ -42,6 +44,7 @@ pub const GLSL_DEFINES: &[(&str, u32)] = &[
     ("TILE_SIZE", TILE_SIZE),
     ("LINEAR_GROUP_SIZE", LINEAR_GROUP_SIZE),
     ("SCAN_GROUP_SIZE", SCAN_GROUP_SIZE),
+    ("CLIP_GROUPS", CLIP_GROUPS),
     ("SUBPIXEL_BITS", SUBPIXEL_BITS),
     ("GUARD_BAND", GUARD_BAND),
     ("COUNTER_PIECES", COUNTER_PIECES),

@@ -18,8 +18,8 @@ use crate::gpu::{
     Buffer, GpuContext, KernelCache, MemoryUse, PassTiming, Recorder, SpecValues, BINDING_COUNT,
 };
 
-/// Timestamp slots: clear + vertex + setup + 3 binning + raster + shade.
-const PASS_SLOTS: u32 = 8;
+/// Timestamp slots: clear + vertex + setup + clip + 3 binning + raster + shade.
+const PASS_SLOTS: u32 = 9;
 /// At most this many re-runs after growing an overflowing buffer.
 const MAX_RETRIES: u32 = 4;
 /// Smallest piece capacity (clipped triangles) of a frame.
@@ -168,6 +168,11 @@ impl FrameBuffers {
                 MemoryUse::DeviceOnly,
             )?,
             Buffer::new(ctx, 16, MemoryUse::DeviceOnly)?,
+            sized(
+                "the list of triangles to clip",
+                bytes(u64::from(p.num_triangles), 4),
+                MemoryUse::DeviceOnly,
+            )?,
         ];
         Ok(FrameBuffers { all })
     }
@@ -222,6 +227,7 @@ fn record_geometry(
 ) -> Result<()> {
     passes::vertex::record(rec, spec, p.num_vertices)?;
     passes::setup::record(rec, spec, p.num_triangles)?;
+    passes::setup::record_clip(rec, spec)?;
     passes::binning::record(rec, spec, p.num_triangles.saturating_add(p.piece_capacity))?;
     passes::raster::record(rec, spec, buffers.get(BINDING_RASTER_DISPATCH))
 }

@@ -1,0 +1,133 @@
+// Triangle setup shared by setup.comp (originals) and setup_clip.comp (clipped pieces):
+// snapping to SUBPIXEL_BITS, integer edge equations with the top-left rule, zero-area /
+// back-face / no-sample / off-screen culling, depth plane, pixel bounding box → one
+// TriRecord. The including kernel defines EMIT_VEC / EMIT_FLOAT (vec4/float or
+// dvec4/double), the precision of the projection. Rules: docs/RULES.md §2–§5.
+
+const float SUBPIXEL_SCALE = float(1u << SUBPIXEL_BITS);
+const int64_t HALF_SUBPIXEL = int64_t(1u << (SUBPIXEL_BITS - 1u));
+const float GUARD = float(GUARD_BAND);
+
+// The record of a triangle that covers nothing (culled, or replaced by clipped pieces).
+TriRecord empty_record(uint tri_id) {
+    TriRecord rec;
+    rec.edge_a = ivec4(0, 0, 0, int(tri_id));
+    rec.edge_b = ivec4(0);
+    rec.depth = vec4(0.0);
+    rec.bbox = ivec4(1, 1, 0, 0);
+    rec.edge_c0 = 0;
+    rec.edge_c1 = 0;
+    rec.edge_c2 = 0;
+    rec.depth_origin_y = 0.0;
+    rec.pad = 0u;
+    return rec;
+}
+
+// What set_up() returns for a triangle it keeps (otherwise the COUNTER_* slot of the reason
+// it was culled for).
+const uint SETUP_KEPT = COUNTER_SLOTS;
+
+// Ceiling and floor of v / 2^SUBPIXEL_BITS for signed v.
+int64_t floor_subpixel(int64_t v) { return v >> SUBPIXEL_BITS; }
+int64_t ceil_subpixel(int64_t v) { return -((-v) >> SUBPIXEL_BITS); }
+
+// Sets up one triangle (an original or a clipped piece) as `rec`: projected and snapped in
+// EMIT_FLOAT (float for originals, exactly as RULES §3 says; double for pieces clipped in
+// f64). Returns SETUP_KEPT, or the counter slot of the first reason that culls it (then
+// `rec` is the empty record). There are no early returns and one result: llvmpipe runs
+// every branch under a mask anyway, and a kernel writes the record once, at one place.
+uint set_up(uint tri_id, EMIT_VEC clip0, EMIT_VEC clip1, EMIT_VEC clip2, out TriRecord rec) {
+    EMIT_VEC clip[3] = EMIT_VEC[3](clip0, clip1, clip2);
+    float half_w = 0.5 * float(params.width);
+    float half_h = 0.5 * float(params.height);
+    int64_t sx[3];
+    int64_t sy[3];
+    float depth_fb[3];
+    uint reason = SETUP_KEPT;
+    for (int i = 0; i < 3; i++) {
+        EMIT_VEC c = clip[i];
+        if (!(c.w > 0.0)) {
+            reason = COUNTER_CULLED_ZERO_AREA;
+            c = EMIT_VEC(0.0, 0.0, 0.0, 1.0);   // keeps the arithmetic below finite
+        }
+        EMIT_FLOAT x_fb = (c.x / c.w) * EMIT_FLOAT(half_w) + EMIT_FLOAT(half_w);
+        EMIT_FLOAT y_fb = (c.y / c.w) * EMIT_FLOAT(half_h) + EMIT_FLOAT(half_h);
+        depth_fb[i] = float(c.z / c.w);
+        sx[i] = int64_t(roundEven(x_fb * EMIT_FLOAT(SUBPIXEL_SCALE)));
+        sy[i] = int64_t(roundEven(y_fb * EMIT_FLOAT(SUBPIXEL_SCALE)));
+    }
+    int64_t area2 = (sx[1] - sx[0]) * (sy[2] - sy[0]) - (sx[2] - sx[0]) * (sy[1] - sy[0]);
+    bool front_facing = i64_negative(area2);
+    if (reason == SETUP_KEPT && i64_zero(area2)) {
+        reason = COUNTER_CULLED_ZERO_AREA;
+    }
+    if (reason == SETUP_KEPT && CULL_BACK && !front_facing) {
+        reason = COUNTER_CULLED_BACK;
+    }
+    if (front_facing) {
+        int64_t tx = sx[1]; sx[1] = sx[2]; sx[2] = tx;
+        int64_t ty = sy[1]; sy[1] = sy[2]; sy[2] = ty;
+        float tz = depth_fb[1]; depth_fb[1] = depth_fb[2]; depth_fb[2] = tz;
+    }
+
+    int64_t min_x = min(sx[0], min(sx[1], sx[2]));
+    int64_t max_x = max(sx[0], max(sx[1], sx[2]));
+    int64_t min_y = min(sy[0], min(sy[1], sy[2]));
+    int64_t max_y = max(sy[0], max(sy[1], sy[2]));
+    int64_t first_x = ceil_subpixel(min_x - HALF_SUBPIXEL);
+    int64_t first_y = ceil_subpixel(min_y - HALF_SUBPIXEL);
+    int64_t last_x = floor_subpixel(max_x - HALF_SUBPIXEL);
+    int64_t last_y = floor_subpixel(max_y - HALF_SUBPIXEL);
+    // Pixel coordinates fit in 32 bits inside the guard band.
+    int px0 = max(int(first_x), 0);
+    int py0 = max(int(first_y), 0);
+    int px1 = min(int(last_x), int(params.width) - 1);
+    int py1 = min(int(last_y), int(params.height) - 1);
+    if (reason == SETUP_KEPT && (int(first_x) > int(last_x) || int(first_y) > int(last_y))) {
+        reason = COUNTER_CULLED_NO_SAMPLE;
+    }
+    if (reason == SETUP_KEPT && (px0 > px1 || py0 > py1)) {
+        reason = COUNTER_CULLED_OFFSCREEN;
+    }
+
+    ivec3 edge_a;
+    ivec3 edge_b;
+    i64vec3 edge_c;
+    for (int e = 0; e < 3; e++) {
+        int i = e;
+        int j = (e + 1) % 3;
+        // Vertices lie inside the guard band, so edge deltas fit in 32 bits.
+        int dx = int(sx[j] - sx[i]);
+        int dy = int(sy[j] - sy[i]);
+        bool top_left = dy < 0 || (dy == 0 && dx > 0);
+        edge_a[e] = -dy;
+        edge_b[e] = dx;
+        edge_c[e] = int64_t(dy) * sx[i] - int64_t(dx) * sy[i] - int64_t(top_left ? 0 : 1);
+    }
+    rec.edge_c0 = edge_c.x;
+    rec.edge_c1 = edge_c.y;
+    rec.edge_c2 = edge_c.z;
+    rec.pad = 0u;
+    rec.edge_a = ivec4(edge_a, int(tri_id));
+    rec.edge_b = ivec4(edge_b, int(front_facing ? RECORD_FRONT_FACING : 0u));
+
+    // Depth plane through the snapped vertices, in pixels.
+    float x0 = float(sx[0]) / SUBPIXEL_SCALE;
+    float y0 = float(sy[0]) / SUBPIXEL_SCALE;
+    float dx1 = float(sx[1] - sx[0]) / SUBPIXEL_SCALE;
+    float dy1 = float(sy[1] - sy[0]) / SUBPIXEL_SCALE;
+    float dx2 = float(sx[2] - sx[0]) / SUBPIXEL_SCALE;
+    float dy2 = float(sy[2] - sy[0]) / SUBPIXEL_SCALE;
+    float dz1 = depth_fb[1] - depth_fb[0];
+    float dz2 = depth_fb[2] - depth_fb[0];
+    float area = abs(float(area2)) / (SUBPIXEL_SCALE * SUBPIXEL_SCALE);
+    float dzdx = (dz1 * dy2 - dz2 * dy1) / area;
+    float dzdy = (dx1 * dz2 - dx2 * dz1) / area;
+    rec.depth = vec4(depth_fb[0], dzdx, dzdy, x0);
+    rec.depth_origin_y = y0;
+    rec.bbox = ivec4(px0, py0, px1, py1);
+    if (reason != SETUP_KEPT) {
+        rec = empty_record(tri_id);
+    }
+    return reason;
+}
