@@ -1,13 +1,17 @@
 #version 460
 // Raster: one workgroup per non-empty TILE_SIZE² tile (an indirect dispatch over the list
-// bin_scan wrote; the visibility buffer starts cleared, so empty tiles cost nothing), one
-// invocation per pixel, writing the visibility buffer.
+// bin_scan wrote; empty tiles cost nothing), TILE_SIZE invocations: invocation lx owns the
+// column x = lx of the tile and keeps its TILE_SIZE pixels' nearest (depth, id) in registers.
 //
-// Each subgroup walks the tile's list a subgroup-width at a time: every lane loads one
+// The subgroup walks the tile's list a subgroup-width at a time: every lane loads one
 // record and turns it into tile-local 32-bit edge equations (an edge that is non-negative
-// over the whole tile is dropped); records whose box misses the subgroup's pixels are
-// dropped by a ballot; then every lane tests the rest against its pixel centre, the records
-// travelling between lanes by subgroup shuffles. For a pixel (lx, ly) of the tile
+// over the whole tile is dropped) — once per tile, not once per row of pixels; records whose
+// box misses the subgroup's columns are dropped by a ballot; then every lane tests the rest
+// against the pixel centres of its column, the records travelling between lanes by subgroup
+// shuffles. (On llvmpipe one subgroup is one SIMD row of 8 lanes and branches run under a
+// mask: putting a whole tile in one subgroup's registers makes the 64-bit per-record work
+// happen once per tile and keeps the inner loop to a few vector operations per row.)
+// For a pixel (lx, ly) of the tile
 //     E = 256 (A lx + B ly + q) + r,  0 <= r < 256,  so  E >= 0  <=>  A lx + B ly + q >= 0.
 // Depth is interpolated from the tile origin; the smallest (depth, triangle id) wins, so the
 // result does not depend on the order of the list.
@@ -22,9 +26,10 @@
 #extension GL_KHR_shader_subgroup_basic : require
 #extension GL_KHR_shader_subgroup_ballot : require
 #extension GL_KHR_shader_subgroup_shuffle : require
+#extension GL_EXT_control_flow_attributes : require
 #include "common.glsl"
 
-layout(local_size_x = TILE_SIZE, local_size_y = TILE_SIZE) in;
+layout(local_size_x = TILE_SIZE) in;
 
 const int SCALE = int(1u << SUBPIXEL_BITS);
 // Tile-local form (A, B, q) of one edge, (0, 0, 0) when the edge is non-negative at every
@@ -40,32 +45,12 @@ ivec3 local_edge(int a, int b, int64_t c, int64_t origin_x, int64_t origin_y) {
     return ivec3(a, b, int(q));
 }
 
-uint best_depth = 0xFFFFFFFFu;
-uint best_id = 0xFFFFFFFFu;
-uint front_hits = 0u;
-uint back_hits = 0u;
-
-void keep_nearest(bool covered, float depth, uint id, int flags) {
-    if (covered) {
-        uint depth_bits = floatBitsToUint(clamp(depth, 0.0, 1.0)) & 0x7FFFFFFFu;
-        if (depth_bits < best_depth || (depth_bits == best_depth && id < best_id)) {
-            best_depth = depth_bits;
-            best_id = id;
-        }
-        if (COUNT_COVERAGE) {
-            if ((uint(flags) & RECORD_FRONT_FACING) != 0u) {
-                front_hits++;
-            } else {
-                back_hits++;
-            }
-        }
-    }
-}
-
-bool in_local_box(int packed_box, int lx, int ly) {
-    return lx >= (packed_box & 0xFF) && ly >= ((packed_box >> 8) & 0xFF) && lx <= ((packed_box >> 16) & 0xFF)
-        && ly <= ((packed_box >> 24) & 0xFF);
-}
+// The nearest (depth bits, triangle id) of each pixel of this invocation's column, and its
+// front / back coverage counts (COUNT_COVERAGE).
+uint best_depth[TILE_SIZE];
+uint best_id[TILE_SIZE];
+uint front_hits[TILE_SIZE];
+uint back_hits[TILE_SIZE];
 
 void main() {
     uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
@@ -76,29 +61,37 @@ void main() {
     uint tile_x = tile % params.tiles_x;
     uint tile_y = tile / params.tiles_x;
     int lx = int(gl_LocalInvocationID.x);
-    int ly = int(gl_LocalInvocationID.y);
     uint px = tile_x * TILE_SIZE + uint(lx);
-    uint py = tile_y * TILE_SIZE + uint(ly);
-    bool in_image = px < params.width && py < params.height;
+    uint py0 = tile_y * TILE_SIZE;
+    // Rows of the tile inside the image (the last tile row may be cut by the image edge).
+    uint rows = min(TILE_SIZE, params.height - py0);
+    bool column_in_image = px < params.width;
     int tile_x0 = int(tile_x * TILE_SIZE);
-    int tile_y0 = int(tile_y * TILE_SIZE);
+    int tile_y0 = int(py0);
     int64_t origin_x = int64_t(tile_x0) * SCALE + SCALE / 2;
     int64_t origin_y = int64_t(tile_y0) * SCALE + SCALE / 2;
     float origin_fx = float(tile_x0) + 0.5;
     float origin_fy = float(tile_y0) + 0.5;
 
-    uint pixel = py * params.width + px;
-    if (in_image && (params.frame_flags & FRAME_MERGE_VISIBILITY) != 0u) {
-        // Earlier chunks of a chunked frame left their nearest triangle here (the buffer
-        // starts cleared to the empty key). A frame of one chunk starts from the empty key: the
-        // buffer is then not cleared, and only the tiles raster writes are ever read.
-        uvec2 previous = unpackUint2x32(visibility[pixel]);
-        best_id = previous.x;
-        best_depth = previous.y;
-        if (COUNT_COVERAGE) {
-            uvec2 hits = coverage[pixel];
-            front_hits = hits.x;
-            back_hits = hits.y;
+    bool merge = (params.frame_flags & FRAME_MERGE_VISIBILITY) != 0u;
+    [[unroll]] for (uint ly = 0u; ly < TILE_SIZE; ly++) {
+        best_depth[ly] = 0xFFFFFFFFu;
+        best_id[ly] = 0xFFFFFFFFu;
+        front_hits[ly] = 0u;
+        back_hits[ly] = 0u;
+        if (merge && column_in_image && ly < rows) {
+            // Earlier chunks of a chunked frame left their nearest triangle here (the
+            // buffer starts cleared to the empty key). A frame of one chunk starts from the
+            // empty key: its buffer is not cleared, and only tiles raster wrote are read.
+            uint pixel = (py0 + ly) * params.width + px;
+            uvec2 previous = unpackUint2x32(visibility[pixel]);
+            best_id[ly] = previous.x;
+            best_depth[ly] = previous.y;
+            if (COUNT_COVERAGE) {
+                uvec2 hits = coverage[pixel];
+                front_hits[ly] = hits.x;
+                back_hits[ly] = hits.y;
+            }
         }
     }
 
@@ -106,15 +99,15 @@ void main() {
     uint count = tile_counts[tile];
     count = (offset < params.list_capacity) ? min(count, params.list_capacity - offset) : 0u;
 
-    // The pixel rectangle of this subgroup, for the ballot.
+    // The columns of this subgroup, for the ballot; its width (a subgroup may be wider than
+    // the workgroup on a GPU, or narrower on a 128-bit CPU).
     int group_x0 = subgroupMin(lx);
     int group_x1 = subgroupMax(lx);
-    int group_y0 = subgroupMin(ly);
-    int group_y1 = subgroupMax(ly);
     uint lane = gl_SubgroupInvocationID;
+    uint width = min(gl_SubgroupSize, TILE_SIZE);
 
-    for (uint base = 0u; base < count; base += gl_SubgroupSize) {
-        uint batch = min(gl_SubgroupSize, count - base);
+    for (uint base = 0u; base < count; base += width) {
+        uint batch = min(width, count - base);
         ivec4 m_edge0 = ivec4(0);    // A, B, q of edge 0, packed local box (x0 | y0<<8 | x1<<16 | y1<<24)
         ivec4 m_edge12 = ivec4(0);   // A, B, q of edge 1, A of edge 2
         ivec4 m_edge2 = ivec4(0);    // B, q of edge 2, triangle id, flags
@@ -132,7 +125,7 @@ void main() {
             m_edge12 = ivec4(e1, e2.x);
             m_edge2 = ivec4(e2.yz, rec.edge_a.w, rec.edge_b.w);
             m_depth = vec4(z_origin, rec.depth.y, rec.depth.z, 0.0);
-            relevant = box.x <= group_x1 && box.z >= group_x0 && box.y <= group_y1 && box.w >= group_y0;
+            relevant = box.x <= group_x1 && box.z >= group_x0;
         }
         uvec4 todo = subgroupBallot(relevant);
         for (uint word = 0u; word * 32u < batch; word++) {
@@ -144,20 +137,52 @@ void main() {
                 ivec4 e12 = subgroupShuffle(m_edge12, k);
                 ivec4 e2 = subgroupShuffle(m_edge2, k);
                 vec4 plane = subgroupShuffle(m_depth, k);
-                int v0 = e0.x * lx + e0.y * ly + e0.z;
-                int v1 = e12.x * lx + e12.y * ly + e12.z;
-                int v2 = e12.w * lx + e2.x * ly + e2.y;
-                bool covered = in_local_box(e0.w, lx, ly) && (v0 | v1 | v2) >= 0;
-                keep_nearest(covered, plane.x + plane.y * float(lx) + plane.z * float(ly), uint(e2.z), e2.w);
+                int box_x0 = e0.w & 0xFF;
+                int box_y0 = (e0.w >> 8) & 0xFF;
+                int box_x1 = (e0.w >> 16) & 0xFF;
+                int box_y1 = (e0.w >> 24) & 0xFF;
+                bool in_columns = lx >= box_x0 && lx <= box_x1;
+                // Edge values at (lx, 0), stepped down the column by B per row.
+                int v0 = e0.x * lx + e0.z;
+                int v1 = e12.x * lx + e12.z;
+                int v2 = e12.w * lx + e2.y;
+                uint id = uint(e2.z);
+                bool front = (uint(e2.w) & RECORD_FRONT_FACING) != 0u;
+                [[unroll]] for (int ly = 0; ly < int(TILE_SIZE); ly++) {
+                    bool covered = in_columns && ly >= box_y0 && ly <= box_y1 && (v0 | v1 | v2) >= 0;
+                    if (covered) {
+                        float depth = plane.x + plane.y * float(lx) + plane.z * float(ly);
+                        uint depth_bits = floatBitsToUint(clamp(depth, 0.0, 1.0)) & 0x7FFFFFFFu;
+                        if (depth_bits < best_depth[ly] || (depth_bits == best_depth[ly] && id < best_id[ly])) {
+                            best_depth[ly] = depth_bits;
+                            best_id[ly] = id;
+                        }
+                        if (COUNT_COVERAGE) {
+                            if (front) {
+                                front_hits[ly]++;
+                            } else {
+                                back_hits[ly]++;
+                            }
+                        }
+                    }
+                    v0 += e0.y;
+                    v1 += e12.y;
+                    v2 += e2.x;
+                }
             }
         }
     }
 
-    if (!in_image) {
+    if (!column_in_image) {
         return;
     }
-    visibility[pixel] = packUint2x32(uvec2(best_id, best_depth));
-    if (COUNT_COVERAGE) {
-        coverage[pixel] = uvec2(front_hits, back_hits);
+    [[unroll]] for (uint ly = 0u; ly < TILE_SIZE; ly++) {
+        if (ly < rows) {
+            uint pixel = (py0 + ly) * params.width + px;
+            visibility[pixel] = packUint2x32(uvec2(best_id[ly], best_depth[ly]));
+            if (COUNT_COVERAGE) {
+                coverage[pixel] = uvec2(front_hits[ly], back_hits[ly]);
+            }
+        }
     }
 }
