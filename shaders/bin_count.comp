@@ -11,7 +11,7 @@ void main() {
     if (r >= record_count()) {
         return;
     }
-    TriRecord rec = records[r];
+    TriRecord rec = load_record(r);
     if (rec.bbox.x > rec.bbox.z) {
         return;
     }

@@ -61,6 +61,98 @@ layout(std430, binding = 19) buffer RasterDispatchBuf { uint raster_dispatch[4];
 // Triangles setup found crossing a clip plane, for setup_clip (COUNTER_CLIPPED of them).
 layout(std430, binding = 20) buffer ClipListBuf { uint clip_list[]; };
 
+// Read-only views of the buffers above as uniform texel buffers (src/gpu/texel.rs): the
+// per-item inputs that lanes read at addresses of their own are fetched through these.
+// (On llvmpipe a storage-buffer load with a per-lane address is a loop over the lanes with a
+// bounds-checked branch per component; a texel fetch gathers without branches.)
+layout(binding = 21) uniform samplerBuffer vertex_out_texels;    // binding 6, 4 texels a vertex
+layout(binding = 22) uniform usamplerBuffer record_texels;       // binding 7, 6 texels a record
+layout(binding = 23) uniform usamplerBuffer index_texels;        // binding 5
+layout(binding = 24) uniform usamplerBuffer tile_list_texels;    // binding 13
+layout(binding = 25) uniform usamplerBuffer visibility_texels;   // binding 14, (id, depth bits)
+layout(binding = 26) uniform usamplerBuffer vertex_in_texels;    // binding 1, 2 texels a vertex
+layout(binding = 27) uniform samplerBuffer material_texels;      // binding 3, 3 texels a material
+layout(binding = 28) uniform samplerBuffer instance_texels;      // binding 2, 9 texels an instance
+layout(binding = 29) uniform samplerBuffer flat_colour_texels;   // binding 8
+
+VertexOut load_vertex_out(uint i) {
+    int t = int(4u * i);
+    VertexOut v;
+    v.clip = texelFetch(vertex_out_texels, t);
+    v.world_rel = texelFetch(vertex_out_texels, t + 1);
+    v.normal_world = texelFetch(vertex_out_texels, t + 2);
+    v.gouraud = texelFetch(vertex_out_texels, t + 3);
+    return v;
+}
+
+vec4 load_clip(uint i) {
+    return texelFetch(vertex_out_texels, int(4u * i));
+}
+
+TriRecord load_record(uint r) {
+    int t = int(6u * r);
+    TriRecord rec;
+    rec.edge_a = ivec4(texelFetch(record_texels, t));
+    rec.edge_b = ivec4(texelFetch(record_texels, t + 1));
+    rec.depth = uintBitsToFloat(texelFetch(record_texels, t + 2));
+    rec.bbox = ivec4(texelFetch(record_texels, t + 3));
+    uvec4 c01 = texelFetch(record_texels, t + 4);
+    uvec4 c2y = texelFetch(record_texels, t + 5);
+    rec.edge_c0 = packInt2x32(ivec2(c01.xy));
+    rec.edge_c1 = packInt2x32(ivec2(c01.zw));
+    rec.edge_c2 = packInt2x32(ivec2(c2y.xy));
+    rec.depth_origin_y = uintBitsToFloat(c2y.z);
+    rec.pad = c2y.w;
+    return rec;
+}
+
+uvec3 load_triangle(uint tri) {
+    int t = int(3u * tri);
+    return uvec3(texelFetch(index_texels, t).x, texelFetch(index_texels, t + 1).x,
+        texelFetch(index_texels, t + 2).x);
+}
+
+VertexIn load_vertex_in(uint i) {
+    uvec4 a = texelFetch(vertex_in_texels, int(2u * i));
+    uvec4 b = texelFetch(vertex_in_texels, int(2u * i + 1u));
+    VertexIn v;
+    v.position_object = uintBitsToFloat(a.xyz);
+    v.instance = a.w;
+    v.normal_object = uintBitsToFloat(b.xyz);
+    v.material = b.w;
+    return v;
+}
+
+uint instance_of_vertex(uint i) {
+    return texelFetch(vertex_in_texels, int(2u * i)).w;
+}
+
+Material load_material(uint m) {
+    int t = int(3u * m);
+    Material mat;
+    mat.ambient = texelFetch(material_texels, t);
+    mat.diffuse = texelFetch(material_texels, t + 1);
+    mat.specular = texelFetch(material_texels, t + 2);
+    return mat;
+}
+
+Instance load_instance(uint i) {
+    int t = int(9u * i);
+    Instance inst;
+    inst.object_to_world_rel = mat4(texelFetch(instance_texels, t), texelFetch(instance_texels, t + 1),
+        texelFetch(instance_texels, t + 2), texelFetch(instance_texels, t + 3));
+    inst.normal_to_world = mat4(texelFetch(instance_texels, t + 4), texelFetch(instance_texels, t + 5),
+        texelFetch(instance_texels, t + 6), texelFetch(instance_texels, t + 7));
+    inst.info = floatBitsToUint(texelFetch(instance_texels, t + 8));
+    return inst;
+}
+
+#define LOAD_MATERIAL(i) load_material(i)
+
+uint shading_model_of_instance(uint i) {
+    return floatBitsToUint(texelFetch(instance_texels, int(9u * i + 8u)).x);
+}
+
 // Sign tests of 64-bit integers through their high and low words. (Mesa 22.3's lavapipe
 // mis-handles a 64-bit comparison whose result selects 32-bit values, so kernels never
 // compare 64-bit integers directly.)

@@ -1,7 +1,12 @@
 // The illumination model of docs/RULES.md §7, in camera-relative world space (eye at the origin).
+// LOAD_MATERIAL(i): how the including shaders read material i (the compute kernels through
+// their texel view, see common.glsl; the graphics shaders from the storage buffer).
+#ifndef LOAD_MATERIAL
+#define LOAD_MATERIAL(i) materials[i]
+#endif
 
 vec3 illuminate(vec3 p_world_rel, vec3 n_world, uint material_index) {
-    Material m = materials[material_index];
+    Material m = LOAD_MATERIAL(material_index);
     vec3 v = normalize(-p_world_rel);
     vec3 intensity = params.ambient.xyz * m.ambient.xyz;
     for (uint i = 0u; i < NUM_LIGHTS; i++) {

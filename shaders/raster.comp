@@ -114,7 +114,7 @@ void main() {
         vec4 m_depth = vec4(0.0);    // z at the tile's first pixel centre, dz/dx, dz/dy
         bool relevant = false;
         if (lane < batch) {
-            TriRecord rec = records[tile_lists[offset + base + lane]];
+            TriRecord rec = load_record(texelFetch(tile_list_texels, int(offset + base + lane)).x);
             ivec3 e0 = local_edge(rec.edge_a.x, rec.edge_b.x, rec.edge_c0, origin_x, origin_y);
             ivec3 e1 = local_edge(rec.edge_a.y, rec.edge_b.y, rec.edge_c1, origin_x, origin_y);
             ivec3 e2 = local_edge(rec.edge_a.z, rec.edge_b.z, rec.edge_c2, origin_x, origin_y);

@@ -32,9 +32,9 @@ bool is_finite(vec4 v) {
 }
 
 void flat_colour(uint tri, uint i0, uint i1, uint i2) {
-    VertexOut v0 = vertices_out[i0];
-    VertexOut v1 = vertices_out[i1];
-    VertexOut v2 = vertices_out[i2];
+    VertexOut v0 = load_vertex_out(i0);
+    VertexOut v1 = load_vertex_out(i1);
+    VertexOut v2 = load_vertex_out(i2);
     vec3 p0 = v0.world_rel.xyz;
     vec3 p1 = v1.world_rel.xyz;
     vec3 p2 = v2.world_rel.xyz;
@@ -54,15 +54,16 @@ void main() {
     if (tri >= params.num_triangles) {
         return;
     }
-    uint i0 = indices[3u * tri];
-    uint i1 = indices[3u * tri + 1u];
-    uint i2 = indices[3u * tri + 2u];
-    if (uses_shading(SHADING_FLAT) && instances[vertices_in[i0].instance].info.x == SHADING_FLAT) {
+    uvec3 corner = load_triangle(tri);
+    uint i0 = corner.x;
+    uint i1 = corner.y;
+    uint i2 = corner.z;
+    if (uses_shading(SHADING_FLAT) && shading_model_of_instance(instance_of_vertex(i0)) == SHADING_FLAT) {
         flat_colour(tri, i0, i1, i2);
     }
-    vec4 c0 = vertices_out[i0].clip;
-    vec4 c1 = vertices_out[i1].clip;
-    vec4 c2 = vertices_out[i2].clip;
+    vec4 c0 = load_clip(i0);
+    vec4 c1 = load_clip(i1);
+    vec4 c2 = load_clip(i2);
     uint reason = SETUP_KEPT;
     if (!is_finite(c0) || !is_finite(c1) || !is_finite(c2)) {
         reason = COUNTER_CULLED_OFFSCREEN;

@@ -25,7 +25,7 @@ uint shading_model_of(uint vertex_index) {
     if (SHADING_MASK == (1u << SHADING_FLAT)) return SHADING_FLAT;
     if (SHADING_MASK == (1u << SHADING_GOURAUD)) return SHADING_GOURAUD;
     if (SHADING_MASK == (1u << SHADING_PHONG)) return SHADING_PHONG;
-    return instances[vertices_in[vertex_index].instance].info.x;
+    return shading_model_of_instance(instance_of_vertex(vertex_index));
 }
 
 // Camera-relative world direction of the pixel ray, scaled to reach view depth 1.
@@ -57,7 +57,7 @@ void main() {
         return;
     }
     uint pixel = py * params.width + px;
-    uvec2 key_words = unpackUint2x32(visibility[pixel]);   // 32-bit tests only (see common.glsl)
+    uvec2 key_words = texelFetch(visibility_texels, int(pixel)).xy;   // 32-bit tests only (see common.glsl)
     bool empty = key_words.y == 0xFFFFFFFFu;
     bool mine = !empty && key_words.x >= params.shade_begin && key_words.x < params.shade_end;
     uint shaded = subgroupAdd(mine ? 1u : 0u);
@@ -70,12 +70,11 @@ void main() {
     vec3 colour = params.background.xyz;
     if (mine) {
         uint tri = key_words.x - params.triangle_base;
-        uint i0 = indices[3u * tri];
-        uint i1 = indices[3u * tri + 1u];
-        uint i2 = indices[3u * tri + 2u];
-        VertexOut v0 = vertices_out[i0];
-        VertexOut v1 = vertices_out[i1];
-        VertexOut v2 = vertices_out[i2];
+        uvec3 corner = load_triangle(tri);
+        uint i0 = corner.x;
+        VertexOut v0 = load_vertex_out(corner.x);
+        VertexOut v1 = load_vertex_out(corner.y);
+        VertexOut v2 = load_vertex_out(corner.z);
 
         vec3 p_ndc = vec3(2.0 * (float(px) + 0.5) / float(params.width) - 1.0,
             2.0 * (float(py) + 0.5) / float(params.height) - 1.0, 1.0);
@@ -95,7 +94,7 @@ void main() {
         uint model = shading_model_of(i0);
         vec3 intensity;
         if (model == SHADING_FLAT) {
-            intensity = flat_colors[tri].xyz;
+            intensity = texelFetch(flat_colour_texels, int(tri)).xyz;
         } else if (model == SHADING_GOURAUD) {
             intensity = bary.x * v0.gouraud.xyz + bary.y * v1.gouraud.xyz + bary.z * v2.gouraud.xyz;
         } else {

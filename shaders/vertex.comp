@@ -12,8 +12,8 @@ void main() {
     if (index >= params.num_vertices) {
         return;
     }
-    VertexIn vin = vertices_in[index];
-    Instance inst = instances[vin.instance];
+    VertexIn vin = load_vertex_in(index);
+    Instance inst = load_instance(vin.instance);
     vec3 p_world_rel = (inst.object_to_world_rel * vec4(vin.position_object, 1.0)).xyz;
     vec3 n_world = mat3(inst.normal_to_world) * vin.normal_object;
     float n_len = length(n_world);

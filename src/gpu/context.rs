@@ -42,6 +42,8 @@ pub struct DeviceInfo {
     pub device_type: String,
     pub api_version: String,
     pub driver: String,
+    /// `maxTexelBufferElements`: the most texels one texel-buffer view may span.
+    pub max_texel_buffer_elements: u64,
     pub max_storage_buffer_range: u64,
     pub max_image_dimension: u32,
     pub subpixel_bits: u32,
@@ -214,6 +216,7 @@ fn describe(instance: &ash::Instance, index: usize, physical: vk::PhysicalDevice
         ),
         driver: format!("{:#x}", props.driver_version),
         max_storage_buffer_range: u64::from(props.limits.max_storage_buffer_range),
+        max_texel_buffer_elements: u64::from(props.limits.max_texel_buffer_elements),
         max_image_dimension: props.limits.max_viewport_dimensions[0]
             .min(props.limits.max_viewport_dimensions[1]),
         subpixel_bits: props.limits.sub_pixel_precision_bits,

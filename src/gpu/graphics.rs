@@ -560,7 +560,7 @@ impl GraphicsEngine {
             .ok_or_else(|| Error::invalid("internal: no render target"))?;
         let render_pass = self.render_passes[usize::from(draw.keep_linear)];
         let stamps = {
-            let mut frame = Submission::new(ctx, self.set_layout, &draw.inputs, TIMESTAMPS)?;
+            let mut frame = Submission::new(ctx, self.set_layout, &draw.inputs, &[], TIMESTAMPS)?;
             record_draw(
                 &frame,
                 pipeline,

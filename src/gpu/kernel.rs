@@ -11,6 +11,8 @@ use std::sync::Arc;
 
 /// Number of storage-buffer bindings in shaders/common.glsl.
 pub const BINDING_COUNT: u32 = 21;
+/// The uniform-texel-buffer bindings of shaders/common.glsl, after the storage bindings.
+pub const TEXEL_BINDINGS: [u32; 9] = [21, 22, 23, 24, 25, 26, 27, 28, 29];
 
 /// The kernels of one frame, in pass order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -161,6 +163,13 @@ impl KernelCache {
                     .descriptor_count(1)
                     .stage_flags(vk::ShaderStageFlags::COMPUTE)
             })
+            .chain(TEXEL_BINDINGS.iter().map(|&b| {
+                vk::DescriptorSetLayoutBinding::default()
+                    .binding(b)
+                    .descriptor_type(vk::DescriptorType::UNIFORM_TEXEL_BUFFER)
+                    .descriptor_count(1)
+                    .stage_flags(vk::ShaderStageFlags::COMPUTE)
+            }))
             .collect();
         let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&bindings);
         // SAFETY: valid create info; destroyed in Drop.

@@ -3,8 +3,9 @@
 
 use super::buffer::Buffer;
 use super::context::GpuContext;
-use super::kernel::{KernelCache, KernelId, SpecValues, BINDING_COUNT};
+use super::kernel::{KernelCache, KernelId, SpecValues, BINDING_COUNT, TEXEL_BINDINGS};
 use super::submission::Submission;
+use super::texel::TexelView;
 use crate::error::{Error, Result};
 use ash::vk;
 
@@ -26,14 +27,22 @@ pub struct Recorder<'a> {
 }
 
 impl<'a> Recorder<'a> {
-    /// Starts recording with `bindings[i]` bound at binding `i` of the shared layout.
+    /// Starts recording with `bindings[i]` bound at storage binding `i` of the shared layout
+    /// and `texel_views` at the uniform texel bindings [`TEXEL_BINDINGS`].
     pub fn begin(
         ctx: &'a GpuContext,
         kernels: &'a mut KernelCache,
         bindings: &[&Buffer; BINDING_COUNT as usize],
+        texel_views: &[TexelView<'_>; TEXEL_BINDINGS.len()],
         max_passes: u32,
     ) -> Result<Self> {
-        let submission = Submission::new(ctx, kernels.set_layout, bindings, max_passes + 1)?;
+        let submission = Submission::new(
+            ctx,
+            kernels.set_layout,
+            bindings,
+            texel_views,
+            max_passes + 1,
+        )?;
         let command_buffer = submission.command_buffer();
         // SAFETY: recording state (begun by `Submission::new`); the set matches the layout.
         unsafe {

@@ -5,6 +5,7 @@
 
 use super::buffer::Buffer;
 use super::context::GpuContext;
+use super::texel::TexelView;
 use crate::error::{Error, Result};
 use ash::vk;
 
@@ -19,6 +20,8 @@ pub(crate) struct Submission<'a> {
     command_buffer: vk::CommandBuffer,
     descriptor_pool: vk::DescriptorPool,
     descriptor_set: vk::DescriptorSet,
+    /// Views of the uniform texel bindings, destroyed with the submission.
+    buffer_views: Vec<vk::BufferView>,
     query_pool: vk::QueryPool,
     fence: vk::Fence,
     timestamp_slots: u32,
@@ -34,6 +37,7 @@ impl<'a> Submission<'a> {
         ctx: &'a GpuContext,
         set_layout: vk::DescriptorSetLayout,
         buffers: &[&Buffer],
+        texel_views: &[TexelView<'_>],
         timestamp_slots: u32,
     ) -> Result<Self> {
         let device = &ctx.owner.device;
@@ -42,14 +46,22 @@ impl<'a> Submission<'a> {
             command_buffer: vk::CommandBuffer::null(),
             descriptor_pool: vk::DescriptorPool::null(),
             descriptor_set: vk::DescriptorSet::null(),
+            buffer_views: Vec::new(),
             query_pool: vk::QueryPool::null(),
             fence: vk::Fence::null(),
             timestamp_slots,
             completed: false,
         };
-        let pool_sizes = [vk::DescriptorPoolSize::default()
+        let mut pool_sizes = vec![vk::DescriptorPoolSize::default()
             .ty(vk::DescriptorType::STORAGE_BUFFER)
             .descriptor_count(buffers.len() as u32)];
+        if !texel_views.is_empty() {
+            pool_sizes.push(
+                vk::DescriptorPoolSize::default()
+                    .ty(vk::DescriptorType::UNIFORM_TEXEL_BUFFER)
+                    .descriptor_count(texel_views.len() as u32),
+            );
+        }
         let pool_info = vk::DescriptorPoolCreateInfo::default()
             .max_sets(1)
             .pool_sizes(&pool_sizes);
@@ -92,6 +104,34 @@ impl<'a> Submission<'a> {
             .collect();
         // SAFETY: the set and all buffers are live; the writes point into `infos`, alive here.
         unsafe { device.update_descriptor_sets(&writes, &[]) };
+        for view in texel_views {
+            let texels = view.buffer.size() / view.format.bytes();
+            if texels > ctx.info.max_texel_buffer_elements {
+                return Err(Error::invalid(format!(
+                    "a buffer of {texels} texels exceeds this device's maxTexelBufferElements ({}); \
+                     render a smaller mesh or image",
+                    ctx.info.max_texel_buffer_elements
+                )));
+            }
+            let info = vk::BufferViewCreateInfo::default()
+                .buffer(view.buffer.buffer)
+                .format(view.format.vk())
+                .offset(0)
+                .range(vk::WHOLE_SIZE);
+            // SAFETY: the buffer is live and was created with UNIFORM_TEXEL_BUFFER usage; the
+            // view is destroyed in Drop.
+            let handle = unsafe { device.create_buffer_view(&info, None) }
+                .map_err(err("vkCreateBufferView"))?;
+            this.buffer_views.push(handle);
+            let handles = [handle];
+            let write = [vk::WriteDescriptorSet::default()
+                .dst_set(this.descriptor_set)
+                .dst_binding(view.binding)
+                .descriptor_type(vk::DescriptorType::UNIFORM_TEXEL_BUFFER)
+                .texel_buffer_view(&handles)];
+            // SAFETY: the set and the view are live; the write points into `handles`.
+            unsafe { device.update_descriptor_sets(&write, &[]) };
+        }
 
         let query_info = vk::QueryPoolCreateInfo::default()
             .query_type(vk::QueryType::TIMESTAMP)
@@ -220,6 +260,9 @@ impl Drop for Submission<'_> {
             }
             if self.descriptor_pool != vk::DescriptorPool::null() {
                 device.destroy_descriptor_pool(self.descriptor_pool, None);
+            }
+            for view in &self.buffer_views {
+                device.destroy_buffer_view(*view, None);
             }
         }
     }

@@ -15,7 +15,8 @@ use super::stats::FrameStats;
 use crate::error::{Error, Result};
 use crate::frame::{Frame, RenderOptions, NO_TRIANGLE};
 use crate::gpu::{
-    Buffer, GpuContext, KernelCache, MemoryUse, PassTiming, Recorder, SpecValues, BINDING_COUNT,
+    Buffer, GpuContext, KernelCache, MemoryUse, PassTiming, Recorder, SpecValues, TexelFormat,
+    TexelView, BINDING_COUNT, TEXEL_BINDINGS,
 };
 
 /// Timestamp slots: clear + vertex + setup + clip + 3 binning + raster + shade.
@@ -195,11 +196,37 @@ impl FrameBuffers {
     fn get(&self, binding: usize) -> &Buffer {
         &self.all[binding]
     }
+
+    /// The read-only texel views of shaders/common.glsl (bindings 21–29, in order).
+    fn texel_views(&self) -> [TexelView<'_>; TEXEL_BINDINGS.len()] {
+        let view = |slot: usize, source: usize, format: TexelFormat| TexelView {
+            binding: TEXEL_BINDINGS[slot],
+            buffer: self.get(source),
+            format,
+        };
+        [
+            view(0, BINDING_VERTEX_OUT, TexelFormat::Rgba32Float),
+            view(1, BINDING_RECORDS, TexelFormat::Rgba32Uint),
+            view(2, BINDING_INDICES, TexelFormat::R32Uint),
+            view(3, BINDING_TILE_LISTS, TexelFormat::R32Uint),
+            view(4, BINDING_VISIBILITY, TexelFormat::Rg32Uint),
+            view(5, BINDING_VERTICES, TexelFormat::Rgba32Uint),
+            view(6, BINDING_MATERIALS, TexelFormat::Rgba32Float),
+            view(7, BINDING_INSTANCES, TexelFormat::Rgba32Float),
+            view(8, BINDING_FLAT_COLOURS, TexelFormat::Rgba32Float),
+        ]
+    }
 }
 
 const BINDING_PARAMS: usize = 0;
 const BINDING_VERTICES: usize = 1;
+const BINDING_INSTANCES: usize = 2;
+const BINDING_MATERIALS: usize = 3;
 const BINDING_INDICES: usize = 5;
+const BINDING_VERTEX_OUT: usize = 6;
+const BINDING_RECORDS: usize = 7;
+const BINDING_FLAT_COLOURS: usize = 8;
+const BINDING_TILE_LISTS: usize = 13;
 const BINDING_COUNTERS: usize = 9;
 const BINDING_TILE_COUNTS: usize = 10;
 const BINDING_VISIBILITY: usize = 14;
@@ -369,7 +396,13 @@ fn run_attempt(
         // One chunk: the whole frame is one command buffer.
         let p = chunk_params(view);
         buffers.upload(&p, view)?;
-        let mut rec = Recorder::begin(ctx, kernels, &buffers.binding_refs()?, PASS_SLOTS)?;
+        let mut rec = Recorder::begin(
+            ctx,
+            kernels,
+            &buffers.binding_refs()?,
+            &buffers.texel_views(),
+            PASS_SLOTS,
+        )?;
         record_clear(&mut rec, buffers, &p, true, plan, options)?;
         record_geometry(&mut rec, spec, &p, buffers)?;
         passes::shade::record(&mut rec, spec, plan.shade_tiles(&p, buffers))?;
@@ -385,7 +418,13 @@ fn run_attempt(
     for (k, view) in views.iter().enumerate() {
         let p = chunk_params(view);
         buffers.upload(&p, view)?;
-        let mut rec = Recorder::begin(ctx, kernels, &buffers.binding_refs()?, PASS_SLOTS)?;
+        let mut rec = Recorder::begin(
+            ctx,
+            kernels,
+            &buffers.binding_refs()?,
+            &buffers.texel_views(),
+            PASS_SLOTS,
+        )?;
         record_clear(&mut rec, buffers, &p, k == 0, plan, options)?;
         record_geometry(&mut rec, spec, &p, buffers)?;
         add_timings(&mut attempt.timings, rec.submit_and_wait()?);
@@ -404,7 +443,13 @@ fn run_attempt(
     for view in views {
         let p = chunk_params(view);
         buffers.upload(&p, view)?;
-        let mut rec = Recorder::begin(ctx, kernels, &buffers.binding_refs()?, PASS_SLOTS)?;
+        let mut rec = Recorder::begin(
+            ctx,
+            kernels,
+            &buffers.binding_refs()?,
+            &buffers.texel_views(),
+            PASS_SLOTS,
+        )?;
         rec.fill(buffers.get(BINDING_COUNTERS), 0);
         rec.end_pass("clear")?;
         passes::vertex::record(&mut rec, spec, p.num_vertices)?;
