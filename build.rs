@@ -1,6 +1,6 @@
-//! Compiles every `shaders/*.comp` (and `shaders/*.vert`/`*.frag`) to SPIR-V in OUT_DIR with
-//! glslang, resolving `#include "x.glsl"` against `shaders/`. A compile error fails the build
-//! with the compiler's `file:line: message`.
+//! Compiles every `shaders/**/*.comp` (and `*.vert`/`*.frag`) to SPIR-V in OUT_DIR with
+//! glslang, resolving `#include "x.glsl"` next to the including file, then in
+//! `shaders/common/`. A compile error fails the build with the compiler's `file:line: message`.
 
 use glslang::{
     include::{IncludeHandler, IncludeResult, IncludeType},
@@ -15,8 +15,9 @@ mod constants {
     include!("src/raster/constants.rs");
 }
 
+/// Resolves an include in the folder of the file being compiled, then in `shaders/common/`.
 struct ShaderDirIncluder {
-    dir: PathBuf,
+    dirs: [PathBuf; 2],
 }
 
 impl IncludeHandler for ShaderDirIncluder {
@@ -27,8 +28,10 @@ impl IncludeHandler for ShaderDirIncluder {
         _includer_name: &str,
         _include_depth: usize,
     ) -> Option<IncludeResult> {
-        let path = self.dir.join(header_name);
-        let data = fs::read_to_string(&path).ok()?;
+        let data = self
+            .dirs
+            .iter()
+            .find_map(|dir| fs::read_to_string(dir.join(header_name)).ok())?;
         Some(IncludeResult {
             name: header_name.to_string(),
             data,
@@ -51,7 +54,7 @@ const VARIANTS: &[(&str, &str, &str)] = &[("setup.comp", "f64", "CLIP_F64")];
 
 fn compile(
     compiler: &Compiler,
-    dir: &Path,
+    common_dir: &Path,
     path: &Path,
     stage: ShaderStage,
     extra_define: Option<&str>,
@@ -67,8 +70,9 @@ fn compile(
         version_profile: None,
         messages: glslang::ShaderMessage::DEFAULT,
     };
+    let own_dir = path.parent().unwrap_or(common_dir).to_path_buf();
     let mut includer = ShaderDirIncluder {
-        dir: dir.to_path_buf(),
+        dirs: [own_dir, common_dir.to_path_buf()],
     };
     let values: Vec<String> = constants::GLSL_DEFINES
         .iter()
@@ -103,20 +107,38 @@ fn with_file_names(message: &str, path: &Path) -> String {
     message.replace("ERROR: 0:", &format!("ERROR: {}:", path.display()))
 }
 
+/// Every file below `dir`, sorted, so the build is the same whatever the directory order.
+fn files_below(dir: &Path) -> Vec<PathBuf> {
+    let mut files = Vec::new();
+    let mut pending = vec![dir.to_path_buf()];
+    while let Some(d) = pending.pop() {
+        println!("cargo:rerun-if-changed={}", d.display());
+        for entry in fs::read_dir(&d)
+            .expect("shader folders are readable")
+            .flatten()
+        {
+            let path = entry.path();
+            if path.is_dir() {
+                pending.push(path);
+            } else {
+                files.push(path);
+            }
+        }
+    }
+    files.sort();
+    files
+}
+
 fn main() {
     let manifest = PathBuf::from(
         std::env::var("CARGO_MANIFEST_DIR").expect("CARGO_MANIFEST_DIR is set by cargo"),
     );
     let out_dir = PathBuf::from(std::env::var("OUT_DIR").expect("OUT_DIR is set by cargo"));
     let dir = manifest.join("shaders");
-    println!("cargo:rerun-if-changed=shaders");
+    let common_dir = dir.join("common");
     println!("cargo:rerun-if-changed=src/raster/constants.rs");
     let compiler = Compiler::acquire().expect("glslang compiler can be acquired once per process");
-    let mut entries: Vec<PathBuf> = fs::read_dir(&dir)
-        .expect("shaders/ exists")
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .collect();
-    entries.sort();
+    let entries = files_below(&dir);
     let mut failures = Vec::new();
     for path in &entries {
         println!("cargo:rerun-if-changed={}", path.display());
@@ -134,7 +156,7 @@ fn main() {
             }
         }
         for (output, define) in builds {
-            match compile(compiler, &dir, path, stage, define) {
+            match compile(compiler, &common_dir, path, stage, define) {
                 Ok(words) => {
                     let bytes: Vec<u8> = words.iter().flat_map(|w| w.to_le_bytes()).collect();
                     fs::write(out_dir.join(output), bytes).expect("OUT_DIR is writable");
