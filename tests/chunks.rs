@@ -4,9 +4,15 @@
 mod common;
 
 use tileshade::scene::{self, ShadingModel};
-use tileshade::{Renderer, Scene};
+use tileshade::{ComputeBackend, Scene};
 
-fn whole_and_chunked(renderer: &mut Renderer, scene: &Scene, chunk: u32, width: u32, height: u32) {
+fn whole_and_chunked(
+    renderer: &mut ComputeBackend,
+    scene: &Scene,
+    chunk: u32,
+    width: u32,
+    height: u32,
+) {
     let options = common::all_outputs(width, height);
     renderer.set_max_chunk_triangles(None);
     let (whole, whole_stats) = renderer.render(scene, &options).expect("whole frame");

@@ -1,5 +1,5 @@
-//! Coverage conformance of the compute rasterizer (`Renderer`) against Vulkan's own
-//! graphics pipeline on the same device (`GraphicsRenderer`; lavapipe: 8 subpixel bits,
+//! Coverage conformance of the compute rasterizer (`ComputeBackend`) against Vulkan's own
+//! graphics pipeline on the same device (`VkGraphicsBackend`; lavapipe: 8 subpixel bits,
 //! top-left rule) on seeded random triangle soups: shared edges and fans, slivers,
 //! sub-pixel triangles, vertices and edges exactly on pixel centres and tile borders,
 //! very large triangles, both windings. Visibility (covered or not, and by which
@@ -17,7 +17,7 @@ mod common;
 use common::*;
 use glam::Vec3;
 use tileshade::{
-    Camera, Frame, GraphicsRenderer, Mesh, RenderOptions, Renderer, Scene, ShadingModel,
+    Camera, ComputeBackend, Frame, Mesh, RenderOptions, Scene, ShadingModel, VkGraphicsBackend,
     NO_TRIANGLE,
 };
 
@@ -252,7 +252,11 @@ struct Outcome {
 
 /// Renders one case with both GPU backends (and the f64 reference) and prints where they
 /// differ. Returns the counts.
-fn run_case(compute: &mut Renderer, graphics: &mut GraphicsRenderer, case: &Case) -> Outcome {
+fn run_case(
+    compute: &mut ComputeBackend,
+    graphics: &mut VkGraphicsBackend,
+    case: &Case,
+) -> Outcome {
     let s = build_scene(case);
     let o = options(case.width, case.height);
     let c = render(compute, &s, &o);

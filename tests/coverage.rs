@@ -50,7 +50,7 @@ fn sphere_scene(eye: Vec3, fov: f32) -> Scene {
 /// the silhouette, none outside; with `cull_back_faces` only front faces are counted and
 /// the silhouette is the same. For a convex mesh (`convex`) both counts are exactly 1.
 fn check_closed_mesh(
-    r: &mut tileshade::Renderer,
+    r: &mut tileshade::ComputeBackend,
     mut s: Scene,
     w: u32,
     h: u32,

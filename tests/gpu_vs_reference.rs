@@ -25,7 +25,7 @@ fn options(w: u32, h: u32) -> RenderOptions {
 
 /// Renders on both, asserts they agree (and that coverage counts agree too); returns the
 /// number of pixels at f32 depth ties (see [`assert_matches_reference`]).
-fn check_ties(r: &mut tileshade::Renderer, s: &Scene, w: u32, h: u32, what: &str) -> usize {
+fn check_ties(r: &mut tileshade::ComputeBackend, s: &Scene, w: u32, h: u32, what: &str) -> usize {
     let o = options(w, h);
     let g = render(r, s, &o);
     let c = reference(s, &o);
@@ -47,7 +47,7 @@ fn check_ties(r: &mut tileshade::Renderer, s: &Scene, w: u32, h: u32, what: &str
 }
 
 /// [`check_ties`] for scenes with no f32 depth tie at all: 0 mismatching pixels.
-fn check(r: &mut tileshade::Renderer, s: &Scene, w: u32, h: u32, what: &str) {
+fn check(r: &mut tileshade::ComputeBackend, s: &Scene, w: u32, h: u32, what: &str) {
     assert_eq!(
         check_ties(r, s, w, h, what),
         0,

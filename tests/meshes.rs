@@ -20,7 +20,7 @@ fn obj_files(dir: &Path) -> Vec<PathBuf> {
     files
 }
 
-fn render_file(r: &mut tileshade::Renderer, path: &Path, shading: ShadingModel) {
+fn render_file(r: &mut tileshade::ComputeBackend, path: &Path, shading: ShadingModel) {
     let started = std::time::Instant::now();
     let s = mesh_scene(path, shading, W, H);
     let options = RenderOptions {

@@ -8,7 +8,7 @@ mod common;
 use common::*;
 use glam::{DVec4, Mat4, Vec3};
 use tileshade::{
-    Camera, Frame, FrameStats, Light, Mesh, Renderer, Scene, ShadingModel, NO_TRIANGLE,
+    Camera, ComputeBackend, Frame, FrameStats, Light, Mesh, Scene, ShadingModel, NO_TRIANGLE,
 };
 
 /// A camera at `(0, 0, 1)` looking at the origin, 90° field of view: the plane `z = 0`
@@ -71,7 +71,7 @@ fn one_instance_scene(m: Mesh, shading: ShadingModel, cam: Camera) -> Scene {
 /// Renders on the GPU and in the reference, checks they agree, that the linear colour is
 /// finite and in [0, 1], and returns both frames and the GPU's statistics.
 fn check(
-    r: &mut Renderer,
+    r: &mut ComputeBackend,
     scene: &Scene,
     (w, h): (u32, u32),
     what: &str,
@@ -287,7 +287,7 @@ fn hundred_thousand_subpixel_triangles_in_one_tile() {
 
 /// One triangle containing `[-k, k]²` of the plane `z = 0` (the screen is about
 /// `[-1.5, 1.5] × [-1, 1]`): it must cover every pixel, after clipping when `k > 4`.
-fn huge_triangle_case(r: &mut Renderer, k: f32, shading: ShadingModel) {
+fn huge_triangle_case(r: &mut ComputeBackend, k: f32, shading: ShadingModel) {
     let size = (48, 32);
     let positions = vec![
         Vec3::new(-k, -k, 0.0),

@@ -6,7 +6,7 @@ mod common;
 
 use common::*;
 use glam::Vec3;
-use tileshade::{Camera, Frame, Light, Mesh, Renderer, Scene, ShadingModel, NO_TRIANGLE};
+use tileshade::{Camera, ComputeBackend, Frame, Light, Mesh, Scene, ShadingModel, NO_TRIANGLE};
 
 const SIZE: (u32, u32) = (48, 48);
 
@@ -60,7 +60,7 @@ fn assert_finite_unit(frame: &Frame, what: &str) {
 }
 
 /// GPU vs reference for each shading model; returns the GPU frames.
-fn check_all_models(r: &mut Renderer, s: &Scene, what: &str) -> Vec<Frame> {
+fn check_all_models(r: &mut ComputeBackend, s: &Scene, what: &str) -> Vec<Frame> {
     let options = all_outputs(SIZE.0, SIZE.1);
     let mut out = Vec::new();
     for shading in [
@@ -157,7 +157,7 @@ fn zero_attenuation_is_rejected_by_validate() {
     );
 }
 
-/// `Renderer::render` does not validate: it must then either refuse the scene naming
+/// `ComputeBackend::render` does not validate: it must then either refuse the scene naming
 /// the attenuation or draw finite colours.
 #[test]
 fn zero_attenuation_through_the_renderer() {
@@ -168,7 +168,7 @@ fn zero_attenuation_through_the_renderer() {
         Ok((f, _)) => {
             assert_no_validation_messages(&r);
             assert_finite_unit(&f, "zero attenuation");
-            eprintln!("Renderer::render accepted c1 = c2 = c3 = 0 (f_att = min(1, 1/0) = 1)");
+            eprintln!("ComputeBackend::render accepted c1 = c2 = c3 = 0 (f_att = min(1, 1/0) = 1)");
         }
     }
 }

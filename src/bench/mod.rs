@@ -1,14 +1,13 @@
-//! `tileshade bench`: how fast, how wrong, compared with what.
+//! `tileshade bench`: how fast, how wrong, compared with what. The renderers compared are
+//! [`crate::backend`]'s compute and vk-graphics backends.
 //!
 //! - [`plan`]: the sweep axes, the presets and the list of cases (no GPU, no files);
 //! - [`scenes`]: the scene of each case (meshes, analytic shapes, light rig, terms);
-//! - [`backends`]: the renderers compared (compute kernels, vk-graphics baseline);
 //! - [`run`](mod@run): measuring every case (GPU time per pass, wall time, memory, errors);
 //! - [`results`]: what was measured, as plain data;
 //! - [`report`]: the stdout table, CSV and JSON;
 //! - [`charts`]: PNG charts.
 
-pub mod backends;
 pub mod charts;
 pub mod plan;
 pub mod report;

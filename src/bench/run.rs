@@ -6,15 +6,14 @@
 //! linear colour and visibility, compared with the analytic truth (analytic cases) and
 //! the f64 reference (cases within the reference thresholds, rendered once per case).
 
-use super::backends::{BenchBackend, ComputeBackend, GraphicsBackend, Measured};
 use super::plan::{Case, SceneSpec, Sweep};
 use super::results::{
     BackendResult, CaseResult, ErrorSummary, PassSpread, Report, RunInfo, Spread,
 };
 use super::scenes::SceneBuilder;
+use crate::backend::{self, Backend, BackendConfig, BackendKind, RenderStats};
 use crate::error::{Error, Result};
 use crate::frame::{Frame, RenderOptions};
-use crate::RendererConfig;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -26,7 +25,7 @@ pub struct RunConfig {
     /// True when the meshes were named by `--scenes` (a missing one is an error);
     /// otherwise missing preset meshes are skipped with a note.
     pub scenes_explicit: bool,
-    pub renderer: RendererConfig,
+    pub renderer: BackendConfig,
     pub graphics: bool,
     pub reference: bool,
     /// Show a progress bar on stderr (indicatif hides it when stderr is no terminal).
@@ -105,13 +104,13 @@ fn options_full(case: &Case) -> RenderOptions {
 
 /// Warm-up, timed frames and the frame used for the error metrics.
 fn measure(
-    backend: &mut dyn BenchBackend,
+    backend: &mut dyn Backend,
     scene: &crate::scene::Scene,
     case: &Case,
     frames: u32,
 ) -> Result<(BackendResult, Frame)> {
     backend.render(scene, &options_plain(case))?;
-    let mut runs: Vec<Measured> = Vec::with_capacity(frames as usize);
+    let mut runs: Vec<RenderStats> = Vec::with_capacity(frames as usize);
     for _ in 0..frames.max(1) {
         runs.push(backend.render(scene, &options_plain(case))?.1);
     }
@@ -121,7 +120,7 @@ fn measure(
 
 /// Spreads of the GPU, per-pass and wall times of `runs` (passes matched by name, in
 /// the first run's order).
-pub fn summarize(runs: &[Measured]) -> BackendResult {
+pub fn summarize(runs: &[RenderStats]) -> BackendResult {
     let gpu: Vec<f64> = runs.iter().map(|r| r.gpu_nanoseconds() / 1e6).collect();
     let wall: Vec<f64> = runs.iter().map(|r| r.wall_seconds * 1e3).collect();
     let names: Vec<String> = runs
@@ -222,11 +221,14 @@ pub fn run(config: &RunConfig) -> Result<Report> {
         ));
     }
     let sweep = &config.sweep;
-    let mut compute = ComputeBackend::new(&config.renderer)?;
+    let mut compute = backend::open(BackendKind::Compute, &config.renderer)?;
     let (mut graphics, graphics_unavailable) = if config.graphics {
-        match GraphicsBackend::new(&config.renderer)? {
+        match backend::open(BackendKind::VkGraphics, &config.renderer) {
             Ok(g) => (Some(g), None),
-            Err(why) => (None, Some(why)),
+            Err(e) => (
+                None,
+                Some(format!("the vk-graphics baseline could not start: {e}")),
+            ),
         }
     } else {
         (None, Some(String::from("turned off (--no-graphics)")))
@@ -283,7 +285,7 @@ pub fn run(config: &RunConfig) -> Result<Report> {
         let mut r = CaseResult::empty(case, triangles);
         r.peak_rss_per_case = per_case_rss;
 
-        let compute_frame = match measure(&mut compute, &built.scene, case, sweep.frames) {
+        let compute_frame = match measure(compute.as_mut(), &built.scene, case, sweep.frames) {
             Ok((res, frame)) => {
                 r.compute = Some(res);
                 Some(frame)
@@ -294,7 +296,7 @@ pub fn run(config: &RunConfig) -> Result<Report> {
             }
         };
         let graphics_frame = match graphics.as_mut() {
-            Some(g) => match measure(g, &built.scene, case, sweep.frames) {
+            Some(g) => match measure(g.as_mut(), &built.scene, case, sweep.frames) {
                 Ok((res, frame)) => {
                     r.graphics = Some(res);
                     Some(frame)
@@ -383,8 +385,8 @@ pub fn run(config: &RunConfig) -> Result<Report> {
         ),
         preset: format!("{:?}", sweep.preset).to_lowercase(),
         design: format!("{:?}", sweep.design),
-        compute_device: compute.device(),
-        graphics_device: graphics.as_ref().map(|g| g.device()),
+        compute_device: compute.device().to_string(),
+        graphics_device: graphics.as_ref().map(|g| g.device().to_string()),
         graphics_unavailable,
         frames_per_case: sweep.frames.max(1),
         warmup_frames: 1,
@@ -430,11 +432,12 @@ mod tests {
 
     #[test]
     fn summaries_of_runs() {
-        let run = |a: f64, b: f64, wall: f64| Measured {
+        let run = |a: f64, b: f64, wall: f64| RenderStats {
             passes: vec![("vertex".into(), a * 1e6), ("shade".into(), b * 1e6)],
             wall_seconds: wall / 1e3,
             gpu_buffer_bytes: Some(4096),
             pixels_shaded: Some(10),
+            detail: crate::backend::BackendStats::Reference(Default::default()),
         };
         let s = summarize(&[run(1.0, 2.0, 5.0), run(3.0, 4.0, 9.0), run(2.0, 3.0, 7.0)]);
         assert_eq!(s.gpu_ms.median, 5.0);

@@ -183,7 +183,7 @@ pub fn run_bench(args: &BenchArgs) -> Result<()> {
     let config = RunConfig {
         meshes_dir: args.meshes.clone().unwrap_or_else(default_meshes_dir),
         scenes_explicit: args.scenes.is_some(),
-        renderer: super::renderer_config(args.device.as_deref(), args.validation),
+        renderer: super::backend_config(args.device.as_deref(), args.validation),
         graphics: !args.no_graphics,
         reference: !args.no_reference,
         progress: true,

@@ -7,11 +7,11 @@ pub mod render;
 pub use args::{Cli, Command};
 
 use crate::gpu::DeviceSelector;
-use crate::RendererConfig;
+use crate::BackendConfig;
 
 /// The device and validation flags shared by `render` and `bench`.
-pub(crate) fn renderer_config(device: Option<&str>, validation: bool) -> RendererConfig {
-    RendererConfig {
+pub(crate) fn backend_config(device: Option<&str>, validation: bool) -> BackendConfig {
+    BackendConfig {
         device: device.map(DeviceSelector::parse).unwrap_or_default(),
         validation,
     }

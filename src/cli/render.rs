@@ -1,12 +1,12 @@
 //! `tileshade render`: assemble the scene from the mesh / scene file / flags, render it
 //! with the chosen backend, write the PNG.
 
-use super::args::{Backend, InterpolationArg, RenderArgs, ShadingArg};
+use super::args::{Backend as BackendArg, InterpolationArg, RenderArgs, ShadingArg};
+use crate::backend::{self, BackendKind};
 use crate::error::Result;
 use crate::frame::RenderOptions;
 use crate::png_file::{check_png_path, write_png_atomically};
 use crate::scene::{self, Interpolation, Scene, ShadingModel};
-use crate::{GraphicsRenderer, Renderer};
 use glam::Vec3;
 
 /// Default size for a mesh given on the command line.
@@ -126,55 +126,18 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     }
     let (width, height) = assembled.size;
     let options = RenderOptions::new(width, height);
-    let frame = match args.backend {
-        Backend::Compute => {
-            let mut renderer = Renderer::new(&super::renderer_config(
-                args.device.as_deref(),
-                args.validation,
-            ))?;
-            let (frame, stats) = renderer.render(&assembled.scene, &options)?;
-            check_validation(&renderer.validation_messages())?;
-            if args.stats {
-                println!("{stats}");
-            }
-            frame
-        }
-        Backend::VkGraphics => {
-            let mut renderer = GraphicsRenderer::new(&super::renderer_config(
-                args.device.as_deref(),
-                args.validation,
-            ))?;
-            let (frame, stats) = renderer.render(&assembled.scene, &options)?;
-            check_validation(&renderer.validation_messages())?;
-            if args.stats {
-                println!(
-                    "device: {}  image: {}x{}  (vk-graphics)\nGPU time of the draw: {:.3} ms, readback copy {:.3} ms\nwall time: {:.3} ms, {} triangles",
-                    stats.device,
-                    stats.width,
-                    stats.height,
-                    stats.draw_nanoseconds / 1e6,
-                    stats.readback_nanoseconds / 1e6,
-                    stats.wall_seconds * 1e3,
-                    stats.triangles
-                );
-            }
-            frame
-        }
-        Backend::Reference => {
-            let start = std::time::Instant::now();
-            let frame = crate::reference::render(&assembled.scene, &options)?;
-            if args.stats {
-                println!(
-                    "reference renderer (f64, CPU): {}x{}, {} triangles, {:.3} ms",
-                    width,
-                    height,
-                    assembled.scene.triangle_count(),
-                    start.elapsed().as_secs_f64() * 1e3
-                );
-            }
-            frame
-        }
+    let kind = match args.backend {
+        BackendArg::Compute => BackendKind::Compute,
+        BackendArg::VkGraphics => BackendKind::VkGraphics,
+        BackendArg::Reference => BackendKind::Reference,
     };
+    let config = super::backend_config(args.device.as_deref(), args.validation);
+    let mut renderer = backend::open(kind, &config)?;
+    let (frame, stats) = renderer.render(&assembled.scene, &options)?;
+    check_validation(&renderer.validation_messages())?;
+    if args.stats {
+        println!("{}", stats.detail);
+    }
     write_png_atomically(&args.output, frame.width, frame.height, &frame.rgba8)?;
     eprintln!("wrote {} ({}x{})", args.output.display(), width, height);
     Ok(())

@@ -362,13 +362,11 @@ fn run_attempt(
 pub fn run_frame(
     ctx: &GpuContext,
     kernels: &mut KernelCache,
-    data: &mut SceneData,
+    data: &SceneData,
     options: &RenderOptions,
     max_chunk_triangles: Option<u32>,
 ) -> Result<(Frame, FrameStats)> {
     let start = std::time::Instant::now();
-    data.features.keep_linear = options.keep_linear;
-    data.features.count_coverage = options.count_coverage;
     let spec = data.features.spec_values();
     let limit = ctx.info.max_storage_buffer_range;
     let max_triangles = chunk_triangle_limit(limit).min(max_chunk_triangles.unwrap_or(u32::MAX));

@@ -4,6 +4,7 @@
 use super::constants::TILE_SIZE;
 use super::layout::{GpuFrameParams, GpuInstance, GpuLight, GpuMaterial, GpuVertexIn};
 use crate::error::{Error, Result};
+use crate::frame::RenderOptions;
 use crate::gpu::SpecValues;
 use crate::scene::{Interpolation, LightKind, Scene};
 use glam::{DMat4, DVec3, Mat4};
@@ -70,9 +71,11 @@ fn count_u32(n: usize, what: &str) -> Result<u32> {
 }
 
 impl SceneData {
-    /// Errors when a mesh names a material the scene lacks (the kernels index the
-    /// material buffer with it).
-    pub fn new(scene: &Scene, width: u32, height: u32) -> Result<Self> {
+    /// The arrays of `scene` for an image of `options`' size, specialised for the extra
+    /// outputs `options` asks for. Errors when a mesh names a material the scene lacks
+    /// (the kernels index the material buffer with it).
+    pub fn new(scene: &Scene, options: &RenderOptions) -> Result<Self> {
+        let (width, height) = (options.width, options.height);
         if let Some(bad) = scene
             .instances
             .iter()
@@ -172,8 +175,8 @@ impl SceneData {
                 .any(|m| m.specular != glam::Vec3::ZERO),
             depth_cue: scene.depth_cue.is_some(),
             affine: scene.interpolation == Interpolation::Affine,
-            count_coverage: false,
-            keep_linear: false,
+            count_coverage: options.count_coverage,
+            keep_linear: options.keep_linear,
             cull_back: scene.cull_back_faces,
         };
 

@@ -11,8 +11,8 @@ pub mod cli;
 use glam::{DVec3, Mat4, Vec3};
 use std::path::PathBuf;
 use tileshade::{
-    Camera, Error, Frame, Interpolation, Light, LightKind, Material, Mesh, MeshInstance,
-    RenderOptions, Renderer, RendererConfig, Scene, ShadingModel, NO_TRIANGLE,
+    Backend, BackendConfig, Camera, ComputeBackend, Error, Frame, Interpolation, Light, LightKind,
+    Material, Mesh, MeshInstance, RenderOptions, Scene, ShadingModel, NO_TRIANGLE,
 };
 
 /// True when the environment says we are on CI (`CI=true`), where GPU tests never skip.
@@ -24,12 +24,12 @@ pub fn on_ci() -> bool {
 ///
 /// Returns `None` (after printing why) when there is no Vulkan device, except under
 /// `CI=true`, where that is a failure. Any other error is a failure everywhere.
-pub fn gpu() -> Option<Renderer> {
-    let config = RendererConfig {
+pub fn gpu() -> Option<ComputeBackend> {
+    let config = BackendConfig {
         validation: true,
         ..Default::default()
     };
-    match Renderer::new(&config) {
+    match ComputeBackend::new(&config) {
         Ok(renderer) => {
             if on_ci() {
                 assert!(
@@ -67,7 +67,7 @@ macro_rules! gpu_or_skip {
 }
 
 /// Asserts that the validation layer reported nothing so far.
-pub fn assert_no_validation_messages(renderer: &Renderer) {
+pub fn assert_no_validation_messages(renderer: &impl Backend) {
     let messages = renderer.validation_messages();
     assert!(
         messages.is_empty(),
@@ -81,7 +81,7 @@ pub fn assert_no_validation_messages(renderer: &Renderer) {
 }
 
 /// Renders on the GPU and checks the validation layer afterwards.
-pub fn render(renderer: &mut Renderer, scene: &Scene, options: &RenderOptions) -> Frame {
+pub fn render(renderer: &mut ComputeBackend, scene: &Scene, options: &RenderOptions) -> Frame {
     let (frame, _stats) = renderer
         .render(scene, options)
         .unwrap_or_else(|e| panic!("GPU render failed: {e}"));
@@ -318,6 +318,14 @@ pub struct Comparison {
     /// Pixels with a channel differing by more than 1.
     pub colour_mismatches: Vec<(u32, u32, [u8; 3], [u8; 3])>,
     pub covered: usize,
+    /// Pixels both frames cover with the same triangle (both need `keep_visibility`).
+    pub same_triangle: usize,
+    /// Largest channel difference over the `same_triangle` pixels.
+    pub max_same_triangle_diff: u8,
+    /// `same_triangle` pixels whose largest channel difference is exactly 1.
+    pub same_triangle_off_by_one: usize,
+    /// `same_triangle` pixels whose largest channel difference exceeds 1.
+    pub same_triangle_over_one: usize,
 }
 
 pub fn compare(gpu: &Frame, reference: &Frame) -> Comparison {
@@ -344,6 +352,17 @@ pub fn compare(gpu: &Frame, reference: &Frame) -> Comparison {
             out.max_channel_diff = out.max_channel_diff.max(d);
             if d > 1 {
                 out.colour_mismatches.push((x, y, a, b));
+            }
+            if let (Some(g), Some(r)) = (gv, rv) {
+                if g[i] == r[i] && r[i] != NO_TRIANGLE {
+                    out.same_triangle += 1;
+                    out.max_same_triangle_diff = out.max_same_triangle_diff.max(d);
+                    match d {
+                        0 => {}
+                        1 => out.same_triangle_off_by_one += 1,
+                        _ => out.same_triangle_over_one += 1,
+                    }
+                }
             }
         }
     }
@@ -510,12 +529,12 @@ pub fn mesh_scene(path: &std::path::Path, shading: ShadingModel, width: u32, hei
 /// The Vulkan graphics-pipeline backend (the coverage oracle) on the default device with
 /// validation on, or `None` when there is no Vulkan device (never under `CI=true`; see
 /// [`gpu`]).
-pub fn graphics_gpu() -> Option<tileshade::GraphicsRenderer> {
-    let config = RendererConfig {
+pub fn graphics_gpu() -> Option<tileshade::VkGraphicsBackend> {
+    let config = BackendConfig {
         validation: true,
         ..Default::default()
     };
-    match tileshade::GraphicsRenderer::new(&config) {
+    match tileshade::VkGraphicsBackend::new(&config) {
         Ok(renderer) => {
             if on_ci() {
                 assert!(
@@ -535,7 +554,7 @@ pub fn graphics_gpu() -> Option<tileshade::GraphicsRenderer> {
 
 /// Renders with the graphics backend and checks its validation layer afterwards.
 pub fn render_graphics(
-    renderer: &mut tileshade::GraphicsRenderer,
+    renderer: &mut tileshade::VkGraphicsBackend,
     scene: &Scene,
     options: &RenderOptions,
 ) -> Frame {

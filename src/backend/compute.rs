@@ -1,0 +1,80 @@
+//! The `compute` backend: the product. A Vulkan device with its compiled kernels; each
+//! frame runs the chain of compute passes of `src/raster/`.
+
+use super::{Backend, BackendConfig, BackendStats, RenderStats};
+use crate::error::Result;
+use crate::frame::{Frame, RenderOptions};
+use crate::gpu::{GpuContext, KernelCache};
+use crate::raster::{run_frame, FrameStats, SceneData};
+use crate::scene::Scene;
+
+/// The compute-kernel rasterizer; render many frames with one.
+pub struct ComputeBackend {
+    // Field order is drop order: pipelines before the device.
+    kernels: KernelCache,
+    ctx: GpuContext,
+    max_chunk_triangles: Option<u32>,
+}
+
+impl ComputeBackend {
+    pub fn new(config: &BackendConfig) -> Result<Self> {
+        let ctx = GpuContext::new(&config.device, config.validation)?;
+        let kernels = KernelCache::new(&ctx)?;
+        Ok(ComputeBackend {
+            kernels,
+            ctx,
+            max_chunk_triangles: None,
+        })
+    }
+
+    /// Renders one image of `scene` with this backend's own statistics
+    /// ([`Backend::render`] gives the same frame with the common ones).
+    pub fn render(
+        &mut self,
+        scene: &Scene,
+        options: &RenderOptions,
+    ) -> Result<(Frame, FrameStats)> {
+        options.check_size(self.ctx.info.max_image_dimension)?;
+        let data = SceneData::new(scene, options)?;
+        run_frame(
+            &self.ctx,
+            &mut self.kernels,
+            &data,
+            options,
+            self.max_chunk_triangles,
+        )
+    }
+
+    /// Splits frames into chunks of at most `n` triangles even when the device's buffers
+    /// could hold more (`None`: only as the device's `maxStorageBufferRange` demands).
+    /// Chunked frames render the same image; tests use this to exercise the chunked path.
+    pub fn set_max_chunk_triangles(&mut self, n: Option<u32>) {
+        self.max_chunk_triangles = n.map(|n| n.max(1));
+    }
+}
+
+impl Backend for ComputeBackend {
+    fn name(&self) -> &'static str {
+        "compute"
+    }
+
+    fn render(&mut self, scene: &Scene, options: &RenderOptions) -> Result<(Frame, RenderStats)> {
+        let (frame, stats) = ComputeBackend::render(self, scene, options)?;
+        let common = RenderStats {
+            passes: stats
+                .passes
+                .iter()
+                .map(|p| (p.name.to_string(), p.nanoseconds))
+                .collect(),
+            wall_seconds: stats.wall_seconds,
+            gpu_buffer_bytes: Some(stats.gpu_buffer_bytes).filter(|&b| b > 0),
+            pixels_shaded: Some(stats.pixels_shaded),
+            detail: BackendStats::Compute(stats),
+        };
+        Ok((frame, common))
+    }
+
+    fn gpu(&self) -> Option<&GpuContext> {
+        Some(&self.ctx)
+    }
+}

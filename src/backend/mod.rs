@@ -1,0 +1,80 @@
+//! The renderers behind one interface. The CLI, the bench and the tests drive a
+//! [`Backend`]: it renders a [`Scene`] with [`RenderOptions`] into a [`Frame`] plus
+//! [`RenderStats`] (what every backend measures, and its own statistics in
+//! [`BackendStats`]).
+//!
+//! - [`ComputeBackend`] (`compute.rs`): the product, the chain of compute kernels of
+//!   `src/raster/`.
+//! - [`VkGraphicsBackend`] (`vk_graphics.rs`): the same scene through Vulkan's own
+//!   graphics pipeline, the conformance cross-check and performance baseline.
+//! - [`ReferenceBackend`] (`reference.rs`): the f64 CPU renderer of `src/reference/`.
+
+mod compute;
+mod reference;
+mod stats;
+mod vk_graphics;
+
+pub use compute::ComputeBackend;
+pub use reference::{ReferenceBackend, ReferenceStats};
+pub use stats::{BackendStats, RenderStats};
+pub use vk_graphics::{GraphicsStats, VkGraphicsBackend};
+
+use crate::error::Result;
+use crate::frame::{Frame, RenderOptions};
+use crate::gpu::{DeviceSelector, GpuContext};
+use crate::scene::Scene;
+
+/// How to open the Vulkan device of a GPU backend.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct BackendConfig {
+    pub device: DeviceSelector,
+    /// Turn on `VK_LAYER_KHRONOS_validation` when it is installed.
+    pub validation: bool,
+}
+
+/// Which renderer to open with [`open`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BackendKind {
+    Compute,
+    VkGraphics,
+    Reference,
+}
+
+/// Opens the backend `kind` on the device `config` names.
+pub fn open(kind: BackendKind, config: &BackendConfig) -> Result<Box<dyn Backend>> {
+    Ok(match kind {
+        BackendKind::Compute => Box::new(ComputeBackend::new(config)?),
+        BackendKind::VkGraphics => Box::new(VkGraphicsBackend::new(config)?),
+        BackendKind::Reference => Box::new(ReferenceBackend),
+    })
+}
+
+/// A renderer: render many frames with one.
+pub trait Backend {
+    /// Short name used in reports: `compute`, `graphics`, `reference`.
+    fn name(&self) -> &'static str;
+
+    /// Renders one image of `scene`.
+    fn render(&mut self, scene: &Scene, options: &RenderOptions) -> Result<(Frame, RenderStats)>;
+
+    /// The Vulkan device it runs on; `None` for a CPU renderer.
+    fn gpu(&self) -> Option<&GpuContext>;
+
+    /// Name of the device in use.
+    fn device(&self) -> &str {
+        self.gpu()
+            .map_or(reference::DEVICE, |ctx| ctx.info.name.as_str())
+    }
+
+    /// What the validation layer reported so far (empty when it is off or silent).
+    fn validation_messages(&self) -> Vec<String> {
+        self.gpu()
+            .map(GpuContext::validation_messages)
+            .unwrap_or_default()
+    }
+
+    /// True when the validation layer is active.
+    fn validation_enabled(&self) -> bool {
+        self.gpu().is_some_and(GpuContext::validation_enabled)
+    }
+}

@@ -1,0 +1,173 @@
+//! The `vk-graphics` backend: the same [`Scene`] rendered by Vulkan's own graphics pipeline
+//! (vertex + fragment shaders implementing docs/RULES.md) on the same device. It is the
+//! conformance reference for the compute rasterizer's coverage (the fixed-function
+//! rasterizer's 8 subpixel bits and top-left rule) and its performance baseline.
+//!
+//! Both backends read the arrays of [`SceneData`], so they see identical inputs.
+//! Differences from [`ComputeBackend`](super::ComputeBackend): coverage counts are not produced
+//! ([`Frame::coverage`] stays `None`); clipping (near/far planes and the guard band) is the
+//! driver's, not §2's; a fragment whose depth is exactly 1.0 fails the `LESS` test against
+//! the cleared depth, where the compute path keeps it.
+
+use super::{Backend, BackendConfig, BackendStats, RenderStats};
+use crate::error::{Error, Result};
+use crate::frame::{Frame, RenderOptions};
+use crate::gpu::{Buffer, GpuContext, GraphicsDraw, GraphicsEngine};
+use crate::raster::SceneData;
+use crate::scene::Scene;
+use std::fmt;
+
+/// What one graphics frame cost.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct GraphicsStats {
+    pub device: String,
+    pub width: u32,
+    pub height: u32,
+    pub triangles: u64,
+    /// GPU time of the render pass (attachment clears and the one draw), from timestamps.
+    pub draw_nanoseconds: f64,
+    /// GPU time of copying the attachments to host-visible buffers.
+    pub readback_nanoseconds: f64,
+    /// Host time of the whole `render` call (uploads, pipeline build on first use, readback).
+    pub wall_seconds: f64,
+}
+
+impl fmt::Display for GraphicsStats {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "device: {}  image: {}x{}  (vk-graphics)\nGPU time of the draw: {:.3} ms, readback copy {:.3} ms\nwall time: {:.3} ms, {} triangles",
+            self.device,
+            self.width,
+            self.height,
+            self.draw_nanoseconds / 1e6,
+            self.readback_nanoseconds / 1e6,
+            self.wall_seconds * 1e3,
+            self.triangles
+        )
+    }
+}
+
+/// A Vulkan device with the graphics pipelines; render many frames with one.
+pub struct VkGraphicsBackend {
+    // Field order is drop order: pipelines and attachments before the device.
+    engine: GraphicsEngine,
+    ctx: GpuContext,
+}
+
+impl VkGraphicsBackend {
+    pub fn new(config: &BackendConfig) -> Result<Self> {
+        let ctx = GpuContext::new(&config.device, config.validation)?;
+        let engine = GraphicsEngine::new(&ctx)?;
+        Ok(VkGraphicsBackend { engine, ctx })
+    }
+
+    /// Renders one image of `scene` with this backend's own statistics. `rgba8` is always
+    /// filled, `visibility` and `linear_rgb` when the options ask; `coverage` is never
+    /// filled.
+    pub fn render(
+        &mut self,
+        scene: &Scene,
+        options: &RenderOptions,
+    ) -> Result<(Frame, GraphicsStats)> {
+        let start = std::time::Instant::now();
+        options.check_size(self.ctx.info.max_image_dimension)?;
+        // This pipeline counts no coverage, so the scene data is built without it.
+        let producible = RenderOptions {
+            count_coverage: false,
+            ..options.clone()
+        };
+        let data = SceneData::new(scene, &producible)?;
+        let limit = self.ctx.info.max_storage_buffer_range;
+        let upload = |what: &str, bytes: &[u8]| -> Result<Buffer> {
+            if bytes.len() as u64 > limit {
+                return Err(Error::invalid(format!(
+                    "{what} needs {} bytes, more than this device's maxStorageBufferRange \
+                     ({limit}); render a smaller mesh",
+                    bytes.len()
+                )));
+            }
+            Buffer::with_data(&self.ctx, bytes)
+        };
+        let params = upload("the frame parameters", bytemuck::bytes_of(&data.params))?;
+        let vertices = upload("the vertices", bytemuck::cast_slice(&data.vertices))?;
+        let instances = upload("the instances", bytemuck::cast_slice(&data.instances))?;
+        let materials = upload("the materials", bytemuck::cast_slice(&data.materials))?;
+        let lights = upload("the lights", bytemuck::cast_slice(&data.lights))?;
+        let indices = upload("the indices", bytemuck::cast_slice(&data.indices))?;
+        let draw = GraphicsDraw {
+            width: options.width,
+            height: options.height,
+            inputs: [
+                &params, &vertices, &instances, &materials, &lights, &indices,
+            ],
+            triangles: data.params.num_triangles,
+            spec: data.features.spec_values(),
+            cull_back: scene.cull_back_faces,
+            keep_linear: options.keep_linear,
+            keep_visibility: options.keep_visibility,
+            background: quantized_background(data.params.background),
+        };
+        let images = self.engine.draw(&self.ctx, &draw)?;
+        let frame = Frame {
+            width: options.width,
+            height: options.height,
+            rgba8: images.rgba8,
+            linear_rgb: images
+                .linear
+                .map(|v| v.into_iter().map(|c| [c[0], c[1], c[2]]).collect()),
+            visibility: images.visibility,
+            coverage: None,
+        };
+        let stats = GraphicsStats {
+            device: self.ctx.info.name.clone(),
+            width: options.width,
+            height: options.height,
+            triangles: u64::from(data.params.num_triangles),
+            draw_nanoseconds: images.draw_nanoseconds,
+            readback_nanoseconds: images.copy_nanoseconds,
+            wall_seconds: start.elapsed().as_secs_f64(),
+        };
+        Ok((frame, stats))
+    }
+
+    /// Number of graphics pipelines built so far (one per scene feature set).
+    pub fn pipeline_count(&self) -> usize {
+        self.engine.pipeline_count()
+    }
+}
+
+/// The clear colour: the background clamped and rounded to 8 bits as shade.comp does
+/// (`floor(255 c + 0.5)`), so that the UNORM conversion of the clear gives the same byte.
+fn quantized_background(background: [f32; 4]) -> [f32; 4] {
+    let q = |c: f32| (c.clamp(0.0, 1.0) * 255.0 + 0.5).floor() / 255.0;
+    [q(background[0]), q(background[1]), q(background[2]), 1.0]
+}
+
+/// Its passes are `draw` (the render pass: attachment clears and the draw) and
+/// `readback_copy` (copying the attachments into host-visible buffers, which the compute
+/// kernels need not do: they write their outputs there directly).
+impl Backend for VkGraphicsBackend {
+    fn name(&self) -> &'static str {
+        "graphics"
+    }
+
+    fn render(&mut self, scene: &Scene, options: &RenderOptions) -> Result<(Frame, RenderStats)> {
+        let (frame, stats) = VkGraphicsBackend::render(self, scene, options)?;
+        let common = RenderStats {
+            passes: vec![
+                (String::from("draw"), stats.draw_nanoseconds),
+                (String::from("readback_copy"), stats.readback_nanoseconds),
+            ],
+            wall_seconds: stats.wall_seconds,
+            gpu_buffer_bytes: None,
+            pixels_shaded: None,
+            detail: BackendStats::VkGraphics(stats),
+        };
+        Ok((frame, common))
+    }
+
+    fn gpu(&self) -> Option<&GpuContext> {
+        Some(&self.ctx)
+    }
+}
