@@ -1,6 +1,8 @@
 //! Compiles every `shaders/**/*.comp` (and `*.vert`/`*.frag`) to SPIR-V in OUT_DIR with
 //! glslang, resolving `#include "x.glsl"` next to the including file, then in
 //! `shaders/common/`. A compile error fails the build with the compiler's `file:line: message`.
+//! Also writes `$OUT_DIR/spirv_table.rs`, the table of every module (`"vertex.comp"`,
+//! `"setup.comp.f64"`, `"graphics.vert"`, …) → its SPIR-V, which `src/shaders.rs` includes.
 
 use glslang::{
     include::{IncludeHandler, IncludeResult, IncludeType},
@@ -74,14 +76,18 @@ fn compile(
     let mut includer = ShaderDirIncluder {
         dirs: [own_dir, common_dir.to_path_buf()],
     };
-    let values: Vec<String> = constants::GLSL_DEFINES
+    let named: Vec<(&str, String)> = constants::GLSL_DEFINES
         .iter()
-        .map(|(_, v)| format!("{v}u"))
+        .map(|(name, v)| (*name, format!("{v}u")))
+        .chain(
+            constants::GLSL_LAYOUT_IDS
+                .iter()
+                .map(|(name, v)| (*name, v.to_string())),
+        )
         .collect();
-    let mut defines: Vec<(&str, Option<&str>)> = constants::GLSL_DEFINES
+    let mut defines: Vec<(&str, Option<&str>)> = named
         .iter()
-        .zip(&values)
-        .map(|((name, _), value)| (*name, Some(value.as_str())))
+        .map(|(name, value)| (*name, Some(value.as_str())))
         .collect();
     if let Some(name) = extra_define {
         defines.push((name, Some("1")));
@@ -129,6 +135,22 @@ fn files_below(dir: &Path) -> Vec<PathBuf> {
     files
 }
 
+/// `$OUT_DIR/spirv_table.rs`: `SPIRV_TABLE`, (module name, SPIR-V bytes) for every output.
+fn write_table(out_dir: &Path, outputs: &[String]) {
+    let mut table = String::from(
+        "/// (module name, SPIR-V) of every shader build.rs compiled.\n\
+         pub(crate) const SPIRV_TABLE: &[(&str, &[u8])] = &[\n",
+    );
+    for output in outputs {
+        let name = output.strip_suffix(".spv").unwrap_or(output);
+        table.push_str(&format!(
+            "    ({name:?}, include_bytes!(concat!(env!(\"OUT_DIR\"), \"/{output}\"))),\n"
+        ));
+    }
+    table.push_str("];\n");
+    fs::write(out_dir.join("spirv_table.rs"), table).expect("OUT_DIR is writable");
+}
+
 fn main() {
     let manifest = PathBuf::from(
         std::env::var("CARGO_MANIFEST_DIR").expect("CARGO_MANIFEST_DIR is set by cargo"),
@@ -140,6 +162,7 @@ fn main() {
     let compiler = Compiler::acquire().expect("glslang compiler can be acquired once per process");
     let entries = files_below(&dir);
     let mut failures = Vec::new();
+    let mut modules: Vec<String> = Vec::new();
     for path in &entries {
         println!("cargo:rerun-if-changed={}", path.display());
         let Some(stage) = stage_of(path) else {
@@ -159,12 +182,14 @@ fn main() {
             match compile(compiler, &common_dir, path, stage, define) {
                 Ok(words) => {
                     let bytes: Vec<u8> = words.iter().flat_map(|w| w.to_le_bytes()).collect();
-                    fs::write(out_dir.join(output), bytes).expect("OUT_DIR is writable");
+                    fs::write(out_dir.join(&output), bytes).expect("OUT_DIR is writable");
+                    modules.push(output);
                 }
                 Err(message) => failures.push(with_file_names(&message, path)),
             }
         }
     }
+    write_table(&out_dir, &modules);
     if !failures.is_empty() {
         for f in &failures {
             eprintln!("{f}");

@@ -31,6 +31,9 @@ pub enum Error {
     /// No usable Vulkan loader or device.
     #[error("{0}")]
     NoDevice(String),
+    /// An invariant of the program itself failed (a bug, not a bad input).
+    #[error("internal error: {0}")]
+    Internal(String),
     /// Encoding the output image failed.
     #[error("{path}: cannot encode image: {message}")]
     Encode { path: String, message: String },
@@ -40,6 +43,11 @@ impl Error {
     /// Shorthand for [`Error::Invalid`].
     pub fn invalid(message: impl Into<String>) -> Self {
         Error::Invalid(message.into())
+    }
+
+    /// Shorthand for [`Error::Internal`].
+    pub fn internal(message: impl Into<String>) -> Self {
+        Error::Internal(message.into())
     }
 
     /// Shorthand for [`Error::Load`].

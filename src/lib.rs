@@ -15,6 +15,7 @@ pub mod png_file;
 pub mod raster;
 pub mod reference;
 pub mod scene;
+pub mod shaders;
 
 pub use backend::{
     Backend, BackendConfig, BackendKind, BackendStats, ComputeBackend, GraphicsStats,

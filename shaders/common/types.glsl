@@ -3,15 +3,15 @@
 // (through graphics_common.glsl). Declarations only: no bindings, no extensions.
 
 // ---- specialization constants: a scene pays only for the terms it uses ----
-layout(constant_id = 0) const uint SHADING_MASK = 7u;      // bit 0 flat, 1 Gouraud, 2 Phong
-layout(constant_id = 1) const uint NUM_LIGHTS = 1u;
-layout(constant_id = 2) const bool HAS_ATTENUATION = true;
-layout(constant_id = 3) const bool HAS_SPECULAR = true;
-layout(constant_id = 4) const bool HAS_DEPTH_CUE = false;
-layout(constant_id = 5) const bool AFFINE = false;
-layout(constant_id = 6) const bool COUNT_COVERAGE = false;
-layout(constant_id = 7) const bool KEEP_LINEAR = false;
-layout(constant_id = 8) const bool CULL_BACK = false;
+layout(constant_id = SPEC_SHADING_MASK) const uint SHADING_MASK = 7u;      // bit 0 flat, 1 Gouraud, 2 Phong
+layout(constant_id = SPEC_NUM_LIGHTS) const uint NUM_LIGHTS = 1u;
+layout(constant_id = SPEC_HAS_ATTENUATION) const bool HAS_ATTENUATION = true;
+layout(constant_id = SPEC_HAS_SPECULAR) const bool HAS_SPECULAR = true;
+layout(constant_id = SPEC_HAS_DEPTH_CUE) const bool HAS_DEPTH_CUE = false;
+layout(constant_id = SPEC_AFFINE) const bool AFFINE = false;
+layout(constant_id = SPEC_COUNT_COVERAGE) const bool COUNT_COVERAGE = false;
+layout(constant_id = SPEC_KEEP_LINEAR) const bool KEEP_LINEAR = false;
+layout(constant_id = SPEC_CULL_BACK) const bool CULL_BACK = false;
 
 const uint SHADING_FLAT = 0u;
 const uint SHADING_GOURAUD = 1u;

@@ -1,5 +1,6 @@
-// Shared declarations of every kernel: the std430 structs mirrored in src/raster/layout.rs,
-// the descriptor bindings, the specialization constants, and small helpers.
+// Shared declarations of every compute kernel: the std430 structs mirrored in
+// src/raster/layout.rs, the descriptor bindings (the scene inputs from
+// common/scene_inputs.glsl), the specialization constants, and small helpers.
 // Constants written in upper case without a definition here (TILE_SIZE, COUNTER_*, ...)
 // come from src/raster/constants.rs through build.rs.
 
@@ -35,29 +36,24 @@ int64_t edge_c(TriRecord rec, int e) {
     return e == 0 ? rec.edge_c0 : (e == 1 ? rec.edge_c1 : rec.edge_c2);
 }
 
-layout(std430, binding = 0) readonly buffer FrameParamsBuf { FrameParams params; };
-layout(std430, binding = 1) readonly buffer VertexInBuf { VertexIn vertices_in[]; };
-layout(std430, binding = 2) readonly buffer InstanceBuf { Instance instances[]; };
-layout(std430, binding = 3) readonly buffer MaterialBuf { Material materials[]; };
-layout(std430, binding = 4) readonly buffer LightBuf { Light lights[]; };
-layout(std430, binding = 5) readonly buffer IndexBuf { uint indices[]; };
-layout(std430, binding = 6) buffer VertexOutBuf { VertexOut vertices_out[]; };
-layout(std430, binding = 7) buffer RecordBuf { TriRecord records[]; };
-layout(std430, binding = 8) buffer FlatColorBuf { vec4 flat_colors[]; };
-layout(std430, binding = 9) buffer CounterBuf { uint counters[]; };
-layout(std430, binding = 10) buffer TileCountBuf { uint tile_counts[]; };
-layout(std430, binding = 11) buffer TileOffsetBuf { uint tile_offsets[]; };
-layout(std430, binding = 12) buffer TileCursorBuf { uint tile_cursors[]; };
-layout(std430, binding = 13) buffer TileListBuf { uint tile_lists[]; };
-layout(std430, binding = 14) buffer VisibilityBuf { uint64_t visibility[]; };
-layout(std430, binding = 15) buffer Rgba8Buf { uint rgba8[]; };
-layout(std430, binding = 16) buffer LinearBuf { vec4 linear_rgb[]; };
-layout(std430, binding = 17) buffer CoverageBuf { uvec2 coverage[]; };
+#include "scene_inputs.glsl"
+layout(std430, binding = BINDING_VERTICES_OUT) buffer VertexOutBuf { VertexOut vertices_out[]; };
+layout(std430, binding = BINDING_RECORDS) buffer RecordBuf { TriRecord records[]; };
+layout(std430, binding = BINDING_FLAT_COLORS) buffer FlatColorBuf { vec4 flat_colors[]; };
+layout(std430, binding = BINDING_COUNTERS) buffer CounterBuf { uint counters[]; };
+layout(std430, binding = BINDING_TILE_COUNTS) buffer TileCountBuf { uint tile_counts[]; };
+layout(std430, binding = BINDING_TILE_OFFSETS) buffer TileOffsetBuf { uint tile_offsets[]; };
+layout(std430, binding = BINDING_TILE_CURSORS) buffer TileCursorBuf { uint tile_cursors[]; };
+layout(std430, binding = BINDING_TILE_LISTS) buffer TileListBuf { uint tile_lists[]; };
+layout(std430, binding = BINDING_VISIBILITY) buffer VisibilityBuf { uint64_t visibility[]; };
+layout(std430, binding = BINDING_RGBA8) buffer Rgba8Buf { uint rgba8[]; };
+layout(std430, binding = BINDING_LINEAR) buffer LinearBuf { vec4 linear_rgb[]; };
+layout(std430, binding = BINDING_COVERAGE) buffer CoverageBuf { uvec2 coverage[]; };
 // Tiles with a non-empty list, in tile order, written by bin_scan; raster runs one
 // workgroup per entry (an indirect dispatch), so empty tiles cost nothing.
-layout(std430, binding = 18) buffer ActiveTileBuf { uint active_tiles[]; };
+layout(std430, binding = BINDING_ACTIVE_TILES) buffer ActiveTileBuf { uint active_tiles[]; };
 // vkCmdDispatchIndirect arguments of the raster pass (x, y, z) and the active tile count.
-layout(std430, binding = 19) buffer RasterDispatchBuf { uint raster_dispatch[4]; };
+layout(std430, binding = BINDING_RASTER_DISPATCH) buffer RasterDispatchBuf { uint raster_dispatch[4]; };
 
 // Sign tests of 64-bit integers through their high and low words. (Mesa 22.3's lavapipe
 // mis-handles a 64-bit comparison whose result selects 32-bit values, so kernels never

@@ -12,21 +12,15 @@ void main() {
     if (index >= params.num_vertices) {
         return;
     }
-    VertexIn vin = vertices_in[index];
-    Instance inst = instances[vin.instance];
-    vec3 p_world_rel = (inst.object_to_world_rel * vec4(vin.position_object, 1.0)).xyz;
-    vec3 n_world = mat3(inst.normal_to_world) * vin.normal_object;
-    float n_len = length(n_world);
-    n_world = (n_len > 0.0) ? n_world / n_len : vec3(0.0);
-    float view_depth = dot(p_world_rel, params.forward_world.xyz);
+    TransformedVertex v = transform_vertex(index);
 
     VertexOut vout;
-    vout.clip = params.world_rel_to_clip * vec4(p_world_rel, 1.0);
-    vout.world_rel = vec4(p_world_rel, view_depth);
-    vout.normal_world = vec4(n_world, uintBitsToFloat(vin.material));
+    vout.clip = v.clip;
+    vout.world_rel = vec4(v.p_world_rel, v.view_depth);
+    vout.normal_world = vec4(v.n_world, uintBitsToFloat(v.material));
     vout.gouraud = vec4(0.0);
-    if (uses_shading(SHADING_GOURAUD) && inst.info.x == SHADING_GOURAUD) {
-        vout.gouraud = vec4(illuminate(p_world_rel, n_world, vin.material), 1.0);
+    if (uses_shading(SHADING_GOURAUD) && instances[v.instance].info.x == SHADING_GOURAUD) {
+        vout.gouraud = vec4(illuminate(v.p_world_rel, v.n_world, v.material), 1.0);
     }
     vertices_out[index] = vout;
 }

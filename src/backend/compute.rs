@@ -5,6 +5,7 @@ use super::{Backend, BackendConfig, BackendStats, RenderStats};
 use crate::error::Result;
 use crate::frame::{Frame, RenderOptions};
 use crate::gpu::{GpuContext, KernelCache};
+use crate::raster::constants::BINDING_COUNT;
 use crate::raster::{run_frame, FrameStats, SceneData};
 use crate::scene::Scene;
 
@@ -19,7 +20,7 @@ pub struct ComputeBackend {
 impl ComputeBackend {
     pub fn new(config: &BackendConfig) -> Result<Self> {
         let ctx = GpuContext::new(&config.device, config.validation)?;
-        let kernels = KernelCache::new(&ctx)?;
+        let kernels = KernelCache::new(&ctx, BINDING_COUNT)?;
         Ok(ComputeBackend {
             kernels,
             ctx,

@@ -10,9 +10,10 @@
 //! the cleared depth, where the compute path keeps it.
 
 use super::{Backend, BackendConfig, BackendStats, RenderStats};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::frame::{Frame, RenderOptions};
 use crate::gpu::{Buffer, GpuContext, GraphicsDraw, GraphicsEngine};
+use crate::raster::constants::SCENE_INPUT_BINDING_COUNT;
 use crate::raster::SceneData;
 use crate::scene::Scene;
 use std::fmt;
@@ -58,7 +59,7 @@ pub struct VkGraphicsBackend {
 impl VkGraphicsBackend {
     pub fn new(config: &BackendConfig) -> Result<Self> {
         let ctx = GpuContext::new(&config.device, config.validation)?;
-        let engine = GraphicsEngine::new(&ctx)?;
+        let engine = GraphicsEngine::new(&ctx, SCENE_INPUT_BINDING_COUNT)?;
         Ok(VkGraphicsBackend { engine, ctx })
     }
 
@@ -78,31 +79,21 @@ impl VkGraphicsBackend {
             ..options.clone()
         };
         let data = SceneData::new(scene, &producible)?;
-        let limit = self.ctx.info.max_storage_buffer_range;
-        let upload = |what: &str, bytes: &[u8]| -> Result<Buffer> {
-            if bytes.len() as u64 > limit {
-                return Err(Error::invalid(format!(
-                    "{what} needs {} bytes, more than this device's maxStorageBufferRange \
-                     ({limit}); render a smaller mesh",
-                    bytes.len()
-                )));
-            }
-            Buffer::with_data(&self.ctx, bytes)
-        };
-        let params = upload("the frame parameters", bytemuck::bytes_of(&data.params))?;
-        let vertices = upload("the vertices", bytemuck::cast_slice(&data.vertices))?;
-        let instances = upload("the instances", bytemuck::cast_slice(&data.instances))?;
-        let materials = upload("the materials", bytemuck::cast_slice(&data.materials))?;
-        let lights = upload("the lights", bytemuck::cast_slice(&data.lights))?;
-        let indices = upload("the indices", bytemuck::cast_slice(&data.indices))?;
+        let ctx = &self.ctx;
+        let params = Buffer::checked_with_data(ctx, "the frame parameters", &[data.params])?;
+        let vertices = Buffer::checked_with_data(ctx, "the vertices", &data.vertices)?;
+        let instances = Buffer::checked_with_data(ctx, "the instances", &data.instances)?;
+        let materials = Buffer::checked_with_data(ctx, "the materials", &data.materials)?;
+        let lights = Buffer::checked_with_data(ctx, "the lights", &data.lights)?;
+        let indices = Buffer::checked_with_data(ctx, "the indices", &data.indices)?;
         let draw = GraphicsDraw {
             width: options.width,
             height: options.height,
-            inputs: [
+            inputs: &[
                 &params, &vertices, &instances, &materials, &lights, &indices,
             ],
             triangles: data.params.num_triangles,
-            spec: data.features.spec_values(),
+            spec: &data.features.spec_values().0,
             cull_back: scene.cull_back_faces,
             keep_linear: options.keep_linear,
             keep_visibility: options.keep_visibility,

@@ -225,7 +225,7 @@ pub fn csv(report: &Report) -> String {
 /// The whole report as pretty JSON (infinite PSNRs become `null`).
 pub fn json(report: &Report) -> Result<String> {
     serde_json::to_string_pretty(report)
-        .map_err(|e| Error::invalid(format!("internal: the report does not serialize: {e}")))
+        .map_err(|e| Error::internal(format!("the report does not serialize: {e}")))
 }
 
 fn ms(v: Option<f64>) -> String {

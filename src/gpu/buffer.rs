@@ -41,8 +41,36 @@ fn find_memory_type(
 }
 
 impl Buffer {
-    /// Creates a storage buffer of at least `size` bytes (4 bytes minimum).
-    pub fn new(ctx: &GpuContext, size: u64, usage: MemoryUse) -> Result<Self> {
+    /// Creates a storage buffer for `what` of at least `size` bytes, or errors naming
+    /// `what` when `size` exceeds the device's `maxStorageBufferRange` (a kernel could not
+    /// address all of it).
+    pub fn checked(ctx: &GpuContext, what: &str, size: u64, usage: MemoryUse) -> Result<Self> {
+        let limit = ctx.info.max_storage_buffer_range;
+        if size > limit {
+            return Err(Error::invalid(format!(
+                "{what} needs {size} bytes, more than this device's maxStorageBufferRange \
+                 ({limit}); render a smaller mesh or image"
+            )));
+        }
+        Buffer::new(ctx, size, usage)
+    }
+
+    /// [`Buffer::checked`] for an upload buffer holding `data`.
+    pub fn checked_with_data<T: bytemuck::Pod>(
+        ctx: &GpuContext,
+        what: &str,
+        data: &[T],
+    ) -> Result<Self> {
+        let bytes: &[u8] = bytemuck::cast_slice(data);
+        let buffer = Buffer::checked(ctx, what, bytes.len() as u64, MemoryUse::Upload)?;
+        buffer.write(bytes)?;
+        Ok(buffer)
+    }
+
+    /// Creates a buffer of at least `size` bytes, rounded up to a multiple of 16 (16 bytes
+    /// minimum), without checking the device's range limit: only for buffers no shader
+    /// binds (copy targets).
+    pub(super) fn new(ctx: &GpuContext, size: u64, usage: MemoryUse) -> Result<Self> {
         let size = size.max(16).div_ceil(16) * 16;
         let device = &ctx.owner.device;
         let info = vk::BufferCreateInfo::default()
@@ -123,14 +151,6 @@ impl Buffer {
         Ok(this)
     }
 
-    /// Creates an upload buffer holding `data`.
-    pub fn with_data<T: bytemuck::Pod>(ctx: &GpuContext, data: &[T]) -> Result<Self> {
-        let bytes: &[u8] = bytemuck::cast_slice(data);
-        let buffer = Buffer::new(ctx, bytes.len() as u64, MemoryUse::Upload)?;
-        buffer.write(bytes)?;
-        Ok(buffer)
-    }
-
     pub fn size(&self) -> u64 {
         self.size
     }
@@ -139,9 +159,9 @@ impl Buffer {
     pub fn write(&self, bytes: &[u8]) -> Result<()> {
         let ptr = self
             .mapped
-            .ok_or_else(|| Error::invalid("internal: write to a buffer the host cannot see"))?;
+            .ok_or_else(|| Error::internal("write to a buffer the host cannot see"))?;
         if bytes.len() as u64 > self.size {
-            return Err(Error::invalid("internal: write past the end of a buffer"));
+            return Err(Error::internal("write past the end of a buffer"));
         }
         // SAFETY: the mapping covers `size` bytes and does not overlap `bytes`; no kernel is
         // running on this buffer while the host writes it (callers write before submitting).
@@ -153,10 +173,10 @@ impl Buffer {
     pub fn read<T: bytemuck::Pod>(&self, count: usize) -> Result<Vec<T>> {
         let ptr = self
             .mapped
-            .ok_or_else(|| Error::invalid("internal: read of a buffer the host cannot see"))?;
+            .ok_or_else(|| Error::internal("read of a buffer the host cannot see"))?;
         let bytes = count * std::mem::size_of::<T>();
         if bytes as u64 > self.size {
-            return Err(Error::invalid("internal: read past the end of a buffer"));
+            return Err(Error::internal("read past the end of a buffer"));
         }
         let mut out = vec![T::zeroed(); count];
         // SAFETY: the mapping covers `size` bytes; the GPU work writing it has completed

@@ -14,16 +14,12 @@
 
 use super::buffer::{Buffer, MemoryUse};
 use super::context::{DeviceOwner, GpuContext};
-use super::kernel::{create_shader_module, single_pipeline, SpecValues};
+use super::kernel::{create_shader_module, single_pipeline, spec_map_entries};
 use super::submission::{err, Submission};
 use crate::error::{Error, Result};
 use ash::vk;
 use std::collections::HashMap;
 use std::sync::Arc;
-
-/// Storage buffers the graphics shaders read: params, vertices, instances, materials,
-/// lights, indices (shaders/graphics_common.glsl).
-pub const GRAPHICS_BINDING_COUNT: usize = 6;
 
 const COLOUR_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
 const ID_FORMAT: vk::Format = vk::Format::R32_UINT;
@@ -33,23 +29,21 @@ const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 /// Timestamp slots: before the render pass, after it, after the copies.
 const TIMESTAMPS: u32 = 3;
 
-const VERTEX_SPV: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/graphics.vert.spv"));
-/// Indexed by `keep_linear as usize`.
-const FRAGMENT_SPV: [&[u8]; 2] = [
-    include_bytes!(concat!(env!("OUT_DIR"), "/graphics.frag.spv")),
-    include_bytes!(concat!(env!("OUT_DIR"), "/graphics_linear.frag.spv")),
-];
+/// The vertex shader module (`crate::shaders`).
+const VERTEX_MODULE: &str = "graphics.vert";
+/// The fragment shader modules, indexed by `keep_linear as usize`.
+const FRAGMENT_MODULES: [&str; 2] = ["graphics.frag", "graphics_linear.frag"];
 
 /// One draw: the scene buffers, the image size and what to read back.
 pub struct GraphicsDraw<'a> {
     pub width: u32,
     pub height: u32,
-    /// Bound at bindings 0..5 (see [`GRAPHICS_BINDING_COUNT`]).
-    pub inputs: [&'a Buffer; GRAPHICS_BINDING_COUNT],
+    /// `inputs[i]` is bound at binding `i` (as many as [`GraphicsEngine::new`] was given).
+    pub inputs: &'a [&'a Buffer],
     /// Number of triangles; the draw has three vertices per triangle.
     pub triangles: u32,
-    /// Specialization constants 0..8 of shaders/types.glsl (`AFFINE` among them).
-    pub spec: SpecValues,
+    /// Values of the specialization constants `constant_id = 0, 1, …`.
+    pub spec: &'a [u32],
     /// `VK_CULL_MODE_BACK_BIT` (front face counter-clockwise) instead of no culling.
     pub cull_back: bool,
     pub keep_linear: bool,
@@ -279,7 +273,7 @@ pub struct GraphicsEngine {
     fragment_modules: [vk::ShaderModule; 2],
     /// Indexed by `keep_linear as usize`.
     render_passes: [vk::RenderPass; 2],
-    pipelines: HashMap<(SpecValues, bool, bool), vk::Pipeline>,
+    pipelines: HashMap<(Vec<u32>, bool, bool), vk::Pipeline>,
     target: Option<Target>,
 }
 
@@ -400,7 +394,8 @@ fn create_render_pass(device: &ash::Device, keep_linear: bool) -> Result<vk::Ren
 }
 
 impl GraphicsEngine {
-    pub fn new(ctx: &GpuContext) -> Result<Self> {
+    /// The engine for shaders reading `binding_count` storage buffers.
+    pub fn new(ctx: &GpuContext, binding_count: u32) -> Result<Self> {
         let device = &ctx.owner.device;
         let mut this = GraphicsEngine {
             owner: ctx.owner.clone(),
@@ -412,7 +407,7 @@ impl GraphicsEngine {
             pipelines: HashMap::new(),
             target: None,
         };
-        let bindings: Vec<vk::DescriptorSetLayoutBinding> = (0..GRAPHICS_BINDING_COUNT as u32)
+        let bindings: Vec<vk::DescriptorSetLayoutBinding> = (0..binding_count)
             .map(|b| {
                 vk::DescriptorSetLayoutBinding::default()
                     .binding(b)
@@ -430,9 +425,9 @@ impl GraphicsEngine {
         // SAFETY: valid create info referencing a live set layout; destroyed in Drop.
         this.pipeline_layout = unsafe { device.create_pipeline_layout(&layout_info, None) }
             .map_err(err("vkCreatePipelineLayout"))?;
-        this.vertex_module = create_shader_module(device, VERTEX_SPV)?;
-        for (slot, bytes) in this.fragment_modules.iter_mut().zip(FRAGMENT_SPV) {
-            *slot = create_shader_module(device, bytes)?;
+        this.vertex_module = create_shader_module(device, crate::shaders::spirv(VERTEX_MODULE)?)?;
+        for (slot, name) in this.fragment_modules.iter_mut().zip(FRAGMENT_MODULES) {
+            *slot = create_shader_module(device, crate::shaders::spirv(name)?)?;
         }
         for (slot, keep_linear) in this.render_passes.iter_mut().zip([false, true]) {
             *slot = create_render_pass(device, keep_linear)?;
@@ -446,14 +441,14 @@ impl GraphicsEngine {
     }
 
     fn pipeline(&mut self, draw: &GraphicsDraw<'_>) -> Result<vk::Pipeline> {
-        let key = (draw.spec, draw.cull_back, draw.keep_linear);
+        let key = (draw.spec.to_vec(), draw.cull_back, draw.keep_linear);
         if let Some(p) = self.pipelines.get(&key) {
             return Ok(*p);
         }
-        let entries = draw.spec.map_entries();
+        let entries = spec_map_entries(draw.spec);
         let spec_info = vk::SpecializationInfo::default()
             .map_entries(&entries)
-            .data(draw.spec.bytes());
+            .data(bytemuck::cast_slice(draw.spec));
         let fragment = self.fragment_modules[usize::from(draw.keep_linear)];
         let stages = [
             vk::PipelineShaderStageCreateInfo::default()
@@ -557,10 +552,10 @@ impl GraphicsEngine {
         let target = self
             .target
             .as_ref()
-            .ok_or_else(|| Error::invalid("internal: no render target"))?;
+            .ok_or_else(|| Error::internal("no render target"))?;
         let render_pass = self.render_passes[usize::from(draw.keep_linear)];
         let stamps = {
-            let mut frame = Submission::new(ctx, self.set_layout, &draw.inputs, TIMESTAMPS)?;
+            let mut frame = Submission::new(ctx, self.set_layout, draw.inputs, TIMESTAMPS)?;
             record_draw(
                 &frame,
                 pipeline,

@@ -1,6 +1,6 @@
-//! Compute kernels: SPIR-V embedded at build time, one pipeline per (kernel, specialization)
-//! built on first use and cached. All kernels share one descriptor set layout whose
-//! bindings are the storage buffers declared in shaders/common.glsl.
+//! Compute pipelines: one per (SPIR-V module, specialization constants), built on first use
+//! and cached. All of them share one descriptor set layout of `binding_count` storage
+//! buffers.
 
 use super::context::{DeviceOwner, GpuContext};
 use super::submission::err;
@@ -9,101 +9,28 @@ use ash::vk;
 use std::collections::HashMap;
 use std::sync::Arc;
 
-/// Number of storage-buffer bindings in shaders/common.glsl.
-pub const BINDING_COUNT: u32 = 20;
-
-/// The kernels of one frame, in pass order.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum KernelId {
-    Vertex,
-    Setup,
-    BinCount,
-    BinScan,
-    BinScatter,
-    Raster,
-    Shade,
+/// A compute kernel as the pipeline cache sees it: a SPIR-V module of `crate::shaders`
+/// and the values of its specialization constants. The compute backend names its kernels
+/// (`src/raster/kernels.rs`); this module knows none of them.
+pub trait Kernel: Copy {
+    /// What the kernel is specialised with.
+    type Spec: Copy;
+    /// The name of its SPIR-V module; `float64` when the device has shaderFloat64.
+    fn module(self, float64: bool) -> &'static str;
+    /// The values of `constant_id = 0, 1, …` this kernel is built with.
+    fn constants(self, spec: Self::Spec) -> Vec<u32>;
 }
 
-impl KernelId {
-    pub fn name(self) -> &'static str {
-        match self {
-            KernelId::Vertex => "vertex",
-            KernelId::Setup => "setup",
-            KernelId::BinCount => "bin_count",
-            KernelId::BinScan => "bin_scan",
-            KernelId::BinScatter => "bin_scatter",
-            KernelId::Raster => "raster",
-            KernelId::Shade => "shade",
-        }
-    }
-
-    /// The specialization constants (by `constant_id`) this kernel reads; the others are
-    /// zeroed before the pipeline cache lookup, so e.g. the binning kernels are built once
-    /// whatever the lighting of the scene.
-    fn reads_constant(self, id: usize) -> bool {
-        const SHADING_MASK: usize = 0;
-        const NUM_LIGHTS: usize = 1;
-        const HAS_ATTENUATION: usize = 2;
-        const HAS_SPECULAR: usize = 3;
-        const HAS_DEPTH_CUE: usize = 4;
-        const AFFINE: usize = 5;
-        const COUNT_COVERAGE: usize = 6;
-        const KEEP_LINEAR: usize = 7;
-        const CULL_BACK: usize = 8;
-        let lighting = matches!(
-            id,
-            SHADING_MASK | NUM_LIGHTS | HAS_ATTENUATION | HAS_SPECULAR
-        );
-        match self {
-            KernelId::Vertex => lighting,
-            KernelId::Setup => lighting || id == CULL_BACK,
-            KernelId::BinCount | KernelId::BinScan | KernelId::BinScatter => false,
-            KernelId::Raster => id == COUNT_COVERAGE,
-            KernelId::Shade => lighting || matches!(id, HAS_DEPTH_CUE | AFFINE | KEEP_LINEAR),
-        }
-    }
-
-    /// The SPIR-V of the kernel; `float64` picks setup's variant that clips in f64.
-    fn spirv(self, float64: bool) -> &'static [u8] {
-        match self {
-            KernelId::Vertex => include_bytes!(concat!(env!("OUT_DIR"), "/vertex.comp.spv")),
-            KernelId::Setup if float64 => {
-                include_bytes!(concat!(env!("OUT_DIR"), "/setup.comp.f64.spv"))
-            }
-            KernelId::Setup => include_bytes!(concat!(env!("OUT_DIR"), "/setup.comp.spv")),
-            KernelId::BinCount => include_bytes!(concat!(env!("OUT_DIR"), "/bin_count.comp.spv")),
-            KernelId::BinScan => include_bytes!(concat!(env!("OUT_DIR"), "/bin_scan.comp.spv")),
-            KernelId::BinScatter => {
-                include_bytes!(concat!(env!("OUT_DIR"), "/bin_scatter.comp.spv"))
-            }
-            KernelId::Raster => include_bytes!(concat!(env!("OUT_DIR"), "/raster.comp.spv")),
-            KernelId::Shade => include_bytes!(concat!(env!("OUT_DIR"), "/shade.comp.spv")),
-        }
-    }
-}
-
-/// Values of the specialization constants `constant_id = 0, 1, …` of shaders/common.glsl
-/// (booleans as 0/1). Kernels ignore the constants they do not declare.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-pub struct SpecValues(pub [u32; 9]);
-
-impl SpecValues {
-    /// One map entry per value: `constant_id = i` at byte offset `4 i` of [`Self::bytes`].
-    pub(super) fn map_entries(&self) -> Vec<vk::SpecializationMapEntry> {
-        (0..self.0.len() as u32)
-            .map(|i| {
-                vk::SpecializationMapEntry::default()
-                    .constant_id(i)
-                    .offset(i * 4)
-                    .size(4)
-            })
-            .collect()
-    }
-
-    /// The values as specialization data.
-    pub(super) fn bytes(&self) -> &[u8] {
-        bytemuck::cast_slice(&self.0)
-    }
+/// One map entry per value: `constant_id = i` at byte offset `4 i` of the values' bytes.
+pub(super) fn spec_map_entries(values: &[u32]) -> Vec<vk::SpecializationMapEntry> {
+    (0..values.len() as u32)
+        .map(|i| {
+            vk::SpecializationMapEntry::default()
+                .constant_id(i)
+                .offset(i * 4)
+                .size(4)
+        })
+        .collect()
 }
 
 /// A shader module from SPIR-V bytes (little-endian words, as glslang writes them); the
@@ -138,16 +65,18 @@ pub struct KernelCache {
     owner: Arc<DeviceOwner>,
     pub(crate) set_layout: vk::DescriptorSetLayout,
     pub(crate) pipeline_layout: vk::PipelineLayout,
-    pipelines: HashMap<(KernelId, SpecValues), vk::Pipeline>,
-    modules: HashMap<KernelId, vk::ShaderModule>,
+    pipelines: HashMap<(&'static str, Vec<u32>), vk::Pipeline>,
+    modules: HashMap<&'static str, vk::ShaderModule>,
     /// The device has shaderFloat64 (enabled at device creation).
     float64: bool,
 }
 
 impl KernelCache {
-    pub fn new(ctx: &GpuContext) -> Result<Self> {
+    /// Pipelines whose kernels read `binding_count` storage buffers at bindings
+    /// `0..binding_count`.
+    pub fn new(ctx: &GpuContext, binding_count: u32) -> Result<Self> {
         let device = &ctx.owner.device;
-        let bindings: Vec<vk::DescriptorSetLayoutBinding> = (0..BINDING_COUNT)
+        let bindings: Vec<vk::DescriptorSetLayoutBinding> = (0..binding_count)
             .map(|b| {
                 vk::DescriptorSetLayoutBinding::default()
                     .binding(b)
@@ -189,32 +118,28 @@ impl KernelCache {
         })
     }
 
-    fn module(&mut self, kernel: KernelId) -> Result<vk::ShaderModule> {
-        if let Some(m) = self.modules.get(&kernel) {
+    fn module(&mut self, name: &'static str) -> Result<vk::ShaderModule> {
+        if let Some(m) = self.modules.get(name) {
             return Ok(*m);
         }
         // Destroyed in Drop.
-        let module = create_shader_module(&self.owner.device, kernel.spirv(self.float64))?;
-        self.modules.insert(kernel, module);
+        let module = create_shader_module(&self.owner.device, crate::shaders::spirv(name)?)?;
+        self.modules.insert(name, module);
         Ok(module)
     }
 
     /// The pipeline of `kernel` specialised with `spec`, built on first use.
-    pub fn pipeline(&mut self, kernel: KernelId, spec: SpecValues) -> Result<vk::Pipeline> {
-        let mut spec = spec;
-        for (id, value) in spec.0.iter_mut().enumerate() {
-            if !kernel.reads_constant(id) {
-                *value = 0;
-            }
-        }
-        if let Some(p) = self.pipelines.get(&(kernel, spec)) {
+    pub fn pipeline<K: Kernel>(&mut self, kernel: K, spec: K::Spec) -> Result<vk::Pipeline> {
+        let name = kernel.module(self.float64);
+        let key = (name, kernel.constants(spec));
+        if let Some(p) = self.pipelines.get(&key) {
             return Ok(*p);
         }
-        let module = self.module(kernel)?;
-        let entries = spec.map_entries();
+        let module = self.module(name)?;
+        let entries = spec_map_entries(&key.1);
         let spec_info = vk::SpecializationInfo::default()
             .map_entries(&entries)
-            .data(spec.bytes());
+            .data(bytemuck::cast_slice(&key.1));
         let stage = vk::PipelineShaderStageCreateInfo::default()
             .stage(vk::ShaderStageFlags::COMPUTE)
             .module(module)
@@ -230,7 +155,7 @@ impl KernelCache {
                 .create_compute_pipelines(vk::PipelineCache::null(), &info, None)
         };
         let pipeline = single_pipeline("vkCreateComputePipelines", created)?;
-        self.pipelines.insert((kernel, spec), pipeline);
+        self.pipelines.insert(key, pipeline);
         Ok(pipeline)
     }
 

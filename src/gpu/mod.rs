@@ -1,5 +1,6 @@
 //! The only module that calls Vulkan (through `ash`): RAII owners for every object,
-//! device choice, buffers, compute kernels, command recording and timestamp queries.
+//! device choice, buffers, pipelines, command recording and timestamp queries. It knows
+//! Vulkan, not kernels: the compute backend names its kernels in `src/raster/kernels.rs`.
 
 mod buffer;
 mod context;
@@ -11,6 +12,6 @@ mod validation;
 
 pub use buffer::{Buffer, MemoryUse};
 pub use context::{list_devices, DeviceInfo, DeviceSelector, GpuContext};
-pub use graphics::{GraphicsDraw, GraphicsEngine, GraphicsImages, GRAPHICS_BINDING_COUNT};
-pub use kernel::{KernelCache, KernelId, SpecValues, BINDING_COUNT};
+pub use graphics::{GraphicsDraw, GraphicsEngine, GraphicsImages};
+pub use kernel::{Kernel, KernelCache};
 pub use recorder::{PassTiming, Recorder};

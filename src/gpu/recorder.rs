@@ -3,7 +3,7 @@
 
 use super::buffer::Buffer;
 use super::context::GpuContext;
-use super::kernel::{KernelCache, KernelId, SpecValues, BINDING_COUNT};
+use super::kernel::{Kernel, KernelCache};
 use super::submission::Submission;
 use crate::error::{Error, Result};
 use ash::vk;
@@ -30,7 +30,7 @@ impl<'a> Recorder<'a> {
     pub fn begin(
         ctx: &'a GpuContext,
         kernels: &'a mut KernelCache,
-        bindings: &[&Buffer; BINDING_COUNT as usize],
+        bindings: &[&Buffer],
         max_passes: u32,
     ) -> Result<Self> {
         let submission = Submission::new(ctx, kernels.set_layout, bindings, max_passes + 1)?;
@@ -79,7 +79,12 @@ impl<'a> Recorder<'a> {
     }
 
     /// Dispatches `groups` workgroups of `kernel` specialised with `spec`.
-    pub fn dispatch(&mut self, kernel: KernelId, spec: SpecValues, groups: [u32; 3]) -> Result<()> {
+    pub fn dispatch<K: Kernel>(
+        &mut self,
+        kernel: K,
+        spec: K::Spec,
+        groups: [u32; 3],
+    ) -> Result<()> {
         let pipeline = self.kernels.pipeline(kernel, spec)?;
         if groups.contains(&0) {
             return Ok(());
@@ -97,10 +102,10 @@ impl<'a> Recorder<'a> {
 
     /// Dispatches `kernel` with the workgroup counts a previous pass wrote into `args`
     /// (three u32 at offset 0).
-    pub fn dispatch_indirect(
+    pub fn dispatch_indirect<K: Kernel>(
         &mut self,
-        kernel: KernelId,
-        spec: SpecValues,
+        kernel: K,
+        spec: K::Spec,
         args: &Buffer,
     ) -> Result<()> {
         let pipeline = self.kernels.pipeline(kernel, spec)?;
@@ -155,7 +160,7 @@ impl<'a> Recorder<'a> {
     pub fn end_pass(&mut self, name: &'static str) -> Result<()> {
         let index = self.pass_names.len() as u32 + 1;
         if index > self.max_passes {
-            return Err(Error::invalid("internal: more passes than timestamp slots"));
+            return Err(Error::internal("more passes than timestamp slots"));
         }
         // SAFETY: recording state; query index within the pool.
         unsafe {

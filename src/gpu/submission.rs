@@ -151,7 +151,7 @@ impl<'a> Submission<'a> {
     /// Ends the command buffer, submits it once and waits for it to complete.
     pub(super) fn submit_and_wait(&mut self) -> Result<()> {
         if self.completed {
-            return Err(Error::invalid("internal: a submission was submitted twice"));
+            return Err(Error::internal("a submission was submitted twice"));
         }
         let device = &self.ctx.owner.device;
         let buffers = [self.command_buffer];
@@ -177,14 +177,12 @@ impl<'a> Submission<'a> {
     /// have written; only after [`Submission::submit_and_wait`].
     pub(super) fn timestamps(&self, count: u32) -> Result<Vec<u64>> {
         if !self.completed {
-            return Err(Error::invalid(
-                "internal: timestamps read before the submission completed",
+            return Err(Error::internal(
+                "timestamps read before the submission completed",
             ));
         }
         if count > self.timestamp_slots {
-            return Err(Error::invalid(
-                "internal: more timestamps read than timestamp slots",
-            ));
+            return Err(Error::internal("more timestamps read than timestamp slots"));
         }
         let mut stamps = vec![0u64; count as usize];
         // SAFETY: the frame completed; all `count` queries were written (the caller's

@@ -1,6 +1,8 @@
-// Constants shared by the host and the GLSL kernels. This file is also `include!`d by
-// build.rs, which hands every entry of `GLSL_DEFINES` to glslang as a `#define`, so each
-// value is written exactly once.
+// The host–kernel contract: constants, descriptor bindings and specialization-constant ids
+// shared by the host and the GLSL shaders. This file is also `include!`d by build.rs, which
+// hands every entry of `GLSL_DEFINES` (as `uint` literals) and of `GLSL_LAYOUT_IDS` (as
+// plain integers, for `layout(binding = …)` / `layout(constant_id = …)`) to glslang as a
+// `#define`, so each value is written exactly once.
 
 /// Edge of a square screen tile in pixels; one raster workgroup owns one tile.
 pub const TILE_SIZE: u32 = 8;
@@ -29,6 +31,46 @@ pub const COUNTER_PIXELS_COVERED: u32 = 7;
 pub const COUNTER_CULLED_NO_SAMPLE: u32 = 8;
 pub const COUNTER_SLOTS: u32 = 9;
 
+/// Descriptor bindings of set 0 (`shaders/common/scene_inputs.glsl` declares the scene
+/// inputs 0..5, which the graphics shaders share; `shaders/compute/common.glsl` the rest).
+pub const BINDING_PARAMS: u32 = 0;
+pub const BINDING_VERTICES_IN: u32 = 1;
+pub const BINDING_INSTANCES: u32 = 2;
+pub const BINDING_MATERIALS: u32 = 3;
+pub const BINDING_LIGHTS: u32 = 4;
+pub const BINDING_INDICES: u32 = 5;
+pub const BINDING_VERTICES_OUT: u32 = 6;
+pub const BINDING_RECORDS: u32 = 7;
+pub const BINDING_FLAT_COLORS: u32 = 8;
+pub const BINDING_COUNTERS: u32 = 9;
+pub const BINDING_TILE_COUNTS: u32 = 10;
+pub const BINDING_TILE_OFFSETS: u32 = 11;
+pub const BINDING_TILE_CURSORS: u32 = 12;
+pub const BINDING_TILE_LISTS: u32 = 13;
+pub const BINDING_VISIBILITY: u32 = 14;
+pub const BINDING_RGBA8: u32 = 15;
+pub const BINDING_LINEAR: u32 = 16;
+pub const BINDING_COVERAGE: u32 = 17;
+pub const BINDING_ACTIVE_TILES: u32 = 18;
+pub const BINDING_RASTER_DISPATCH: u32 = 19;
+/// Bindings of the compute kernels.
+pub const BINDING_COUNT: u32 = 20;
+/// Bindings of the graphics shaders: the scene inputs only.
+pub const SCENE_INPUT_BINDING_COUNT: u32 = 6;
+
+/// Specialization-constant ids (`shaders/common/types.glsl`).
+pub const SPEC_SHADING_MASK: u32 = 0;
+pub const SPEC_NUM_LIGHTS: u32 = 1;
+pub const SPEC_HAS_ATTENUATION: u32 = 2;
+pub const SPEC_HAS_SPECULAR: u32 = 3;
+pub const SPEC_HAS_DEPTH_CUE: u32 = 4;
+pub const SPEC_AFFINE: u32 = 5;
+pub const SPEC_COUNT_COVERAGE: u32 = 6;
+pub const SPEC_KEEP_LINEAR: u32 = 7;
+pub const SPEC_CULL_BACK: u32 = 8;
+/// Number of specialization constants.
+pub const SPEC_COUNT: u32 = 9;
+
 /// Every constant above, as handed to GLSL.
 pub const GLSL_DEFINES: &[(&str, u32)] = &[
     ("TILE_SIZE", TILE_SIZE),
@@ -47,4 +89,37 @@ pub const GLSL_DEFINES: &[(&str, u32)] = &[
     ("COUNTER_PIXELS_COVERED", COUNTER_PIXELS_COVERED),
     ("COUNTER_CULLED_NO_SAMPLE", COUNTER_CULLED_NO_SAMPLE),
     ("COUNTER_SLOTS", COUNTER_SLOTS),
+];
+
+/// Binding numbers and specialization-constant ids, as handed to GLSL layout qualifiers.
+pub const GLSL_LAYOUT_IDS: &[(&str, u32)] = &[
+    ("BINDING_PARAMS", BINDING_PARAMS),
+    ("BINDING_VERTICES_IN", BINDING_VERTICES_IN),
+    ("BINDING_INSTANCES", BINDING_INSTANCES),
+    ("BINDING_MATERIALS", BINDING_MATERIALS),
+    ("BINDING_LIGHTS", BINDING_LIGHTS),
+    ("BINDING_INDICES", BINDING_INDICES),
+    ("BINDING_VERTICES_OUT", BINDING_VERTICES_OUT),
+    ("BINDING_RECORDS", BINDING_RECORDS),
+    ("BINDING_FLAT_COLORS", BINDING_FLAT_COLORS),
+    ("BINDING_COUNTERS", BINDING_COUNTERS),
+    ("BINDING_TILE_COUNTS", BINDING_TILE_COUNTS),
+    ("BINDING_TILE_OFFSETS", BINDING_TILE_OFFSETS),
+    ("BINDING_TILE_CURSORS", BINDING_TILE_CURSORS),
+    ("BINDING_TILE_LISTS", BINDING_TILE_LISTS),
+    ("BINDING_VISIBILITY", BINDING_VISIBILITY),
+    ("BINDING_RGBA8", BINDING_RGBA8),
+    ("BINDING_LINEAR", BINDING_LINEAR),
+    ("BINDING_COVERAGE", BINDING_COVERAGE),
+    ("BINDING_ACTIVE_TILES", BINDING_ACTIVE_TILES),
+    ("BINDING_RASTER_DISPATCH", BINDING_RASTER_DISPATCH),
+    ("SPEC_SHADING_MASK", SPEC_SHADING_MASK),
+    ("SPEC_NUM_LIGHTS", SPEC_NUM_LIGHTS),
+    ("SPEC_HAS_ATTENUATION", SPEC_HAS_ATTENUATION),
+    ("SPEC_HAS_SPECULAR", SPEC_HAS_SPECULAR),
+    ("SPEC_HAS_DEPTH_CUE", SPEC_HAS_DEPTH_CUE),
+    ("SPEC_AFFINE", SPEC_AFFINE),
+    ("SPEC_COUNT_COVERAGE", SPEC_COUNT_COVERAGE),
+    ("SPEC_KEEP_LINEAR", SPEC_KEEP_LINEAR),
+    ("SPEC_CULL_BACK", SPEC_CULL_BACK),
 ];

@@ -6,17 +6,17 @@
 //! visibility buffer (nearest triangle wins across chunks as within one), then every chunk
 //! shades the pixels its triangles won. One chunk — the common case — is one submission.
 
+use super::buffers::FrameBuffers;
 use super::chunks::{self, Chunk};
 use super::constants::*;
+use super::kernels::SpecValues;
 use super::layout::{GpuFrameParams, GpuVertexIn, TRI_RECORD_SIZE, VERTEX_OUT_SIZE};
 use super::passes;
 use super::scene_data::SceneData;
 use super::stats::FrameStats;
 use crate::error::{Error, Result};
 use crate::frame::{Frame, RenderOptions, NO_TRIANGLE};
-use crate::gpu::{
-    Buffer, GpuContext, KernelCache, MemoryUse, PassTiming, Recorder, SpecValues, BINDING_COUNT,
-};
+use crate::gpu::{GpuContext, KernelCache, PassTiming, Recorder};
 
 /// Timestamp slots: clear + vertex + setup + 3 binning + raster + shade.
 const PASS_SLOTS: u32 = 8;
@@ -46,10 +46,6 @@ fn chunk_triangle_limit(limit: u64) -> u32 {
     u32::try_from(triangles.saturating_sub(u64::from(MIN_PIECES))).unwrap_or(u32::MAX)
 }
 
-fn bytes(count: u64, size: u64) -> u64 {
-    count.max(1) * size
-}
-
 /// The part of the scene one submission works on.
 struct ChunkView<'a> {
     triangle_base: u32,
@@ -67,141 +63,15 @@ impl ChunkView<'_> {
     }
 }
 
-struct FrameBuffers {
-    all: Vec<Buffer>,
-}
-
 impl FrameBuffers {
-    /// Buffers for chunks of up to `p.num_vertices` vertices and `p.num_triangles`
-    /// triangles; the vertex and index buffers are filled by [`FrameBuffers::upload`].
-    fn allocate(
-        ctx: &GpuContext,
-        data: &SceneData,
-        p: &GpuFrameParams,
-        options: &RenderOptions,
-    ) -> Result<Self> {
-        let pixels = u64::from(p.width) * u64::from(p.height);
-        let tiles = u64::from(p.tiles_x) * u64::from(p.tiles_y);
-        let records = u64::from(p.num_triangles) + u64::from(p.piece_capacity);
-        let limit = ctx.info.max_storage_buffer_range;
-        let check = |what: &str, size: u64| -> Result<u64> {
-            if size > limit {
-                Err(Error::invalid(format!(
-                    "{what} needs {size} bytes, more than this device's maxStorageBufferRange ({limit}); \
-                     render a smaller mesh or image"
-                )))
-            } else {
-                Ok(size)
-            }
-        };
-        let readback_or_device = |keep: bool| {
-            if keep {
-                MemoryUse::Readback
-            } else {
-                MemoryUse::DeviceOnly
-            }
-        };
-        let sized = |what: &str, size: u64, usage: MemoryUse| -> Result<Buffer> {
-            Buffer::new(ctx, check(what, size)?, usage)
-        };
-        let all = vec![
-            Buffer::with_data(ctx, std::slice::from_ref(p))?,
-            sized(
-                "the vertices",
-                bytes(
-                    u64::from(p.num_vertices),
-                    std::mem::size_of::<GpuVertexIn>() as u64,
-                ),
-                MemoryUse::Upload,
-            )?,
-            Buffer::with_data(ctx, &data.instances)?,
-            Buffer::with_data(ctx, &data.materials)?,
-            Buffer::with_data(ctx, &data.lights)?,
-            sized(
-                "the indices",
-                bytes(u64::from(p.num_triangles), 12),
-                MemoryUse::Upload,
-            )?,
-            sized(
-                "the vertex outputs",
-                bytes(u64::from(p.num_vertices), VERTEX_OUT_SIZE),
-                MemoryUse::DeviceOnly,
-            )?,
-            sized(
-                "the triangle records",
-                bytes(records, TRI_RECORD_SIZE),
-                MemoryUse::DeviceOnly,
-            )?,
-            sized(
-                "the flat colours",
-                bytes(u64::from(p.num_triangles), 16),
-                MemoryUse::DeviceOnly,
-            )?,
-            Buffer::new(ctx, u64::from(COUNTER_SLOTS) * 4, MemoryUse::Readback)?,
-            sized("the tile counts", bytes(tiles, 4), MemoryUse::DeviceOnly)?,
-            sized("the tile offsets", bytes(tiles, 4), MemoryUse::DeviceOnly)?,
-            sized("the tile cursors", bytes(tiles, 4), MemoryUse::DeviceOnly)?,
-            sized(
-                "the tile lists",
-                bytes(u64::from(p.list_capacity), 4),
-                MemoryUse::DeviceOnly,
-            )?,
-            sized(
-                "the visibility buffer",
-                bytes(pixels, 8),
-                readback_or_device(options.keep_visibility),
-            )?,
-            sized("the image", bytes(pixels, 4), MemoryUse::Readback)?,
-            if options.keep_linear {
-                sized("the float image", bytes(pixels, 16), MemoryUse::Readback)?
-            } else {
-                Buffer::new(ctx, 16, MemoryUse::DeviceOnly)?
-            },
-            if options.count_coverage {
-                sized("the coverage counts", bytes(pixels, 8), MemoryUse::Readback)?
-            } else {
-                Buffer::new(ctx, 16, MemoryUse::DeviceOnly)?
-            },
-            sized(
-                "the active tile list",
-                bytes(tiles, 4),
-                MemoryUse::DeviceOnly,
-            )?,
-            Buffer::new(ctx, 16, MemoryUse::DeviceOnly)?,
-        ];
-        Ok(FrameBuffers { all })
-    }
-
     /// Writes one chunk's frame parameters, vertices and indices.
     fn upload(&self, params: &GpuFrameParams, chunk: &ChunkView<'_>) -> Result<()> {
-        self.get(BINDING_PARAMS).write(bytemuck::bytes_of(params))?;
-        self.get(BINDING_VERTICES)
+        self.params.write(bytemuck::bytes_of(params))?;
+        self.vertices_in
             .write(bytemuck::cast_slice(chunk.vertices))?;
-        self.get(BINDING_INDICES)
-            .write(bytemuck::cast_slice(chunk.indices))
-    }
-
-    fn binding_refs(&self) -> Result<[&Buffer; BINDING_COUNT as usize]> {
-        let refs: Vec<&Buffer> = self.all.iter().collect();
-        refs.try_into()
-            .map_err(|_| Error::invalid("internal: buffer count differs from the binding count"))
-    }
-
-    fn get(&self, binding: usize) -> &Buffer {
-        &self.all[binding]
+        self.indices.write(bytemuck::cast_slice(chunk.indices))
     }
 }
-
-const BINDING_PARAMS: usize = 0;
-const BINDING_VERTICES: usize = 1;
-const BINDING_INDICES: usize = 5;
-const BINDING_COUNTERS: usize = 9;
-const BINDING_TILE_COUNTS: usize = 10;
-const BINDING_VISIBILITY: usize = 14;
-const BINDING_RGBA8: usize = 15;
-const BINDING_LINEAR: usize = 16;
-const BINDING_COVERAGE: usize = 17;
-const BINDING_RASTER_DISPATCH: usize = 19;
 
 /// Per-pass GPU times summed over the submissions of a frame.
 fn add_timings(total: &mut Vec<PassTiming>, more: Vec<PassTiming>) {
@@ -223,7 +93,7 @@ fn record_geometry(
     passes::vertex::record(rec, spec, p.num_vertices)?;
     passes::setup::record(rec, spec, p.num_triangles)?;
     passes::binning::record(rec, spec, p.num_triangles.saturating_add(p.piece_capacity))?;
-    passes::raster::record(rec, spec, buffers.get(BINDING_RASTER_DISPATCH))
+    passes::raster::record(rec, spec, &buffers.raster_dispatch)
 }
 
 /// Clears the per-frame buffers (and, for the first chunk, the visibility).
@@ -233,13 +103,13 @@ fn record_clear(
     first: bool,
     options: &RenderOptions,
 ) -> Result<()> {
-    rec.fill(buffers.get(BINDING_COUNTERS), 0);
-    rec.fill(buffers.get(BINDING_TILE_COUNTS), 0);
+    rec.fill(&buffers.counters, 0);
+    rec.fill(&buffers.tile_counts, 0);
     if first {
         // Pixels of tiles no triangle reaches keep this: the raster pass skips those tiles.
-        rec.fill(buffers.get(BINDING_VISIBILITY), u32::MAX);
+        rec.fill(&buffers.visibility, u32::MAX);
         if options.count_coverage {
-            rec.fill(buffers.get(BINDING_COVERAGE), 0);
+            rec.fill(&buffers.coverage, 0);
         }
     }
     rec.end_pass("clear")
@@ -304,29 +174,23 @@ fn run_attempt(
         // One chunk: the whole frame is one command buffer.
         let p = chunk_params(view);
         buffers.upload(&p, view)?;
-        let mut rec = Recorder::begin(ctx, kernels, &buffers.binding_refs()?, PASS_SLOTS)?;
+        let mut rec = Recorder::begin(ctx, kernels, &buffers.bindings(), PASS_SLOTS)?;
         record_clear(&mut rec, buffers, true, options)?;
         record_geometry(&mut rec, spec, &p, buffers)?;
         passes::shade::record(&mut rec, spec, p.width, p.height)?;
         attempt.timings = rec.submit_and_wait()?;
-        attempt.add_counters(
-            &buffers
-                .get(BINDING_COUNTERS)
-                .read::<u32>(COUNTER_SLOTS as usize)?,
-        );
+        attempt.add_counters(&buffers.counters.read::<u32>(COUNTER_SLOTS as usize)?);
         return Ok(attempt);
     }
     // Several chunks: rasterize them all into the visibility buffer ...
     for (k, view) in views.iter().enumerate() {
         let p = chunk_params(view);
         buffers.upload(&p, view)?;
-        let mut rec = Recorder::begin(ctx, kernels, &buffers.binding_refs()?, PASS_SLOTS)?;
+        let mut rec = Recorder::begin(ctx, kernels, &buffers.bindings(), PASS_SLOTS)?;
         record_clear(&mut rec, buffers, k == 0, options)?;
         record_geometry(&mut rec, spec, &p, buffers)?;
         add_timings(&mut attempt.timings, rec.submit_and_wait()?);
-        let mut counters = buffers
-            .get(BINDING_COUNTERS)
-            .read::<u32>(COUNTER_SLOTS as usize)?;
+        let mut counters = buffers.counters.read::<u32>(COUNTER_SLOTS as usize)?;
         counters[COUNTER_PIXELS_COVERED as usize] = 0;
         attempt.add_counters(&counters);
         if attempt.overflowed(&p) {
@@ -335,12 +199,12 @@ fn run_attempt(
     }
     // ... then let each chunk shade the pixels its triangles won (vertex outputs and flat
     // colours are recomputed for it).
-    let flat = spec.0[0] & (1 << crate::scene::ShadingModel::Flat.index()) != 0;
+    let flat = spec.get(SPEC_SHADING_MASK) & (1 << crate::scene::ShadingModel::Flat.index()) != 0;
     for view in views {
         let p = chunk_params(view);
         buffers.upload(&p, view)?;
-        let mut rec = Recorder::begin(ctx, kernels, &buffers.binding_refs()?, PASS_SLOTS)?;
-        rec.fill(buffers.get(BINDING_COUNTERS), 0);
+        let mut rec = Recorder::begin(ctx, kernels, &buffers.bindings(), PASS_SLOTS)?;
+        rec.fill(&buffers.counters, 0);
         rec.end_pass("clear")?;
         passes::vertex::record(&mut rec, spec, p.num_vertices)?;
         if flat {
@@ -348,9 +212,7 @@ fn run_attempt(
         }
         passes::shade::record(&mut rec, spec, p.width, p.height)?;
         add_timings(&mut attempt.timings, rec.submit_and_wait()?);
-        let counters = buffers
-            .get(BINDING_COUNTERS)
-            .read::<u32>(COUNTER_SLOTS as usize)?;
+        let counters = buffers.counters.read::<u32>(COUNTER_SLOTS as usize)?;
         attempt.counters[COUNTER_PIXELS_COVERED as usize] +=
             u64::from(counters[COUNTER_PIXELS_COVERED as usize]);
     }
@@ -405,8 +267,8 @@ pub fn run_frame(
         if attempt.overflowed(&capacity) {
             retries += 1;
             if retries > MAX_RETRIES {
-                return Err(Error::invalid(
-                    "internal: tile lists kept overflowing after growing them",
+                return Err(Error::internal(
+                    "tile lists kept overflowing after growing them",
                 ));
             }
             let pieces = attempt.pieces_needed;
@@ -447,7 +309,7 @@ pub fn run_frame(
             wall_seconds: start.elapsed().as_secs_f64(),
             upload_seconds,
             readback_seconds,
-            gpu_buffer_bytes: buffers.all.iter().map(|b| b.size()).sum(),
+            gpu_buffer_bytes: buffers.total_bytes(),
         };
         return Ok((frame, stats));
     }
@@ -459,16 +321,16 @@ fn read_frame(
     options: &RenderOptions,
 ) -> Result<Frame> {
     let pixels = p.width as usize * p.height as usize;
-    let packed: Vec<u32> = buffers.get(BINDING_RGBA8).read(pixels)?;
+    let packed: Vec<u32> = buffers.rgba8.read(pixels)?;
     let rgba8: Vec<u8> = packed.iter().flat_map(|p| p.to_le_bytes()).collect();
     let linear_rgb = if options.keep_linear {
-        let v: Vec<[f32; 4]> = buffers.get(BINDING_LINEAR).read(pixels)?;
+        let v: Vec<[f32; 4]> = buffers.linear.read(pixels)?;
         Some(v.into_iter().map(|c| [c[0], c[1], c[2]]).collect())
     } else {
         None
     };
     let visibility = if options.keep_visibility {
-        let keys: Vec<u64> = buffers.get(BINDING_VISIBILITY).read(pixels)?;
+        let keys: Vec<u64> = buffers.visibility.read(pixels)?;
         Some(
             keys.into_iter()
                 .map(|k| {
@@ -484,7 +346,7 @@ fn read_frame(
         None
     };
     let coverage = if options.count_coverage {
-        Some(buffers.get(BINDING_COVERAGE).read::<[u32; 2]>(pixels)?)
+        Some(buffers.coverage.read::<[u32; 2]>(pixels)?)
     } else {
         None
     };

@@ -1,14 +1,17 @@
 //! Host side of the compute rasterizer: the `#[repr(C)]` mirrors of the GLSL structs, the
 //! scene → buffer conversion, one small module per pass, and the frame loop.
 
+mod buffers;
 mod chunks;
 pub mod constants;
 mod frame;
+pub mod kernels;
 pub mod layout;
 pub mod passes;
 pub mod scene_data;
 mod stats;
 
 pub use frame::run_frame;
+pub use kernels::{KernelId, SpecValues};
 pub use scene_data::{SceneData, SceneFeatures};
 pub use stats::FrameStats;

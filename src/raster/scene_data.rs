@@ -1,11 +1,11 @@
 //! Turns a [`Scene`] into the arrays the kernels read, and decides which model terms the
 //! scene needs (the specialization constants).
 
-use super::constants::TILE_SIZE;
+use super::constants::*;
+use super::kernels::SpecValues;
 use super::layout::{GpuFrameParams, GpuInstance, GpuLight, GpuMaterial, GpuVertexIn};
 use crate::error::{Error, Result};
 use crate::frame::RenderOptions;
-use crate::gpu::SpecValues;
 use crate::scene::{Interpolation, LightKind, Scene};
 use glam::{DMat4, DVec3, Mat4};
 
@@ -25,19 +25,18 @@ pub struct SceneFeatures {
 }
 
 impl SceneFeatures {
-    /// The values of `constant_id = 0..8` in shaders/common.glsl.
+    /// The specialization constants of a frame with these features, by name.
     pub fn spec_values(&self) -> SpecValues {
-        SpecValues([
-            self.shading_mask,
-            self.num_lights,
-            u32::from(self.attenuation),
-            u32::from(self.specular),
-            u32::from(self.depth_cue),
-            u32::from(self.affine),
-            u32::from(self.count_coverage),
-            u32::from(self.keep_linear),
-            u32::from(self.cull_back),
-        ])
+        SpecValues::default()
+            .with(SPEC_SHADING_MASK, self.shading_mask)
+            .with(SPEC_NUM_LIGHTS, self.num_lights)
+            .with(SPEC_HAS_ATTENUATION, u32::from(self.attenuation))
+            .with(SPEC_HAS_SPECULAR, u32::from(self.specular))
+            .with(SPEC_HAS_DEPTH_CUE, u32::from(self.depth_cue))
+            .with(SPEC_AFFINE, u32::from(self.affine))
+            .with(SPEC_COUNT_COVERAGE, u32::from(self.count_coverage))
+            .with(SPEC_KEEP_LINEAR, u32::from(self.keep_linear))
+            .with(SPEC_CULL_BACK, u32::from(self.cull_back))
     }
 }
 

@@ -3,7 +3,8 @@
 
 use super::linear_groups;
 use crate::error::Result;
-use crate::gpu::{KernelId, Recorder, SpecValues};
+use crate::gpu::Recorder;
+use crate::raster::{KernelId, SpecValues};
 
 /// `record_slots` = triangles + piece capacity: every record a kernel may have to look at.
 pub fn record(rec: &mut Recorder<'_>, spec: SpecValues, record_slots: u32) -> Result<()> {

@@ -3,7 +3,8 @@
 //! indirect dispatch, so empty tiles launch nothing.
 
 use crate::error::Result;
-use crate::gpu::{Buffer, KernelId, Recorder, SpecValues};
+use crate::gpu::{Buffer, Recorder};
+use crate::raster::{KernelId, SpecValues};
 
 pub fn record(rec: &mut Recorder<'_>, spec: SpecValues, dispatch_args: &Buffer) -> Result<()> {
     rec.dispatch_indirect(KernelId::Raster, spec, dispatch_args)?;

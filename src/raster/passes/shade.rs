@@ -2,8 +2,9 @@
 //! lights covered pixels only.
 
 use crate::error::Result;
-use crate::gpu::{KernelId, Recorder, SpecValues};
+use crate::gpu::Recorder;
 use crate::raster::constants::SHADE_GROUP_SIZE;
+use crate::raster::{KernelId, SpecValues};
 
 pub fn record(rec: &mut Recorder<'_>, spec: SpecValues, width: u32, height: u32) -> Result<()> {
     let groups = [

@@ -1,0 +1,35 @@
+// The scene inputs (bindings 0..5, numbered in src/raster/constants.rs) and the vertex
+// transform of docs/RULES.md §1, shared by the compute kernels (through compute/common.glsl)
+// and the graphics shaders (through graphics/graphics_common.glsl). Needs types.glsl.
+
+layout(std430, set = 0, binding = BINDING_PARAMS) readonly buffer FrameParamsBuf { FrameParams params; };
+layout(std430, set = 0, binding = BINDING_VERTICES_IN) readonly buffer VertexInBuf { VertexIn vertices_in[]; };
+layout(std430, set = 0, binding = BINDING_INSTANCES) readonly buffer InstanceBuf { Instance instances[]; };
+layout(std430, set = 0, binding = BINDING_MATERIALS) readonly buffer MaterialBuf { Material materials[]; };
+layout(std430, set = 0, binding = BINDING_LIGHTS) readonly buffer LightBuf { Light lights[]; };
+layout(std430, set = 0, binding = BINDING_INDICES) readonly buffer IndexBuf { uint indices[]; };
+
+// One vertex transformed: object → camera-relative world → clip space, world normal, view depth.
+struct TransformedVertex {
+    vec4 clip;
+    vec3 p_world_rel;
+    float view_depth;
+    vec3 n_world;            // unit, or zero when the object normal is zero
+    uint material;
+    uint instance;
+};
+
+TransformedVertex transform_vertex(uint index) {
+    VertexIn vin = vertices_in[index];
+    Instance inst = instances[vin.instance];
+    TransformedVertex v;
+    v.p_world_rel = (inst.object_to_world_rel * vec4(vin.position_object, 1.0)).xyz;
+    vec3 n_world = mat3(inst.normal_to_world) * vin.normal_object;
+    float n_len = length(n_world);
+    v.n_world = (n_len > 0.0) ? n_world / n_len : vec3(0.0);
+    v.view_depth = dot(v.p_world_rel, params.forward_world.xyz);
+    v.clip = params.world_rel_to_clip * vec4(v.p_world_rel, 1.0);
+    v.material = vin.material;
+    v.instance = vin.instance;
+    return v;
+}

@@ -1,0 +1,151 @@
+//! The GPU buffers of one frame: one named field per descriptor binding of
+//! `constants.rs`, allocated for the largest chunk of a frame.
+
+use super::constants::*;
+use super::layout::{GpuFrameParams, GpuVertexIn, TRI_RECORD_SIZE, VERTEX_OUT_SIZE};
+use super::scene_data::SceneData;
+use crate::error::Result;
+use crate::frame::RenderOptions;
+use crate::gpu::{Buffer, GpuContext, MemoryUse};
+
+/// `count` elements of `size` bytes, at least one element.
+fn bytes(count: u64, size: u64) -> u64 {
+    count.max(1) * size
+}
+
+/// Every buffer the kernels bind, by what it holds.
+pub(super) struct FrameBuffers {
+    pub params: Buffer,
+    pub vertices_in: Buffer,
+    pub instances: Buffer,
+    pub materials: Buffer,
+    pub lights: Buffer,
+    pub indices: Buffer,
+    pub vertices_out: Buffer,
+    pub records: Buffer,
+    pub flat_colors: Buffer,
+    pub counters: Buffer,
+    pub tile_counts: Buffer,
+    pub tile_offsets: Buffer,
+    pub tile_cursors: Buffer,
+    pub tile_lists: Buffer,
+    pub visibility: Buffer,
+    pub rgba8: Buffer,
+    pub linear: Buffer,
+    pub coverage: Buffer,
+    pub active_tiles: Buffer,
+    pub raster_dispatch: Buffer,
+}
+
+impl FrameBuffers {
+    /// Buffers for chunks of up to `p.num_vertices` vertices and `p.num_triangles`
+    /// triangles; the vertex and index buffers are filled per chunk by the frame loop.
+    pub fn allocate(
+        ctx: &GpuContext,
+        data: &SceneData,
+        p: &GpuFrameParams,
+        options: &RenderOptions,
+    ) -> Result<Self> {
+        let pixels = u64::from(p.width) * u64::from(p.height);
+        let tiles = u64::from(p.tiles_x) * u64::from(p.tiles_y);
+        let records = u64::from(p.num_triangles) + u64::from(p.piece_capacity);
+        let device_only =
+            |what: &str, size: u64| Buffer::checked(ctx, what, size, MemoryUse::DeviceOnly);
+        // An output the options do not ask for is a minimal placeholder the kernels never
+        // write.
+        let output = |keep: bool, what: &str, size: u64| {
+            if keep {
+                Buffer::checked(ctx, what, size, MemoryUse::Readback)
+            } else {
+                device_only(what, 16)
+            }
+        };
+        Ok(FrameBuffers {
+            params: Buffer::checked_with_data(ctx, "the frame parameters", &[*p])?,
+            vertices_in: Buffer::checked(
+                ctx,
+                "the vertices",
+                bytes(
+                    u64::from(p.num_vertices),
+                    std::mem::size_of::<GpuVertexIn>() as u64,
+                ),
+                MemoryUse::Upload,
+            )?,
+            instances: Buffer::checked_with_data(ctx, "the instances", &data.instances)?,
+            materials: Buffer::checked_with_data(ctx, "the materials", &data.materials)?,
+            lights: Buffer::checked_with_data(ctx, "the lights", &data.lights)?,
+            indices: Buffer::checked(
+                ctx,
+                "the indices",
+                bytes(u64::from(p.num_triangles), 12),
+                MemoryUse::Upload,
+            )?,
+            vertices_out: device_only(
+                "the vertex outputs",
+                bytes(u64::from(p.num_vertices), VERTEX_OUT_SIZE),
+            )?,
+            records: device_only("the triangle records", bytes(records, TRI_RECORD_SIZE))?,
+            flat_colors: device_only("the flat colours", bytes(u64::from(p.num_triangles), 16))?,
+            counters: Buffer::checked(
+                ctx,
+                "the counters",
+                u64::from(COUNTER_SLOTS) * 4,
+                MemoryUse::Readback,
+            )?,
+            tile_counts: device_only("the tile counts", bytes(tiles, 4))?,
+            tile_offsets: device_only("the tile offsets", bytes(tiles, 4))?,
+            tile_cursors: device_only("the tile cursors", bytes(tiles, 4))?,
+            tile_lists: device_only("the tile lists", bytes(u64::from(p.list_capacity), 4))?,
+            visibility: Buffer::checked(
+                ctx,
+                "the visibility buffer",
+                bytes(pixels, 8),
+                if options.keep_visibility {
+                    MemoryUse::Readback
+                } else {
+                    MemoryUse::DeviceOnly
+                },
+            )?,
+            rgba8: Buffer::checked(ctx, "the image", bytes(pixels, 4), MemoryUse::Readback)?,
+            linear: output(options.keep_linear, "the float image", bytes(pixels, 16))?,
+            coverage: output(
+                options.count_coverage,
+                "the coverage counts",
+                bytes(pixels, 8),
+            )?,
+            active_tiles: device_only("the active tile list", bytes(tiles, 4))?,
+            raster_dispatch: device_only("the raster dispatch arguments", 16)?,
+        })
+    }
+
+    /// The buffers in binding order: `bindings()[BINDING_X]` is the buffer of `BINDING_X`.
+    pub fn bindings(&self) -> [&Buffer; BINDING_COUNT as usize] {
+        let mut all = [&self.params; BINDING_COUNT as usize];
+        all[BINDING_PARAMS as usize] = &self.params;
+        all[BINDING_VERTICES_IN as usize] = &self.vertices_in;
+        all[BINDING_INSTANCES as usize] = &self.instances;
+        all[BINDING_MATERIALS as usize] = &self.materials;
+        all[BINDING_LIGHTS as usize] = &self.lights;
+        all[BINDING_INDICES as usize] = &self.indices;
+        all[BINDING_VERTICES_OUT as usize] = &self.vertices_out;
+        all[BINDING_RECORDS as usize] = &self.records;
+        all[BINDING_FLAT_COLORS as usize] = &self.flat_colors;
+        all[BINDING_COUNTERS as usize] = &self.counters;
+        all[BINDING_TILE_COUNTS as usize] = &self.tile_counts;
+        all[BINDING_TILE_OFFSETS as usize] = &self.tile_offsets;
+        all[BINDING_TILE_CURSORS as usize] = &self.tile_cursors;
+        all[BINDING_TILE_LISTS as usize] = &self.tile_lists;
+        all[BINDING_VISIBILITY as usize] = &self.visibility;
+        all[BINDING_RGBA8 as usize] = &self.rgba8;
+        all[BINDING_LINEAR as usize] = &self.linear;
+        all[BINDING_COVERAGE as usize] = &self.coverage;
+        all[BINDING_ACTIVE_TILES as usize] = &self.active_tiles;
+        all[BINDING_RASTER_DISPATCH as usize] = &self.raster_dispatch;
+        all
+    }
+
+    /// Bytes of all the frame's buffers.
+    pub fn total_bytes(&self) -> u64 {
+        self.bindings().iter().map(|b| b.size()).sum()
+    }
+}

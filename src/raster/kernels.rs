@@ -1,0 +1,86 @@
+//! The compute kernels of a frame and their specialization: which SPIR-V module each pass
+//! runs and which constants (named in `constants.rs`) it reads. `src/gpu/` builds and caches
+//! the pipelines without knowing any of this.
+
+use super::constants::*;
+use crate::gpu::Kernel;
+
+/// The kernels of one frame, in pass order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum KernelId {
+    Vertex,
+    Setup,
+    BinCount,
+    BinScan,
+    BinScatter,
+    Raster,
+    Shade,
+}
+
+/// Values of the specialization constants, indexed by the `SPEC_*` ids of `constants.rs`
+/// (booleans as 0/1). Build it by name with [`SpecValues::with`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct SpecValues(pub [u32; SPEC_COUNT as usize]);
+
+impl SpecValues {
+    /// These values with constant `id` set to `value`.
+    pub fn with(mut self, id: u32, value: u32) -> Self {
+        self.0[id as usize] = value;
+        self
+    }
+
+    /// The value of constant `id`.
+    pub fn get(&self, id: u32) -> u32 {
+        self.0[id as usize]
+    }
+}
+
+impl KernelId {
+    /// The specialization constants this kernel reads; the others are zeroed before the
+    /// pipeline cache lookup, so e.g. the binning kernels are built once whatever the
+    /// lighting of the scene.
+    fn reads_constant(self, id: u32) -> bool {
+        let lighting = matches!(
+            id,
+            SPEC_SHADING_MASK | SPEC_NUM_LIGHTS | SPEC_HAS_ATTENUATION | SPEC_HAS_SPECULAR
+        );
+        match self {
+            KernelId::Vertex => lighting,
+            KernelId::Setup => lighting || id == SPEC_CULL_BACK,
+            KernelId::BinCount | KernelId::BinScan | KernelId::BinScatter => false,
+            KernelId::Raster => id == SPEC_COUNT_COVERAGE,
+            KernelId::Shade => {
+                lighting || matches!(id, SPEC_HAS_DEPTH_CUE | SPEC_AFFINE | SPEC_KEEP_LINEAR)
+            }
+        }
+    }
+}
+
+impl Kernel for KernelId {
+    type Spec = SpecValues;
+
+    fn module(self, float64: bool) -> &'static str {
+        match self {
+            KernelId::Vertex => "vertex.comp",
+            KernelId::Setup if float64 => "setup.comp.f64",
+            KernelId::Setup => "setup.comp",
+            KernelId::BinCount => "bin_count.comp",
+            KernelId::BinScan => "bin_scan.comp",
+            KernelId::BinScatter => "bin_scatter.comp",
+            KernelId::Raster => "raster.comp",
+            KernelId::Shade => "shade.comp",
+        }
+    }
+
+    fn constants(self, spec: SpecValues) -> Vec<u32> {
+        (0..SPEC_COUNT)
+            .map(|id| {
+                if self.reads_constant(id) {
+                    spec.get(id)
+                } else {
+                    0
+                }
+            })
+            .collect()
+    }
+}
