@@ -1,6 +1,7 @@
 //! Storage buffers with their own memory, mapped when the host reads or writes them.
 
 use super::context::{DeviceOwner, GpuContext};
+use super::vk_err;
 use crate::error::{Error, Result};
 use ash::vk;
 use std::sync::Arc;
@@ -25,7 +26,9 @@ pub struct Buffer {
     mapped: Option<*mut u8>,
 }
 
-fn find_memory_type(
+/// The first memory type allowed by `type_bits` that has all flags of the first entry of
+/// `wanted` some type has (so `wanted` lists preferences, best first).
+pub(super) fn find_memory_type(
     ctx: &GpuContext,
     type_bits: u32,
     wanted: &[vk::MemoryPropertyFlags],
@@ -84,10 +87,7 @@ impl Buffer {
             .sharing_mode(vk::SharingMode::EXCLUSIVE);
         // SAFETY: valid create info; the buffer is destroyed in Drop.
         let buffer =
-            unsafe { device.create_buffer(&info, None) }.map_err(|result| Error::Vulkan {
-                call: "vkCreateBuffer",
-                result,
-            })?;
+            unsafe { device.create_buffer(&info, None) }.map_err(vk_err("vkCreateBuffer"))?;
         // SAFETY: `buffer` was just created on this device.
         let requirements = unsafe { device.get_buffer_memory_requirements(buffer) };
         let host = vk::MemoryPropertyFlags::HOST_VISIBLE | vk::MemoryPropertyFlags::HOST_COHERENT;
@@ -116,10 +116,7 @@ impl Buffer {
             Err(result) => {
                 // SAFETY: the buffer is unused.
                 unsafe { device.destroy_buffer(buffer, None) };
-                return Err(Error::Vulkan {
-                    call: "vkAllocateMemory",
-                    result,
-                });
+                return Err(vk_err("vkAllocateMemory")(result));
             }
         };
         let mut this = Buffer {
@@ -130,22 +127,15 @@ impl Buffer {
             mapped: None,
         };
         // SAFETY: memory and buffer belong to this device and are not yet bound.
-        unsafe { device.bind_buffer_memory(buffer, memory, 0) }.map_err(|result| {
-            Error::Vulkan {
-                call: "vkBindBufferMemory",
-                result,
-            }
-        })?;
+        unsafe { device.bind_buffer_memory(buffer, memory, 0) }
+            .map_err(vk_err("vkBindBufferMemory"))?;
         let flags = ctx.memory.memory_types[type_index as usize].property_flags;
         if flags.contains(vk::MemoryPropertyFlags::HOST_VISIBLE) {
             // SAFETY: host-visible memory, mapped once for the buffer's lifetime.
             let ptr = unsafe {
                 device.map_memory(memory, 0, vk::WHOLE_SIZE, vk::MemoryMapFlags::empty())
             }
-            .map_err(|result| Error::Vulkan {
-                call: "vkMapMemory",
-                result,
-            })?;
+            .map_err(vk_err("vkMapMemory"))?;
             this.mapped = Some(ptr.cast::<u8>());
         }
         Ok(this)

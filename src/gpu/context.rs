@@ -1,6 +1,7 @@
 //! Instance, device choice, logical device and queue.
 
 use super::validation::{debug_callback, ValidationLog};
+use super::vk_err;
 use crate::error::{Error, Result};
 use ash::{ext::debug_utils, vk};
 use std::ffi::{c_char, CStr};
@@ -110,10 +111,6 @@ impl Drop for GpuContext {
     }
 }
 
-fn vk_err(call: &'static str) -> impl Fn(vk::Result) -> Error {
-    move |result| Error::Vulkan { call, result }
-}
-
 fn load_entry() -> Result<ash::Entry> {
     // SAFETY: loading the system Vulkan loader library; no Vulkan calls happen before it is loaded.
     unsafe { ash::Entry::load() }.map_err(|e| {
@@ -159,10 +156,7 @@ fn create_instance(validation: bool) -> Result<Arc<InstanceOwner>> {
             vk::Result::ERROR_INCOMPATIBLE_DRIVER => {
                 Error::NoDevice(format!("no Vulkan driver is installed; {INSTALL_HINT}"))
             }
-            other => Error::Vulkan {
-                call: "vkCreateInstance",
-                result: other,
-            },
+            other => vk_err("vkCreateInstance")(other),
         })?;
     let debug = if use_validation {
         let loader = debug_utils::Instance::new(&entry, &instance);

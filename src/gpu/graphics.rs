@@ -12,10 +12,12 @@
 //! `3 × triangles` vertices, so triangles are rasterized in id order and the lower id wins
 //! a depth tie. The attachments are copied to readback buffers after the pass.
 
+use super::buffer::find_memory_type;
 use super::buffer::{Buffer, MemoryUse};
 use super::context::{DeviceOwner, GpuContext};
 use super::kernel::{create_shader_module, single_pipeline, spec_map_entries};
-use super::submission::{err, Submission};
+use super::submission::Submission;
+use super::vk_err;
 use crate::error::{Error, Result};
 use ash::vk;
 use std::collections::HashMap;
@@ -93,19 +95,6 @@ impl Drop for Attachment {
     }
 }
 
-fn device_local_type(ctx: &GpuContext, type_bits: u32) -> Option<u32> {
-    let count = ctx.memory.memory_type_count as usize;
-    let types = &ctx.memory.memory_types[..count];
-    let pick = |wanted: vk::MemoryPropertyFlags| {
-        types
-            .iter()
-            .enumerate()
-            .find(|(i, t)| type_bits & (1 << i) != 0 && t.property_flags.contains(wanted))
-            .and_then(|(i, _)| u32::try_from(i).ok())
-    };
-    pick(vk::MemoryPropertyFlags::DEVICE_LOCAL).or_else(|| pick(vk::MemoryPropertyFlags::empty()))
-}
-
 impl Attachment {
     fn new(ctx: &GpuContext, width: u32, height: u32, format: vk::Format) -> Result<Self> {
         let device = &ctx.owner.device;
@@ -137,25 +126,33 @@ impl Attachment {
             view: vk::ImageView::null(),
         };
         // SAFETY: valid create info; the image is destroyed in Drop.
-        this.image = unsafe { device.create_image(&info, None) }.map_err(err("vkCreateImage"))?;
+        this.image =
+            unsafe { device.create_image(&info, None) }.map_err(vk_err("vkCreateImage"))?;
         // SAFETY: the image was just created on this device.
         let requirements = unsafe { device.get_image_memory_requirements(this.image) };
-        let type_index =
-            device_local_type(ctx, requirements.memory_type_bits).ok_or_else(|| {
-                Error::NoDevice(format!(
-                    "{}: no memory type for a {format:?} attachment",
-                    ctx.info.name
-                ))
-            })?;
+        let type_index = find_memory_type(
+            ctx,
+            requirements.memory_type_bits,
+            &[
+                vk::MemoryPropertyFlags::DEVICE_LOCAL,
+                vk::MemoryPropertyFlags::empty(),
+            ],
+        )
+        .ok_or_else(|| {
+            Error::NoDevice(format!(
+                "{}: no memory type for a {format:?} attachment",
+                ctx.info.name
+            ))
+        })?;
         let alloc = vk::MemoryAllocateInfo::default()
             .allocation_size(requirements.size)
             .memory_type_index(type_index);
         // SAFETY: valid allocate info; freed in Drop.
         this.memory =
-            unsafe { device.allocate_memory(&alloc, None) }.map_err(err("vkAllocateMemory"))?;
+            unsafe { device.allocate_memory(&alloc, None) }.map_err(vk_err("vkAllocateMemory"))?;
         // SAFETY: image and memory belong to this device; the image is not bound yet.
         unsafe { device.bind_image_memory(this.image, this.memory, 0) }
-            .map_err(err("vkBindImageMemory"))?;
+            .map_err(vk_err("vkBindImageMemory"))?;
         let aspect = if depth {
             vk::ImageAspectFlags::DEPTH
         } else {
@@ -173,7 +170,7 @@ impl Attachment {
             );
         // SAFETY: the image is live and bound; the view is destroyed in Drop.
         this.view = unsafe { device.create_image_view(&view_info, None) }
-            .map_err(err("vkCreateImageView"))?;
+            .map_err(vk_err("vkCreateImageView"))?;
         Ok(this)
     }
 }
@@ -257,7 +254,7 @@ impl Target {
         // SAFETY: the render pass and views are live and compatible (same formats and count);
         // the framebuffer is destroyed in Drop.
         this.framebuffer = unsafe { ctx.owner.device.create_framebuffer(&info, None) }
-            .map_err(err("vkCreateFramebuffer"))?;
+            .map_err(vk_err("vkCreateFramebuffer"))?;
         Ok(this)
     }
 }
@@ -390,7 +387,7 @@ fn create_render_pass(device: &ash::Device, keep_linear: bool) -> Result<vk::Ren
         .dependencies(&dependencies);
     // SAFETY: the create info and the arrays it points to live until the call returns; the
     // caller destroys the render pass.
-    unsafe { device.create_render_pass(&info, None) }.map_err(err("vkCreateRenderPass"))
+    unsafe { device.create_render_pass(&info, None) }.map_err(vk_err("vkCreateRenderPass"))
 }
 
 impl GraphicsEngine {
@@ -419,12 +416,12 @@ impl GraphicsEngine {
         let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&bindings);
         // SAFETY: valid create info; destroyed in Drop.
         this.set_layout = unsafe { device.create_descriptor_set_layout(&info, None) }
-            .map_err(err("vkCreateDescriptorSetLayout"))?;
+            .map_err(vk_err("vkCreateDescriptorSetLayout"))?;
         let layouts = [this.set_layout];
         let layout_info = vk::PipelineLayoutCreateInfo::default().set_layouts(&layouts);
         // SAFETY: valid create info referencing a live set layout; destroyed in Drop.
         this.pipeline_layout = unsafe { device.create_pipeline_layout(&layout_info, None) }
-            .map_err(err("vkCreatePipelineLayout"))?;
+            .map_err(vk_err("vkCreatePipelineLayout"))?;
         this.vertex_module = create_shader_module(device, crate::shaders::spirv(VERTEX_MODULE)?)?;
         for (slot, name) in this.fragment_modules.iter_mut().zip(FRAGMENT_MODULES) {
             *slot = create_shader_module(device, crate::shaders::spirv(name)?)?;

@@ -3,8 +3,8 @@
 //! buffers.
 
 use super::context::{DeviceOwner, GpuContext};
-use super::submission::err;
-use crate::error::{Error, Result};
+use super::vk_err;
+use crate::error::Result;
 use ash::vk;
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -42,7 +42,7 @@ pub(super) fn create_shader_module(device: &ash::Device, spirv: &[u8]) -> Result
         .collect();
     let info = vk::ShaderModuleCreateInfo::default().code(&words);
     // SAFETY: the SPIR-V was produced by glslang at build time; the caller destroys the module.
-    unsafe { device.create_shader_module(&info, None) }.map_err(err("vkCreateShaderModule"))
+    unsafe { device.create_shader_module(&info, None) }.map_err(vk_err("vkCreateShaderModule"))
 }
 
 /// The one pipeline that `vkCreate*Pipelines` (named `call`) built from one create info.
@@ -51,13 +51,10 @@ pub(super) fn single_pipeline(
     created: std::result::Result<Vec<vk::Pipeline>, (Vec<vk::Pipeline>, vk::Result)>,
 ) -> Result<vk::Pipeline> {
     created
-        .map_err(|(_, result)| Error::Vulkan { call, result })?
+        .map_err(|(_, result)| vk_err(call)(result))?
         .first()
         .copied()
-        .ok_or(Error::Vulkan {
-            call,
-            result: vk::Result::ERROR_UNKNOWN,
-        })
+        .ok_or_else(|| vk_err(call)(vk::Result::ERROR_UNKNOWN))
 }
 
 /// Shared layouts plus the cache of built pipelines; destroys them on drop.
@@ -87,13 +84,8 @@ impl KernelCache {
             .collect();
         let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&bindings);
         // SAFETY: valid create info; destroyed in Drop.
-        let set_layout =
-            unsafe { device.create_descriptor_set_layout(&info, None) }.map_err(|result| {
-                Error::Vulkan {
-                    call: "vkCreateDescriptorSetLayout",
-                    result,
-                }
-            })?;
+        let set_layout = unsafe { device.create_descriptor_set_layout(&info, None) }
+            .map_err(vk_err("vkCreateDescriptorSetLayout"))?;
         let layouts = [set_layout];
         let layout_info = vk::PipelineLayoutCreateInfo::default().set_layouts(&layouts);
         // SAFETY: valid create info; destroyed in Drop.
@@ -102,10 +94,7 @@ impl KernelCache {
             Err(result) => {
                 // SAFETY: unused layout.
                 unsafe { device.destroy_descriptor_set_layout(set_layout, None) };
-                return Err(Error::Vulkan {
-                    call: "vkCreatePipelineLayout",
-                    result,
-                });
+                return Err(vk_err("vkCreatePipelineLayout")(result));
             }
         };
         Ok(KernelCache {

@@ -15,3 +15,9 @@ pub use context::{list_devices, DeviceInfo, DeviceSelector, GpuContext};
 pub use graphics::{GraphicsDraw, GraphicsEngine, GraphicsImages};
 pub use kernel::{Kernel, KernelCache};
 pub use recorder::{PassTiming, Recorder};
+
+/// Maps the failure of the Vulkan call named `call` to [`crate::Error::Vulkan`]: the one way
+/// this module reports a `vk::Result`.
+fn vk_err(call: &'static str) -> impl Fn(ash::vk::Result) -> crate::Error {
+    move |result| crate::Error::Vulkan { call, result }
+}

@@ -5,13 +5,9 @@
 
 use super::buffer::Buffer;
 use super::context::GpuContext;
+use super::vk_err;
 use crate::error::{Error, Result};
 use ash::vk;
-
-/// Maps the `vk::Result` of the Vulkan call `call` into [`Error::Vulkan`].
-pub(super) fn err(call: &'static str) -> impl Fn(vk::Result) -> Error {
-    move |result| Error::Vulkan { call, result }
-}
 
 /// The descriptor pool and set, query pool, fence and command buffer of one submission.
 pub(crate) struct Submission<'a> {
@@ -56,20 +52,17 @@ impl<'a> Submission<'a> {
         // SAFETY: valid create info; every object created here is destroyed in Drop, and Drop
         // tolerates null handles for the ones not created yet.
         this.descriptor_pool = unsafe { device.create_descriptor_pool(&pool_info, None) }
-            .map_err(err("vkCreateDescriptorPool"))?;
+            .map_err(vk_err("vkCreateDescriptorPool"))?;
         let layouts = [set_layout];
         let alloc = vk::DescriptorSetAllocateInfo::default()
             .descriptor_pool(this.descriptor_pool)
             .set_layouts(&layouts);
         // SAFETY: pool and layout are live; the set is freed with the pool.
         this.descriptor_set = unsafe { device.allocate_descriptor_sets(&alloc) }
-            .map_err(err("vkAllocateDescriptorSets"))?
+            .map_err(vk_err("vkAllocateDescriptorSets"))?
             .first()
             .copied()
-            .ok_or(Error::Vulkan {
-                call: "vkAllocateDescriptorSets",
-                result: vk::Result::ERROR_UNKNOWN,
-            })?;
+            .ok_or_else(|| vk_err("vkAllocateDescriptorSets")(vk::Result::ERROR_UNKNOWN))?;
         let infos: Vec<[vk::DescriptorBufferInfo; 1]> = buffers
             .iter()
             .map(|b| {
@@ -98,30 +91,27 @@ impl<'a> Submission<'a> {
             .query_count(timestamp_slots);
         // SAFETY: valid create info; destroyed in Drop.
         this.query_pool = unsafe { device.create_query_pool(&query_info, None) }
-            .map_err(err("vkCreateQueryPool"))?;
+            .map_err(vk_err("vkCreateQueryPool"))?;
         // SAFETY: valid create info; destroyed in Drop.
         this.fence = unsafe { device.create_fence(&vk::FenceCreateInfo::default(), None) }
-            .map_err(err("vkCreateFence"))?;
+            .map_err(vk_err("vkCreateFence"))?;
         let cb_info = vk::CommandBufferAllocateInfo::default()
             .command_pool(ctx.command_pool)
             .level(vk::CommandBufferLevel::PRIMARY)
             .command_buffer_count(1);
         // SAFETY: the pool is live; the buffer is freed in Drop.
         this.command_buffer = unsafe { device.allocate_command_buffers(&cb_info) }
-            .map_err(err("vkAllocateCommandBuffers"))?
+            .map_err(vk_err("vkAllocateCommandBuffers"))?
             .first()
             .copied()
-            .ok_or(Error::Vulkan {
-                call: "vkAllocateCommandBuffers",
-                result: vk::Result::ERROR_UNKNOWN,
-            })?;
+            .ok_or_else(|| vk_err("vkAllocateCommandBuffers")(vk::Result::ERROR_UNKNOWN))?;
         let begin = vk::CommandBufferBeginInfo::default()
             .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
         // SAFETY: fresh command buffer; recording happens on this thread only.
         unsafe {
             device
                 .begin_command_buffer(this.command_buffer, &begin)
-                .map_err(err("vkBeginCommandBuffer"))?;
+                .map_err(vk_err("vkBeginCommandBuffer"))?;
             device.cmd_reset_query_pool(this.command_buffer, this.query_pool, 0, timestamp_slots);
         }
         Ok(this)
@@ -161,13 +151,13 @@ impl<'a> Submission<'a> {
         unsafe {
             device
                 .end_command_buffer(self.command_buffer)
-                .map_err(err("vkEndCommandBuffer"))?;
+                .map_err(vk_err("vkEndCommandBuffer"))?;
             device
                 .queue_submit(self.ctx.queue, &submit, self.fence)
-                .map_err(err("vkQueueSubmit"))?;
+                .map_err(vk_err("vkQueueSubmit"))?;
             device
                 .wait_for_fences(&[self.fence], true, u64::MAX)
-                .map_err(err("vkWaitForFences"))?;
+                .map_err(vk_err("vkWaitForFences"))?;
         }
         self.completed = true;
         Ok(())
@@ -195,7 +185,7 @@ impl<'a> Submission<'a> {
                 vk::QueryResultFlags::TYPE_64 | vk::QueryResultFlags::WAIT,
             )
         }
-        .map_err(err("vkGetQueryPoolResults"))?;
+        .map_err(vk_err("vkGetQueryPoolResults"))?;
         Ok(stamps)
     }
 }
