@@ -4,6 +4,7 @@
 //! See `docs/RULES.md` for the exact rules every backend follows.
 
 pub mod analytic;
+pub mod atomic_file;
 pub mod backend;
 pub mod bench;
 pub mod cli;

@@ -1,10 +1,10 @@
-//! Writing PNG files without ever leaving a partial file behind (the CLI, the metrics
-//! difference images and the benchmark charts all write through here).
+//! PNG output: checking the path before rendering, encoding, and writing it atomically
+//! (the CLI and the metrics difference images write through here).
 
+use crate::atomic_file::{parent_dir, write_atomically};
 use crate::error::{Error, Result};
 use image::ImageEncoder;
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// Checks, before any rendering, that `path` ends in .png and its folder exists.
 pub fn check_png_path(path: &Path) -> Result<()> {
@@ -27,44 +27,18 @@ pub fn check_png_path(path: &Path) -> Result<()> {
     Ok(())
 }
 
-fn parent_dir(path: &Path) -> PathBuf {
-    match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    }
-}
-
-/// Encodes RGBA8 pixels as PNG and writes them to `path` atomically: into a temporary file
-/// in the same folder, then renamed over `path`. On any error nothing is left at `path`.
+/// Encodes RGBA8 pixels as PNG and writes them to `path` atomically
+/// ([`write_atomically`]). On any error nothing is left at `path`.
 pub fn write_png_atomically(path: &Path, width: u32, height: u32, rgba8: &[u8]) -> Result<()> {
     let name = path.display().to_string();
     let mut encoded = Vec::new();
     image::codecs::png::PngEncoder::new(&mut encoded)
         .write_image(rgba8, width, height, image::ExtendedColorType::Rgba8)
         .map_err(|e| Error::Encode {
-            path: name.clone(),
+            path: name,
             message: e.to_string(),
         })?;
-    let file_name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| String::from("out.png"));
-    let temp = parent_dir(path).join(format!(".{file_name}.{}.tmp", std::process::id()));
-    let io_err = |source: std::io::Error| Error::Io {
-        path: name.clone(),
-        source,
-    };
-    let result = (|| -> std::io::Result<()> {
-        let mut file = std::fs::File::create(&temp)?;
-        file.write_all(&encoded)?;
-        file.sync_all()?;
-        std::fs::rename(&temp, path)
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&temp);
-        return Err(io_err(e));
-    }
-    Ok(())
+    write_atomically(path, &encoded)
 }
 
 #[cfg(test)]

@@ -4,34 +4,9 @@ use super::plan::shading_name;
 use super::results::{CaseResult, ErrorSummary, Report};
 use crate::error::{Error, Result};
 use std::fmt::Write as _;
-use std::io::Write as _;
 use std::path::Path;
 
-/// Writes `bytes` to `path` through a temporary file in the same folder, then renames it;
-/// on error nothing is left behind and the error names `path`.
-pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
-    let name = path.display().to_string();
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => std::path::PathBuf::from("."),
-    };
-    let file_name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| String::from("out"));
-    let temp = dir.join(format!(".{file_name}.{}.tmp", std::process::id()));
-    let result = (|| -> std::io::Result<()> {
-        let mut file = std::fs::File::create(&temp)?;
-        file.write_all(bytes)?;
-        file.sync_all()?;
-        std::fs::rename(&temp, path)
-    })();
-    if let Err(source) = result {
-        let _ = std::fs::remove_file(&temp);
-        return Err(Error::Io { path: name, source });
-    }
-    Ok(())
-}
+pub use crate::atomic_file::write_atomically;
 
 fn opt<T: ToString>(v: Option<T>) -> String {
     v.map(|x| x.to_string()).unwrap_or_default()
