@@ -6,7 +6,9 @@
 pub mod analytic;
 pub mod atomic_file;
 pub mod backend;
+#[cfg(feature = "cli")]
 pub mod bench;
+#[cfg(feature = "cli")]
 pub mod cli;
 pub mod error;
 pub mod frame;
