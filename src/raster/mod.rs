@@ -4,14 +4,14 @@
 mod buffers;
 mod chunks;
 pub mod constants;
-mod frame;
+mod frame_loop;
 pub mod kernels;
 pub mod layout;
 pub mod passes;
 pub mod scene_data;
 mod stats;
 
-pub use frame::run_frame;
+pub use frame_loop::run_frame;
 pub use kernels::{KernelId, SpecValues};
 pub use scene_data::{SceneData, SceneFeatures};
 pub use stats::FrameStats;
