@@ -23,7 +23,9 @@ use tileshade::{
 
 /// Subpixels per pixel (8 subpixel bits).
 const SUB: i64 = 256;
-/// Tile side in subpixels (16 pixels).
+/// Side of the grid the cases put tile-corner vertices on, in subpixels: 16 pixels, a
+/// multiple of the rasterizer's 8-pixel tile (`TILE_SIZE`), so every grid corner is a
+/// tile corner.
 const TILE: i64 = 16 * SUB;
 /// Range of the triangles' view depths (near plane 1, far plane 100).
 const DEPTH_RANGE: (f64, f64) = (2.0, 40.0);
@@ -484,7 +486,7 @@ impl Gen {
         [SUB * px + SUB / 2, SUB * py + SUB / 2]
     }
 
-    /// A random tile corner of the image (multiples of 16 pixels).
+    /// A random tile corner of the image (a point of the 16-pixel grid, [`TILE`]).
     fn tile_corner(&mut self) -> [i64; 2] {
         [
             TILE * self.rng.range(0, self.w() / TILE),

@@ -57,7 +57,8 @@ struct InstanceOwner {
     _entry: ash::Entry,
     instance: ash::Instance,
     debug: Option<(debug_utils::Instance, vk::DebugUtilsMessengerEXT)>,
-    _log: Arc<ValidationLog>,
+    /// What the debug messenger collects (shared with its callback).
+    validation_log: Arc<ValidationLog>,
 }
 
 impl Drop for InstanceOwner {
@@ -75,7 +76,8 @@ impl Drop for InstanceOwner {
 /// Owns the logical device; buffers and pipelines hold an `Arc` to it.
 pub(crate) struct DeviceOwner {
     pub(crate) device: ash::Device,
-    _instance: Arc<InstanceOwner>,
+    /// Keeps the instance alive while the device is.
+    instance: Arc<InstanceOwner>,
 }
 
 impl Drop for DeviceOwner {
@@ -184,7 +186,7 @@ fn create_instance(validation: bool) -> Result<Arc<InstanceOwner>> {
         _entry: entry,
         instance,
         debug,
-        _log: log,
+        validation_log: log,
     }))
 }
 
@@ -344,7 +346,7 @@ impl GpuContext {
     /// Creates the instance (with the validation layer when asked and installed) and the device.
     pub fn new(selector: &DeviceSelector, validation: bool) -> Result<Self> {
         let instance_owner = create_instance(validation)?;
-        let log = instance_owner._log.clone();
+        let log = instance_owner.validation_log.clone();
         let instance = &instance_owner.instance;
         let devices = enumerate(instance)?;
         let (physical, info) = choose(&devices, selector)?;
@@ -369,7 +371,7 @@ impl GpuContext {
         let memory = unsafe { instance.get_physical_device_memory_properties(physical) };
         let owner = Arc::new(DeviceOwner {
             device,
-            _instance: instance_owner.clone(),
+            instance: instance_owner.clone(),
         });
         let pool_info = vk::CommandPoolCreateInfo::default()
             .queue_family_index(queue_family)
@@ -394,6 +396,6 @@ impl GpuContext {
 
     /// True when the validation layer is active on this context.
     pub fn validation_enabled(&self) -> bool {
-        self.owner._instance.debug.is_some()
+        self.owner.instance.debug.is_some()
     }
 }

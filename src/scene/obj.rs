@@ -636,12 +636,13 @@ mod tests {
 
     #[test]
     fn sponza_warns_about_its_missing_mtl() {
-        let path = Path::new("/work/shared/meshes/sponza.obj");
+        // The shared meshes lie next to the crate (as tests/common locates them).
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/meshes/sponza.obj");
         if !path.exists() {
             eprintln!("skipped: {} is absent", path.display());
             return;
         }
-        let loaded = load_obj(path, None).expect("sponza");
+        let loaded = load_obj(&path, None).expect("sponza");
         check_mesh_invariants(&loaded);
         assert!(
             loaded
