@@ -48,7 +48,7 @@ pub struct DeviceInfo {
     pub subpixel_bits: u32,
     pub timestamp_period_ns: f32,
     pub suitable: std::result::Result<(), String>,
-    /// `shaderFloat64`: setup then clips in f64 (see shaders/setup.comp).
+    /// `shaderFloat64`: setup then clips in f64 (see shaders/compute/setup.comp).
     pub shader_float64: bool,
 }
 

@@ -1,8 +1,8 @@
 //! The Vulkan graphics pipeline as a second rasterizer: vertex and fragment shaders
-//! (shaders/graphics.vert, shaders/graphics*.frag) implementing the model of docs/RULES.md
+//! (shaders/graphics/graphics.vert, graphics*.frag) implementing the model of docs/RULES.md
 //! with the fixed-function rasterizer doing coverage, depth and interpolation (affine
 //! interpolation is done in the shaders from perspective-correct `f·w` and `w`; see
-//! shaders/graphics_common.glsl).
+//! shaders/graphics/graphics_common.glsl).
 //!
 //! One classic render pass (the context is a Vulkan 1.2 device, so no dynamic rendering) with
 //! a colour attachment `R8G8B8A8_UNORM`, a triangle-id attachment `R32_UINT` cleared to

@@ -1,4 +1,5 @@
-//! `#[repr(C)]` mirrors of the std430 structs in shaders/common.glsl. Only 4-byte scalars,
+//! `#[repr(C)]` mirrors of the std430 structs in shaders/common/types.glsl and
+//! shaders/compute/common.glsl. Only 4-byte scalars,
 //! arrays of them and explicit padding; the size asserts below pin them to the GLSL layout.
 
 use bytemuck::{Pod, Zeroable};

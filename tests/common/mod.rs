@@ -561,13 +561,7 @@ pub fn render_graphics(
     let (frame, _stats) = renderer
         .render(scene, options)
         .unwrap_or_else(|e| panic!("graphics render failed: {e}"));
-    let messages = renderer.validation_messages();
-    assert!(
-        messages.is_empty(),
-        "validation layer reported {} message(s) for the graphics backend:\n{}",
-        messages.len(),
-        messages.join("\n")
-    );
+    assert_no_validation_messages(renderer);
     assert_eq!((frame.width, frame.height), (options.width, options.height));
     frame
 }

@@ -1,4 +1,4 @@
-//! Binning (shaders/bin_count.comp, bin_scan.comp, bin_scatter.comp): count the records of
+//! Binning (shaders/compute/bin_count.comp, bin_scan.comp, bin_scatter.comp): count the records of
 //! each tile, prefix-sum the counts into offsets, scatter record indices into tile lists.
 
 use super::linear_groups;

@@ -1,4 +1,4 @@
-//! Raster (shaders/raster.comp): one workgroup per non-empty tile, one invocation per
+//! Raster (shaders/compute/raster.comp): one workgroup per non-empty tile, one invocation per
 //! pixel, writes the visibility buffer. The workgroup count comes from bin_scan through an
 //! indirect dispatch, so empty tiles launch nothing.
 

@@ -1,4 +1,4 @@
-//! Triangle setup (shaders/setup.comp): one invocation per triangle; clipped pieces are
+//! Triangle setup (shaders/compute/setup.comp): one invocation per triangle; clipped pieces are
 //! appended after the originals, up to the piece capacity.
 
 use super::linear_groups;

@@ -1,4 +1,4 @@
-//! Shade (shaders/shade.comp): one invocation per pixel, in SHADE_GROUP_SIZE² workgroups;
+//! Shade (shaders/compute/shade.comp): one invocation per pixel, in SHADE_GROUP_SIZE² workgroups;
 //! lights covered pixels only.
 
 use crate::error::Result;
