@@ -1,6 +1,8 @@
-//! Compiles every `shaders/*.comp` (and `shaders/*.vert`/`*.frag`) to SPIR-V in OUT_DIR with
-//! glslang, resolving `#include "x.glsl"` against `shaders/`. A compile error fails the build
-//! with the compiler's `file:line: message`.
+//! Compiles every `shaders/**/*.comp` (and `*.vert`/`*.frag`) to SPIR-V in OUT_DIR with
+//! glslang, resolving `#include "x.glsl"` next to the including file, then in
+//! `shaders/common/`. A compile error fails the build with the compiler's `file:line: message`.
+//! Also writes `$OUT_DIR/spirv_table.rs`, the table of every module (`"vertex.comp"`,
+//! `"setup_clip.comp.f64"`, `"graphics.vert"`, …) → its SPIR-V, which `src/shaders.rs` includes.
 
 use glslang::{
     include::{IncludeHandler, IncludeResult, IncludeType},
@@ -15,8 +17,9 @@ mod constants {
     include!("src/raster/constants.rs");
 }
 
+/// Resolves an include in the folder of the file being compiled, then in `shaders/common/`.
 struct ShaderDirIncluder {
-    dir: PathBuf,
+    dirs: [PathBuf; 2],
 }
 
 impl IncludeHandler for ShaderDirIncluder {
@@ -27,8 +30,10 @@ impl IncludeHandler for ShaderDirIncluder {
         _includer_name: &str,
         _include_depth: usize,
     ) -> Option<IncludeResult> {
-        let path = self.dir.join(header_name);
-        let data = fs::read_to_string(&path).ok()?;
+        let data = self
+            .dirs
+            .iter()
+            .find_map(|dir| fs::read_to_string(dir.join(header_name)).ok())?;
         Some(IncludeResult {
             name: header_name.to_string(),
             data,
@@ -51,7 +56,7 @@ const VARIANTS: &[(&str, &str, &str)] = &[("setup_clip.comp", "f64", "CLIP_F64")
 
 fn compile(
     compiler: &Compiler,
-    dir: &Path,
+    common_dir: &Path,
     path: &Path,
     stage: ShaderStage,
     extra_define: Option<&str>,
@@ -67,17 +72,22 @@ fn compile(
         version_profile: None,
         messages: glslang::ShaderMessage::DEFAULT,
     };
+    let own_dir = path.parent().unwrap_or(common_dir).to_path_buf();
     let mut includer = ShaderDirIncluder {
-        dir: dir.to_path_buf(),
+        dirs: [own_dir, common_dir.to_path_buf()],
     };
-    let values: Vec<String> = constants::GLSL_DEFINES
+    let named: Vec<(&str, String)> = constants::GLSL_DEFINES
         .iter()
-        .map(|(_, v)| format!("{v}u"))
+        .map(|(name, v)| (*name, format!("{v}u")))
+        .chain(
+            constants::GLSL_LAYOUT_IDS
+                .iter()
+                .map(|(name, v)| (*name, v.to_string())),
+        )
         .collect();
-    let mut defines: Vec<(&str, Option<&str>)> = constants::GLSL_DEFINES
+    let mut defines: Vec<(&str, Option<&str>)> = named
         .iter()
-        .zip(&values)
-        .map(|((name, _), value)| (*name, Some(value.as_str())))
+        .map(|(name, value)| (*name, Some(value.as_str())))
         .collect();
     if let Some(name) = extra_define {
         defines.push((name, Some("1")));
@@ -103,21 +113,56 @@ fn with_file_names(message: &str, path: &Path) -> String {
     message.replace("ERROR: 0:", &format!("ERROR: {}:", path.display()))
 }
 
+/// Every file below `dir`, sorted, so the build is the same whatever the directory order.
+fn files_below(dir: &Path) -> Vec<PathBuf> {
+    let mut files = Vec::new();
+    let mut pending = vec![dir.to_path_buf()];
+    while let Some(d) = pending.pop() {
+        println!("cargo:rerun-if-changed={}", d.display());
+        for entry in fs::read_dir(&d)
+            .expect("shader folders are readable")
+            .flatten()
+        {
+            let path = entry.path();
+            if path.is_dir() {
+                pending.push(path);
+            } else {
+                files.push(path);
+            }
+        }
+    }
+    files.sort();
+    files
+}
+
+/// `$OUT_DIR/spirv_table.rs`: `SPIRV_TABLE`, (module name, SPIR-V bytes) for every output.
+fn write_table(out_dir: &Path, outputs: &[String]) {
+    let mut table = String::from(
+        "/// (module name, SPIR-V) of every shader build.rs compiled.\n\
+         pub(crate) const SPIRV_TABLE: &[(&str, &[u8])] = &[\n",
+    );
+    for output in outputs {
+        let name = output.strip_suffix(".spv").unwrap_or(output);
+        table.push_str(&format!(
+            "    ({name:?}, include_bytes!(concat!(env!(\"OUT_DIR\"), \"/{output}\"))),\n"
+        ));
+    }
+    table.push_str("];\n");
+    fs::write(out_dir.join("spirv_table.rs"), table).expect("OUT_DIR is writable");
+}
+
 fn main() {
     let manifest = PathBuf::from(
         std::env::var("CARGO_MANIFEST_DIR").expect("CARGO_MANIFEST_DIR is set by cargo"),
     );
     let out_dir = PathBuf::from(std::env::var("OUT_DIR").expect("OUT_DIR is set by cargo"));
     let dir = manifest.join("shaders");
-    println!("cargo:rerun-if-changed=shaders");
+    let common_dir = dir.join("common");
     println!("cargo:rerun-if-changed=src/raster/constants.rs");
     let compiler = Compiler::acquire().expect("glslang compiler can be acquired once per process");
-    let mut entries: Vec<PathBuf> = fs::read_dir(&dir)
-        .expect("shaders/ exists")
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .collect();
-    entries.sort();
+    let entries = files_below(&dir);
     let mut failures = Vec::new();
+    let mut modules: Vec<String> = Vec::new();
     for path in &entries {
         println!("cargo:rerun-if-changed={}", path.display());
         let Some(stage) = stage_of(path) else {
@@ -134,15 +179,17 @@ fn main() {
             }
         }
         for (output, define) in builds {
-            match compile(compiler, &dir, path, stage, define) {
+            match compile(compiler, &common_dir, path, stage, define) {
                 Ok(words) => {
                     let bytes: Vec<u8> = words.iter().flat_map(|w| w.to_le_bytes()).collect();
-                    fs::write(out_dir.join(output), bytes).expect("OUT_DIR is writable");
+                    fs::write(out_dir.join(&output), bytes).expect("OUT_DIR is writable");
+                    modules.push(output);
                 }
                 Err(message) => failures.push(with_file_names(&message, path)),
             }
         }
     }
+    write_table(&out_dir, &modules);
     if !failures.is_empty() {
         for f in &failures {
             eprintln!("{f}");

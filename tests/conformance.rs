@@ -1,5 +1,5 @@
-//! Coverage conformance of the compute rasterizer (`Renderer`) against Vulkan's own
-//! graphics pipeline on the same device (`GraphicsRenderer`; lavapipe: 8 subpixel bits,
+//! Coverage conformance of the compute rasterizer (`ComputeBackend`) against Vulkan's own
+//! graphics pipeline on the same device (`VkGraphicsBackend`; lavapipe: 8 subpixel bits,
 //! top-left rule) on seeded random triangle soups: shared edges and fans, slivers,
 //! sub-pixel triangles, vertices and edges exactly on pixel centres and tile borders,
 //! very large triangles, both windings. Visibility (covered or not, and by which
@@ -17,13 +17,15 @@ mod common;
 use common::*;
 use glam::Vec3;
 use tileshade::{
-    Camera, Frame, GraphicsRenderer, Mesh, RenderOptions, Renderer, Scene, ShadingModel,
+    Camera, ComputeBackend, Frame, Mesh, RenderOptions, Scene, ShadingModel, VkGraphicsBackend,
     NO_TRIANGLE,
 };
 
 /// Subpixels per pixel (8 subpixel bits).
 const SUB: i64 = 256;
-/// Tile side in subpixels (16 pixels).
+/// Side of the grid the cases put tile-corner vertices on, in subpixels: 16 pixels, a
+/// multiple of the rasterizer's 8-pixel tile (`TILE_SIZE`), so every grid corner is a
+/// tile corner.
 const TILE: i64 = 16 * SUB;
 /// Range of the triangles' view depths (near plane 1, far plane 100).
 const DEPTH_RANGE: (f64, f64) = (2.0, 40.0);
@@ -252,7 +254,11 @@ struct Outcome {
 
 /// Renders one case with both GPU backends (and the f64 reference) and prints where they
 /// differ. Returns the counts.
-fn run_case(compute: &mut Renderer, graphics: &mut GraphicsRenderer, case: &Case) -> Outcome {
+fn run_case(
+    compute: &mut ComputeBackend,
+    graphics: &mut VkGraphicsBackend,
+    case: &Case,
+) -> Outcome {
     let s = build_scene(case);
     let o = options(case.width, case.height);
     let c = render(compute, &s, &o);
@@ -480,7 +486,7 @@ impl Gen {
         [SUB * px + SUB / 2, SUB * py + SUB / 2]
     }
 
-    /// A random tile corner of the image (multiples of 16 pixels).
+    /// A random tile corner of the image (a point of the 16-pixel grid, [`TILE`]).
     fn tile_corner(&mut self) -> [i64; 2] {
         [
             TILE * self.rng.range(0, self.w() / TILE),

@@ -1,6 +1,7 @@
 //! Storage buffers with their own memory, mapped when the host reads or writes them.
 
 use super::context::{DeviceOwner, GpuContext};
+use super::vk_err;
 use crate::error::{Error, Result};
 use ash::vk;
 use std::sync::Arc;
@@ -25,7 +26,9 @@ pub struct Buffer {
     mapped: Option<*mut u8>,
 }
 
-fn find_memory_type(
+/// The first memory type allowed by `type_bits` that has all flags of the first entry of
+/// `wanted` some type has (so `wanted` lists preferences, best first).
+pub(super) fn find_memory_type(
     ctx: &GpuContext,
     type_bits: u32,
     wanted: &[vk::MemoryPropertyFlags],
@@ -41,8 +44,36 @@ fn find_memory_type(
 }
 
 impl Buffer {
-    /// Creates a storage buffer of at least `size` bytes (4 bytes minimum).
-    pub fn new(ctx: &GpuContext, size: u64, usage: MemoryUse) -> Result<Self> {
+    /// Creates a storage buffer for `what` of at least `size` bytes, or errors naming
+    /// `what` when `size` exceeds the device's `maxStorageBufferRange` (a kernel could not
+    /// address all of it).
+    pub fn checked(ctx: &GpuContext, what: &str, size: u64, usage: MemoryUse) -> Result<Self> {
+        let limit = ctx.info.max_storage_buffer_range;
+        if size > limit {
+            return Err(Error::invalid(format!(
+                "{what} needs {size} bytes, more than this device's maxStorageBufferRange \
+                 ({limit}); render a smaller mesh or image"
+            )));
+        }
+        Buffer::new(ctx, size, usage)
+    }
+
+    /// [`Buffer::checked`] for an upload buffer holding `data`.
+    pub fn checked_with_data<T: bytemuck::Pod>(
+        ctx: &GpuContext,
+        what: &str,
+        data: &[T],
+    ) -> Result<Self> {
+        let bytes: &[u8] = bytemuck::cast_slice(data);
+        let buffer = Buffer::checked(ctx, what, bytes.len() as u64, MemoryUse::Upload)?;
+        buffer.write(bytes)?;
+        Ok(buffer)
+    }
+
+    /// Creates a buffer of at least `size` bytes, rounded up to a multiple of 16 (16 bytes
+    /// minimum), without checking the device's range limit: only for buffers no shader
+    /// binds (copy targets).
+    pub(super) fn new(ctx: &GpuContext, size: u64, usage: MemoryUse) -> Result<Self> {
         let size = size.max(16).div_ceil(16) * 16;
         let device = &ctx.owner.device;
         let info = vk::BufferCreateInfo::default()
@@ -57,10 +88,7 @@ impl Buffer {
             .sharing_mode(vk::SharingMode::EXCLUSIVE);
         // SAFETY: valid create info; the buffer is destroyed in Drop.
         let buffer =
-            unsafe { device.create_buffer(&info, None) }.map_err(|result| Error::Vulkan {
-                call: "vkCreateBuffer",
-                result,
-            })?;
+            unsafe { device.create_buffer(&info, None) }.map_err(vk_err("vkCreateBuffer"))?;
         // SAFETY: `buffer` was just created on this device.
         let requirements = unsafe { device.get_buffer_memory_requirements(buffer) };
         let host = vk::MemoryPropertyFlags::HOST_VISIBLE | vk::MemoryPropertyFlags::HOST_COHERENT;
@@ -89,10 +117,7 @@ impl Buffer {
             Err(result) => {
                 // SAFETY: the buffer is unused.
                 unsafe { device.destroy_buffer(buffer, None) };
-                return Err(Error::Vulkan {
-                    call: "vkAllocateMemory",
-                    result,
-                });
+                return Err(vk_err("vkAllocateMemory")(result));
             }
         };
         let mut this = Buffer {
@@ -103,33 +128,18 @@ impl Buffer {
             mapped: None,
         };
         // SAFETY: memory and buffer belong to this device and are not yet bound.
-        unsafe { device.bind_buffer_memory(buffer, memory, 0) }.map_err(|result| {
-            Error::Vulkan {
-                call: "vkBindBufferMemory",
-                result,
-            }
-        })?;
+        unsafe { device.bind_buffer_memory(buffer, memory, 0) }
+            .map_err(vk_err("vkBindBufferMemory"))?;
         let flags = ctx.memory.memory_types[type_index as usize].property_flags;
         if flags.contains(vk::MemoryPropertyFlags::HOST_VISIBLE) {
             // SAFETY: host-visible memory, mapped once for the buffer's lifetime.
             let ptr = unsafe {
                 device.map_memory(memory, 0, vk::WHOLE_SIZE, vk::MemoryMapFlags::empty())
             }
-            .map_err(|result| Error::Vulkan {
-                call: "vkMapMemory",
-                result,
-            })?;
+            .map_err(vk_err("vkMapMemory"))?;
             this.mapped = Some(ptr.cast::<u8>());
         }
         Ok(this)
-    }
-
-    /// Creates an upload buffer holding `data`.
-    pub fn with_data<T: bytemuck::Pod>(ctx: &GpuContext, data: &[T]) -> Result<Self> {
-        let bytes: &[u8] = bytemuck::cast_slice(data);
-        let buffer = Buffer::new(ctx, bytes.len() as u64, MemoryUse::Upload)?;
-        buffer.write(bytes)?;
-        Ok(buffer)
     }
 
     pub fn size(&self) -> u64 {
@@ -140,9 +150,9 @@ impl Buffer {
     pub fn write(&self, bytes: &[u8]) -> Result<()> {
         let ptr = self
             .mapped
-            .ok_or_else(|| Error::invalid("internal: write to a buffer the host cannot see"))?;
+            .ok_or_else(|| Error::internal("write to a buffer the host cannot see"))?;
         if bytes.len() as u64 > self.size {
-            return Err(Error::invalid("internal: write past the end of a buffer"));
+            return Err(Error::internal("write past the end of a buffer"));
         }
         // SAFETY: the mapping covers `size` bytes and does not overlap `bytes`; no kernel is
         // running on this buffer while the host writes it (callers write before submitting).
@@ -154,10 +164,10 @@ impl Buffer {
     pub fn read<T: bytemuck::Pod>(&self, count: usize) -> Result<Vec<T>> {
         let ptr = self
             .mapped
-            .ok_or_else(|| Error::invalid("internal: read of a buffer the host cannot see"))?;
+            .ok_or_else(|| Error::internal("read of a buffer the host cannot see"))?;
         let bytes = count * std::mem::size_of::<T>();
         if bytes as u64 > self.size {
-            return Err(Error::invalid("internal: read past the end of a buffer"));
+            return Err(Error::internal("read past the end of a buffer"));
         }
         let mut out = vec![T::zeroed(); count];
         // SAFETY: the mapping covers `size` bytes; the GPU work writing it has completed

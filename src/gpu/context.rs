@@ -1,6 +1,7 @@
 //! Instance, device choice, logical device and queue.
 
 use super::validation::{debug_callback, ValidationLog};
+use super::vk_err;
 use crate::error::{Error, Result};
 use ash::{ext::debug_utils, vk};
 use std::ffi::{c_char, CStr};
@@ -49,7 +50,7 @@ pub struct DeviceInfo {
     pub subpixel_bits: u32,
     pub timestamp_period_ns: f32,
     pub suitable: std::result::Result<(), String>,
-    /// `shaderFloat64`: setup then clips in f64 (see shaders/setup.comp).
+    /// `shaderFloat64`: setup then clips in f64 (see shaders/compute/setup.comp).
     pub shader_float64: bool,
 }
 
@@ -58,7 +59,8 @@ struct InstanceOwner {
     _entry: ash::Entry,
     instance: ash::Instance,
     debug: Option<(debug_utils::Instance, vk::DebugUtilsMessengerEXT)>,
-    _log: Arc<ValidationLog>,
+    /// What the debug messenger collects (shared with its callback).
+    validation_log: Arc<ValidationLog>,
 }
 
 impl Drop for InstanceOwner {
@@ -76,7 +78,8 @@ impl Drop for InstanceOwner {
 /// Owns the logical device; buffers and pipelines hold an `Arc` to it.
 pub(crate) struct DeviceOwner {
     pub(crate) device: ash::Device,
-    _instance: Arc<InstanceOwner>,
+    /// Keeps the instance alive while the device is.
+    instance: Arc<InstanceOwner>,
 }
 
 impl Drop for DeviceOwner {
@@ -110,10 +113,6 @@ impl Drop for GpuContext {
                 .destroy_command_pool(self.command_pool, None);
         }
     }
-}
-
-fn vk_err(call: &'static str) -> impl Fn(vk::Result) -> Error {
-    move |result| Error::Vulkan { call, result }
 }
 
 fn load_entry() -> Result<ash::Entry> {
@@ -161,10 +160,7 @@ fn create_instance(validation: bool) -> Result<Arc<InstanceOwner>> {
             vk::Result::ERROR_INCOMPATIBLE_DRIVER => {
                 Error::NoDevice(format!("no Vulkan driver is installed; {INSTALL_HINT}"))
             }
-            other => Error::Vulkan {
-                call: "vkCreateInstance",
-                result: other,
-            },
+            other => vk_err("vkCreateInstance")(other),
         })?;
     let debug = if use_validation {
         let loader = debug_utils::Instance::new(&entry, &instance);
@@ -192,7 +188,7 @@ fn create_instance(validation: bool) -> Result<Arc<InstanceOwner>> {
         _entry: entry,
         instance,
         debug,
-        _log: log,
+        validation_log: log,
     }))
 }
 
@@ -353,7 +349,7 @@ impl GpuContext {
     /// Creates the instance (with the validation layer when asked and installed) and the device.
     pub fn new(selector: &DeviceSelector, validation: bool) -> Result<Self> {
         let instance_owner = create_instance(validation)?;
-        let log = instance_owner._log.clone();
+        let log = instance_owner.validation_log.clone();
         let instance = &instance_owner.instance;
         let devices = enumerate(instance)?;
         let (physical, info) = choose(&devices, selector)?;
@@ -378,7 +374,7 @@ impl GpuContext {
         let memory = unsafe { instance.get_physical_device_memory_properties(physical) };
         let owner = Arc::new(DeviceOwner {
             device,
-            _instance: instance_owner.clone(),
+            instance: instance_owner.clone(),
         });
         let pool_info = vk::CommandPoolCreateInfo::default()
             .queue_family_index(queue_family)
@@ -403,6 +399,6 @@ impl GpuContext {
 
     /// True when the validation layer is active on this context.
     pub fn validation_enabled(&self) -> bool {
-        self.owner._instance.debug.is_some()
+        self.owner.instance.debug.is_some()
     }
 }

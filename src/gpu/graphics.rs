@@ -1,8 +1,8 @@
 //! The Vulkan graphics pipeline as a second rasterizer: vertex and fragment shaders
-//! (shaders/graphics.vert, shaders/graphics*.frag) implementing the model of docs/RULES.md
+//! (shaders/graphics/graphics.vert, graphics*.frag) implementing the model of docs/RULES.md
 //! with the fixed-function rasterizer doing coverage, depth and interpolation (affine
 //! interpolation is done in the shaders from perspective-correct `f·w` and `w`; see
-//! shaders/graphics_common.glsl).
+//! shaders/graphics/graphics_common.glsl).
 //!
 //! One classic render pass (the context is a Vulkan 1.2 device, so no dynamic rendering) with
 //! a colour attachment `R8G8B8A8_UNORM`, a triangle-id attachment `R32_UINT` cleared to
@@ -12,18 +12,16 @@
 //! `3 × triangles` vertices, so triangles are rasterized in id order and the lower id wins
 //! a depth tie. The attachments are copied to readback buffers after the pass.
 
+use super::buffer::find_memory_type;
 use super::buffer::{Buffer, MemoryUse};
 use super::context::{DeviceOwner, GpuContext};
-use super::kernel::{create_shader_module, single_pipeline, SpecValues};
-use super::submission::{err, Submission};
+use super::kernel::{create_shader_module, single_pipeline, spec_map_entries};
+use super::submission::Submission;
+use super::vk_err;
 use crate::error::{Error, Result};
 use ash::vk;
 use std::collections::HashMap;
 use std::sync::Arc;
-
-/// Storage buffers the graphics shaders read: params, vertices, instances, materials,
-/// lights, indices (shaders/graphics_common.glsl).
-pub const GRAPHICS_BINDING_COUNT: usize = 6;
 
 const COLOUR_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
 const ID_FORMAT: vk::Format = vk::Format::R32_UINT;
@@ -33,23 +31,21 @@ const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 /// Timestamp slots: before the render pass, after it, after the copies.
 const TIMESTAMPS: u32 = 3;
 
-const VERTEX_SPV: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/graphics.vert.spv"));
-/// Indexed by `keep_linear as usize`.
-const FRAGMENT_SPV: [&[u8]; 2] = [
-    include_bytes!(concat!(env!("OUT_DIR"), "/graphics.frag.spv")),
-    include_bytes!(concat!(env!("OUT_DIR"), "/graphics_linear.frag.spv")),
-];
+/// The vertex shader module (`crate::shaders`).
+const VERTEX_MODULE: &str = "graphics.vert";
+/// The fragment shader modules, indexed by `keep_linear as usize`.
+const FRAGMENT_MODULES: [&str; 2] = ["graphics.frag", "graphics_linear.frag"];
 
 /// One draw: the scene buffers, the image size and what to read back.
 pub struct GraphicsDraw<'a> {
     pub width: u32,
     pub height: u32,
-    /// Bound at bindings 0..5 (see [`GRAPHICS_BINDING_COUNT`]).
-    pub inputs: [&'a Buffer; GRAPHICS_BINDING_COUNT],
+    /// `inputs[i]` is bound at binding `i` (as many as [`GraphicsEngine::new`] was given).
+    pub inputs: &'a [&'a Buffer],
     /// Number of triangles; the draw has three vertices per triangle.
     pub triangles: u32,
-    /// Specialization constants 0..8 of shaders/types.glsl (`AFFINE` among them).
-    pub spec: SpecValues,
+    /// Values of the specialization constants `constant_id = 0, 1, …`.
+    pub spec: &'a [u32],
     /// `VK_CULL_MODE_BACK_BIT` (front face counter-clockwise) instead of no culling.
     pub cull_back: bool,
     pub keep_linear: bool,
@@ -99,19 +95,6 @@ impl Drop for Attachment {
     }
 }
 
-fn device_local_type(ctx: &GpuContext, type_bits: u32) -> Option<u32> {
-    let count = ctx.memory.memory_type_count as usize;
-    let types = &ctx.memory.memory_types[..count];
-    let pick = |wanted: vk::MemoryPropertyFlags| {
-        types
-            .iter()
-            .enumerate()
-            .find(|(i, t)| type_bits & (1 << i) != 0 && t.property_flags.contains(wanted))
-            .and_then(|(i, _)| u32::try_from(i).ok())
-    };
-    pick(vk::MemoryPropertyFlags::DEVICE_LOCAL).or_else(|| pick(vk::MemoryPropertyFlags::empty()))
-}
-
 impl Attachment {
     fn new(ctx: &GpuContext, width: u32, height: u32, format: vk::Format) -> Result<Self> {
         let device = &ctx.owner.device;
@@ -143,25 +126,33 @@ impl Attachment {
             view: vk::ImageView::null(),
         };
         // SAFETY: valid create info; the image is destroyed in Drop.
-        this.image = unsafe { device.create_image(&info, None) }.map_err(err("vkCreateImage"))?;
+        this.image =
+            unsafe { device.create_image(&info, None) }.map_err(vk_err("vkCreateImage"))?;
         // SAFETY: the image was just created on this device.
         let requirements = unsafe { device.get_image_memory_requirements(this.image) };
-        let type_index =
-            device_local_type(ctx, requirements.memory_type_bits).ok_or_else(|| {
-                Error::NoDevice(format!(
-                    "{}: no memory type for a {format:?} attachment",
-                    ctx.info.name
-                ))
-            })?;
+        let type_index = find_memory_type(
+            ctx,
+            requirements.memory_type_bits,
+            &[
+                vk::MemoryPropertyFlags::DEVICE_LOCAL,
+                vk::MemoryPropertyFlags::empty(),
+            ],
+        )
+        .ok_or_else(|| {
+            Error::NoDevice(format!(
+                "{}: no memory type for a {format:?} attachment",
+                ctx.info.name
+            ))
+        })?;
         let alloc = vk::MemoryAllocateInfo::default()
             .allocation_size(requirements.size)
             .memory_type_index(type_index);
         // SAFETY: valid allocate info; freed in Drop.
         this.memory =
-            unsafe { device.allocate_memory(&alloc, None) }.map_err(err("vkAllocateMemory"))?;
+            unsafe { device.allocate_memory(&alloc, None) }.map_err(vk_err("vkAllocateMemory"))?;
         // SAFETY: image and memory belong to this device; the image is not bound yet.
         unsafe { device.bind_image_memory(this.image, this.memory, 0) }
-            .map_err(err("vkBindImageMemory"))?;
+            .map_err(vk_err("vkBindImageMemory"))?;
         let aspect = if depth {
             vk::ImageAspectFlags::DEPTH
         } else {
@@ -179,7 +170,7 @@ impl Attachment {
             );
         // SAFETY: the image is live and bound; the view is destroyed in Drop.
         this.view = unsafe { device.create_image_view(&view_info, None) }
-            .map_err(err("vkCreateImageView"))?;
+            .map_err(vk_err("vkCreateImageView"))?;
         Ok(this)
     }
 }
@@ -263,7 +254,7 @@ impl Target {
         // SAFETY: the render pass and views are live and compatible (same formats and count);
         // the framebuffer is destroyed in Drop.
         this.framebuffer = unsafe { ctx.owner.device.create_framebuffer(&info, None) }
-            .map_err(err("vkCreateFramebuffer"))?;
+            .map_err(vk_err("vkCreateFramebuffer"))?;
         Ok(this)
     }
 }
@@ -279,7 +270,7 @@ pub struct GraphicsEngine {
     fragment_modules: [vk::ShaderModule; 2],
     /// Indexed by `keep_linear as usize`.
     render_passes: [vk::RenderPass; 2],
-    pipelines: HashMap<(SpecValues, bool, bool), vk::Pipeline>,
+    pipelines: HashMap<(Vec<u32>, bool, bool), vk::Pipeline>,
     target: Option<Target>,
 }
 
@@ -396,11 +387,12 @@ fn create_render_pass(device: &ash::Device, keep_linear: bool) -> Result<vk::Ren
         .dependencies(&dependencies);
     // SAFETY: the create info and the arrays it points to live until the call returns; the
     // caller destroys the render pass.
-    unsafe { device.create_render_pass(&info, None) }.map_err(err("vkCreateRenderPass"))
+    unsafe { device.create_render_pass(&info, None) }.map_err(vk_err("vkCreateRenderPass"))
 }
 
 impl GraphicsEngine {
-    pub fn new(ctx: &GpuContext) -> Result<Self> {
+    /// The engine for shaders reading `binding_count` storage buffers.
+    pub fn new(ctx: &GpuContext, binding_count: u32) -> Result<Self> {
         let device = &ctx.owner.device;
         let mut this = GraphicsEngine {
             owner: ctx.owner.clone(),
@@ -412,7 +404,7 @@ impl GraphicsEngine {
             pipelines: HashMap::new(),
             target: None,
         };
-        let bindings: Vec<vk::DescriptorSetLayoutBinding> = (0..GRAPHICS_BINDING_COUNT as u32)
+        let bindings: Vec<vk::DescriptorSetLayoutBinding> = (0..binding_count)
             .map(|b| {
                 vk::DescriptorSetLayoutBinding::default()
                     .binding(b)
@@ -424,15 +416,15 @@ impl GraphicsEngine {
         let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&bindings);
         // SAFETY: valid create info; destroyed in Drop.
         this.set_layout = unsafe { device.create_descriptor_set_layout(&info, None) }
-            .map_err(err("vkCreateDescriptorSetLayout"))?;
+            .map_err(vk_err("vkCreateDescriptorSetLayout"))?;
         let layouts = [this.set_layout];
         let layout_info = vk::PipelineLayoutCreateInfo::default().set_layouts(&layouts);
         // SAFETY: valid create info referencing a live set layout; destroyed in Drop.
         this.pipeline_layout = unsafe { device.create_pipeline_layout(&layout_info, None) }
-            .map_err(err("vkCreatePipelineLayout"))?;
-        this.vertex_module = create_shader_module(device, VERTEX_SPV)?;
-        for (slot, bytes) in this.fragment_modules.iter_mut().zip(FRAGMENT_SPV) {
-            *slot = create_shader_module(device, bytes)?;
+            .map_err(vk_err("vkCreatePipelineLayout"))?;
+        this.vertex_module = create_shader_module(device, crate::shaders::spirv(VERTEX_MODULE)?)?;
+        for (slot, name) in this.fragment_modules.iter_mut().zip(FRAGMENT_MODULES) {
+            *slot = create_shader_module(device, crate::shaders::spirv(name)?)?;
         }
         for (slot, keep_linear) in this.render_passes.iter_mut().zip([false, true]) {
             *slot = create_render_pass(device, keep_linear)?;
@@ -446,14 +438,14 @@ impl GraphicsEngine {
     }
 
     fn pipeline(&mut self, draw: &GraphicsDraw<'_>) -> Result<vk::Pipeline> {
-        let key = (draw.spec, draw.cull_back, draw.keep_linear);
+        let key = (draw.spec.to_vec(), draw.cull_back, draw.keep_linear);
         if let Some(p) = self.pipelines.get(&key) {
             return Ok(*p);
         }
-        let entries = draw.spec.map_entries();
+        let entries = spec_map_entries(draw.spec);
         let spec_info = vk::SpecializationInfo::default()
             .map_entries(&entries)
-            .data(draw.spec.bytes());
+            .data(bytemuck::cast_slice(draw.spec));
         let fragment = self.fragment_modules[usize::from(draw.keep_linear)];
         let stages = [
             vk::PipelineShaderStageCreateInfo::default()
@@ -557,10 +549,10 @@ impl GraphicsEngine {
         let target = self
             .target
             .as_ref()
-            .ok_or_else(|| Error::invalid("internal: no render target"))?;
+            .ok_or_else(|| Error::internal("no render target"))?;
         let render_pass = self.render_passes[usize::from(draw.keep_linear)];
         let stamps = {
-            let mut frame = Submission::new(ctx, self.set_layout, &draw.inputs, &[], TIMESTAMPS)?;
+            let mut frame = Submission::new(ctx, self.set_layout, draw.inputs, &[], TIMESTAMPS)?;
             record_draw(
                 &frame,
                 pipeline,

@@ -3,7 +3,7 @@
 
 use super::buffer::Buffer;
 use super::context::GpuContext;
-use super::kernel::{KernelCache, KernelId, SpecValues, BINDING_COUNT, TEXEL_BINDINGS};
+use super::kernel::{Kernel, KernelCache};
 use super::submission::Submission;
 use super::texel::TexelView;
 use crate::error::{Error, Result};
@@ -32,8 +32,8 @@ impl<'a> Recorder<'a> {
     pub fn begin(
         ctx: &'a GpuContext,
         kernels: &'a mut KernelCache,
-        bindings: &[&Buffer; BINDING_COUNT as usize],
-        texel_views: &[TexelView<'_>; TEXEL_BINDINGS.len()],
+        bindings: &[&Buffer],
+        texel_views: &[TexelView<'_>],
         max_passes: u32,
     ) -> Result<Self> {
         let submission = Submission::new(
@@ -88,7 +88,12 @@ impl<'a> Recorder<'a> {
     }
 
     /// Dispatches `groups` workgroups of `kernel` specialised with `spec`.
-    pub fn dispatch(&mut self, kernel: KernelId, spec: SpecValues, groups: [u32; 3]) -> Result<()> {
+    pub fn dispatch<K: Kernel>(
+        &mut self,
+        kernel: K,
+        spec: K::Spec,
+        groups: [u32; 3],
+    ) -> Result<()> {
         let pipeline = self.kernels.pipeline(kernel, spec)?;
         if groups.contains(&0) {
             return Ok(());
@@ -106,10 +111,10 @@ impl<'a> Recorder<'a> {
 
     /// Dispatches `kernel` with the workgroup counts a previous pass wrote into `args`
     /// (three u32 at offset 0).
-    pub fn dispatch_indirect(
+    pub fn dispatch_indirect<K: Kernel>(
         &mut self,
-        kernel: KernelId,
-        spec: SpecValues,
+        kernel: K,
+        spec: K::Spec,
         args: &Buffer,
     ) -> Result<()> {
         let pipeline = self.kernels.pipeline(kernel, spec)?;
@@ -164,7 +169,7 @@ impl<'a> Recorder<'a> {
     pub fn end_pass(&mut self, name: &'static str) -> Result<()> {
         let index = self.pass_names.len() as u32 + 1;
         if index > self.max_passes {
-            return Err(Error::invalid("internal: more passes than timestamp slots"));
+            return Err(Error::internal("more passes than timestamp slots"));
         }
         // SAFETY: recording state; query index within the pool.
         unsafe {

@@ -1,10 +1,11 @@
 //! Turns a [`Scene`] into the arrays the kernels read, and decides which model terms the
 //! scene needs (the specialization constants).
 
-use super::constants::{FRAME_WRITE_BACKGROUND, TILE_SIZE};
+use super::constants::*;
+use super::kernels::SpecValues;
 use super::layout::{GpuFrameParams, GpuInstance, GpuLight, GpuMaterial, GpuVertexIn};
 use crate::error::{Error, Result};
-use crate::gpu::SpecValues;
+use crate::frame::RenderOptions;
 use crate::scene::{Interpolation, LightKind, Scene};
 use glam::{DMat4, DVec3, Mat4};
 
@@ -24,19 +25,18 @@ pub struct SceneFeatures {
 }
 
 impl SceneFeatures {
-    /// The values of `constant_id = 0..8` in shaders/common.glsl.
+    /// The specialization constants of a frame with these features, by name.
     pub fn spec_values(&self) -> SpecValues {
-        SpecValues([
-            self.shading_mask,
-            self.num_lights,
-            u32::from(self.attenuation),
-            u32::from(self.specular),
-            u32::from(self.depth_cue),
-            u32::from(self.affine),
-            u32::from(self.count_coverage),
-            u32::from(self.keep_linear),
-            u32::from(self.cull_back),
-        ])
+        SpecValues::default()
+            .with(SPEC_SHADING_MASK, self.shading_mask)
+            .with(SPEC_NUM_LIGHTS, self.num_lights)
+            .with(SPEC_HAS_ATTENUATION, u32::from(self.attenuation))
+            .with(SPEC_HAS_SPECULAR, u32::from(self.specular))
+            .with(SPEC_HAS_DEPTH_CUE, u32::from(self.depth_cue))
+            .with(SPEC_AFFINE, u32::from(self.affine))
+            .with(SPEC_COUNT_COVERAGE, u32::from(self.count_coverage))
+            .with(SPEC_KEEP_LINEAR, u32::from(self.keep_linear))
+            .with(SPEC_CULL_BACK, u32::from(self.cull_back))
     }
 }
 
@@ -70,9 +70,11 @@ fn count_u32(n: usize, what: &str) -> Result<u32> {
 }
 
 impl SceneData {
-    /// Errors when a mesh names a material the scene lacks (the kernels index the
-    /// material buffer with it).
-    pub fn new(scene: &Scene, width: u32, height: u32) -> Result<Self> {
+    /// The arrays of `scene` for an image of `options`' size, specialised for the extra
+    /// outputs `options` asks for. Errors when a mesh names a material the scene lacks
+    /// (the kernels index the material buffer with it).
+    pub fn new(scene: &Scene, options: &RenderOptions) -> Result<Self> {
+        let (width, height) = (options.width, options.height);
         if let Some(bad) = scene
             .instances
             .iter()
@@ -172,8 +174,8 @@ impl SceneData {
                 .any(|m| m.specular != glam::Vec3::ZERO),
             depth_cue: scene.depth_cue.is_some(),
             affine: scene.interpolation == Interpolation::Affine,
-            count_coverage: false,
-            keep_linear: false,
+            count_coverage: options.count_coverage,
+            keep_linear: options.keep_linear,
             cull_back: scene.cull_back_faces,
         };
 

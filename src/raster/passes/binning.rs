@@ -1,9 +1,10 @@
-//! Binning (shaders/bin_count.comp, bin_scan.comp, bin_scatter.comp): count the records of
+//! Binning (shaders/compute/bin_count.comp, bin_scan.comp, bin_scatter.comp): count the records of
 //! each tile, prefix-sum the counts into offsets, scatter record indices into tile lists.
 
 use super::linear_groups;
 use crate::error::Result;
-use crate::gpu::{KernelId, Recorder, SpecValues};
+use crate::gpu::Recorder;
+use crate::raster::{KernelId, SpecValues};
 
 /// `record_slots` = triangles + piece capacity: every record a kernel may have to look at.
 pub fn record(rec: &mut Recorder<'_>, spec: SpecValues, record_slots: u32) -> Result<()> {

@@ -1,11 +1,13 @@
-//! Triangle setup (shaders/setup.comp): one invocation per triangle; triangles crossing a
-//! clip plane are listed for the clip pass (shaders/setup_clip.comp), whose fixed grid of
-//! workgroups appends their pieces after the originals, up to the piece capacity.
+//! Triangle setup (shaders/compute/setup.comp): one invocation per triangle; triangles
+//! crossing a clip plane are listed for the clip pass (shaders/compute/setup_clip.comp),
+//! whose fixed grid of workgroups appends their pieces after the originals, up to the piece
+//! capacity.
 
 use super::linear_groups;
 use crate::error::Result;
-use crate::gpu::{KernelId, Recorder, SpecValues};
+use crate::gpu::Recorder;
 use crate::raster::constants::CLIP_GROUPS;
+use crate::raster::{KernelId, SpecValues};
 
 pub fn record(rec: &mut Recorder<'_>, spec: SpecValues, num_triangles: u32) -> Result<()> {
     rec.dispatch(KernelId::Setup, spec, linear_groups(num_triangles))?;

@@ -1,9 +1,10 @@
-//! Shade (shaders/shade.comp): one workgroup per tile, one invocation per pixel; lights
-//! covered pixels only. Either the active tiles of bin_scan's list (the indirect dispatch
-//! raster used) or every tile of the image (`FRAME_SHADE_ALL_TILES`).
+//! Shade (shaders/compute/shade.comp): one workgroup per tile, one invocation per pixel;
+//! lights covered pixels only. Either the active tiles of bin_scan's list (the indirect
+//! dispatch raster used) or every tile of the image (`FRAME_SHADE_ALL_TILES`).
 
 use crate::error::Result;
-use crate::gpu::{Buffer, KernelId, Recorder, SpecValues};
+use crate::gpu::{Buffer, Recorder};
+use crate::raster::{KernelId, SpecValues};
 
 /// Which tiles the shade workgroups visit.
 pub enum ShadeTiles<'a> {

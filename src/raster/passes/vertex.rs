@@ -1,8 +1,9 @@
-//! Vertex pass (shaders/vertex.comp): one invocation per vertex.
+//! Vertex pass (shaders/compute/vertex.comp): one invocation per vertex.
 
 use super::linear_groups;
 use crate::error::Result;
-use crate::gpu::{KernelId, Recorder, SpecValues};
+use crate::gpu::Recorder;
+use crate::raster::{KernelId, SpecValues};
 
 pub fn record(rec: &mut Recorder<'_>, spec: SpecValues, num_vertices: u32) -> Result<()> {
     rec.dispatch(KernelId::Vertex, spec, linear_groups(num_vertices))?;

@@ -1,5 +1,6 @@
-// Shared declarations of every kernel: the std430 structs mirrored in src/raster/layout.rs,
-// the descriptor bindings, the specialization constants, and small helpers.
+// Shared declarations of every compute kernel: the std430 structs mirrored in
+// src/raster/layout.rs, the descriptor bindings (the scene inputs from
+// common/scene_inputs.glsl), the specialization constants, and small helpers.
 // Constants written in upper case without a definition here (TILE_SIZE, COUNTER_*, ...)
 // come from src/raster/constants.rs through build.rs.
 
@@ -35,45 +36,19 @@ int64_t edge_c(TriRecord rec, int e) {
     return e == 0 ? rec.edge_c0 : (e == 1 ? rec.edge_c1 : rec.edge_c2);
 }
 
-layout(std430, binding = 0) readonly buffer FrameParamsBuf { FrameParams params; };
-layout(std430, binding = 1) readonly buffer VertexInBuf { VertexIn vertices_in[]; };
-layout(std430, binding = 2) readonly buffer InstanceBuf { Instance instances[]; };
-layout(std430, binding = 3) readonly buffer MaterialBuf { Material materials[]; };
-layout(std430, binding = 4) readonly buffer LightBuf { Light lights[]; };
-layout(std430, binding = 5) readonly buffer IndexBuf { uint indices[]; };
-layout(std430, binding = 6) buffer VertexOutBuf { VertexOut vertices_out[]; };
-layout(std430, binding = 7) buffer RecordBuf { TriRecord records[]; };
-layout(std430, binding = 8) buffer FlatColorBuf { vec4 flat_colors[]; };
-layout(std430, binding = 9) buffer CounterBuf { uint counters[]; };
-layout(std430, binding = 10) buffer TileCountBuf { uint tile_counts[]; };
-layout(std430, binding = 11) buffer TileOffsetBuf { uint tile_offsets[]; };
-layout(std430, binding = 12) buffer TileCursorBuf { uint tile_cursors[]; };
-layout(std430, binding = 13) buffer TileListBuf { uint tile_lists[]; };
-layout(std430, binding = 14) buffer VisibilityBuf { uint64_t visibility[]; };
-layout(std430, binding = 15) buffer Rgba8Buf { uint rgba8[]; };
-layout(std430, binding = 16) buffer LinearBuf { vec4 linear_rgb[]; };
-layout(std430, binding = 17) buffer CoverageBuf { uvec2 coverage[]; };
-// Tiles with a non-empty list, in tile order, written by bin_scan; raster runs one
-// workgroup per entry (an indirect dispatch), so empty tiles cost nothing.
-layout(std430, binding = 18) buffer ActiveTileBuf { uint active_tiles[]; };
-// vkCmdDispatchIndirect arguments of the raster pass (x, y, z) and the active tile count.
-layout(std430, binding = 19) buffer RasterDispatchBuf { uint raster_dispatch[4]; };
-// Triangles setup found crossing a clip plane, for setup_clip (COUNTER_CLIPPED of them).
-layout(std430, binding = 20) buffer ClipListBuf { uint clip_list[]; };
-
-// Read-only views of the buffers above as uniform texel buffers (src/gpu/texel.rs): the
+// Read-only views of storage buffers (declared below) as uniform texel buffers (src/gpu/texel.rs): the
 // per-item inputs that lanes read at addresses of their own are fetched through these.
 // (On llvmpipe a storage-buffer load with a per-lane address is a loop over the lanes with a
 // bounds-checked branch per component; a texel fetch gathers without branches.)
-layout(binding = 21) uniform samplerBuffer vertex_out_texels;    // binding 6, 4 texels a vertex
-layout(binding = 22) uniform usamplerBuffer record_texels;       // binding 7, 6 texels a record
-layout(binding = 23) uniform usamplerBuffer index_texels;        // binding 5
-layout(binding = 24) uniform usamplerBuffer tile_list_texels;    // binding 13
-layout(binding = 25) uniform usamplerBuffer visibility_texels;   // binding 14, (id, depth bits)
-layout(binding = 26) uniform usamplerBuffer vertex_in_texels;    // binding 1, 2 texels a vertex
-layout(binding = 27) uniform samplerBuffer material_texels;      // binding 3, 3 texels a material
-layout(binding = 28) uniform samplerBuffer instance_texels;      // binding 2, 9 texels an instance
-layout(binding = 29) uniform samplerBuffer flat_colour_texels;   // binding 8
+layout(binding = TEXEL_VERTICES_OUT) uniform samplerBuffer vertex_out_texels;    // 4 texels a vertex
+layout(binding = TEXEL_RECORDS) uniform usamplerBuffer record_texels;       // 6 texels a record
+layout(binding = TEXEL_INDICES) uniform usamplerBuffer index_texels;
+layout(binding = TEXEL_TILE_LISTS) uniform usamplerBuffer tile_list_texels;
+layout(binding = TEXEL_VISIBILITY) uniform usamplerBuffer visibility_texels;   // (id, depth bits)
+layout(binding = TEXEL_VERTICES_IN) uniform usamplerBuffer vertex_in_texels;    // 2 texels a vertex
+layout(binding = TEXEL_MATERIALS) uniform samplerBuffer material_texels;      // 3 texels a material
+layout(binding = TEXEL_INSTANCES) uniform samplerBuffer instance_texels;      // 9 texels an instance
+layout(binding = TEXEL_FLAT_COLORS) uniform samplerBuffer flat_colour_texels;
 
 VertexOut load_vertex_out(uint i) {
     int t = int(4u * i);
@@ -148,6 +123,30 @@ Instance load_instance(uint i) {
 }
 
 #define LOAD_MATERIAL(i) load_material(i)
+#define LOAD_VERTEX_IN(i) load_vertex_in(i)
+#define LOAD_INSTANCE(i) load_instance(i)
+
+#include "scene_inputs.glsl"
+layout(std430, binding = BINDING_VERTICES_OUT) buffer VertexOutBuf { VertexOut vertices_out[]; };
+layout(std430, binding = BINDING_RECORDS) buffer RecordBuf { TriRecord records[]; };
+layout(std430, binding = BINDING_FLAT_COLORS) buffer FlatColorBuf { vec4 flat_colors[]; };
+layout(std430, binding = BINDING_COUNTERS) buffer CounterBuf { uint counters[]; };
+layout(std430, binding = BINDING_TILE_COUNTS) buffer TileCountBuf { uint tile_counts[]; };
+layout(std430, binding = BINDING_TILE_OFFSETS) buffer TileOffsetBuf { uint tile_offsets[]; };
+layout(std430, binding = BINDING_TILE_CURSORS) buffer TileCursorBuf { uint tile_cursors[]; };
+layout(std430, binding = BINDING_TILE_LISTS) buffer TileListBuf { uint tile_lists[]; };
+layout(std430, binding = BINDING_VISIBILITY) buffer VisibilityBuf { uint64_t visibility[]; };
+layout(std430, binding = BINDING_RGBA8) buffer Rgba8Buf { uint rgba8[]; };
+layout(std430, binding = BINDING_LINEAR) buffer LinearBuf { vec4 linear_rgb[]; };
+layout(std430, binding = BINDING_COVERAGE) buffer CoverageBuf { uvec2 coverage[]; };
+// Tiles with a non-empty list, in tile order, written by bin_scan; raster runs one
+// workgroup per entry (an indirect dispatch), so empty tiles cost nothing.
+layout(std430, binding = BINDING_ACTIVE_TILES) buffer ActiveTileBuf { uint active_tiles[]; };
+// vkCmdDispatchIndirect arguments of the raster pass (x, y, z) and the active tile count.
+layout(std430, binding = BINDING_RASTER_DISPATCH) buffer RasterDispatchBuf { uint raster_dispatch[4]; };
+// Triangles setup found crossing a clip plane, for setup_clip (COUNTER_CLIPPED of them).
+layout(std430, binding = BINDING_CLIP_LIST) buffer ClipListBuf { uint clip_list[]; };
+
 
 uint shading_model_of_instance(uint i) {
     return floatBitsToUint(texelFetch(instance_texels, int(9u * i + 8u)).x);
