@@ -40,6 +40,8 @@ pub enum SceneSpec {
     Mesh { name: String },
     /// An analytic surface tessellated to about `triangles` triangles.
     Analytic { shape: Shape, triangles: u64 },
+    /// A scene file rendered exactly as it says (camera, lights, materials, size).
+    File { path: std::path::PathBuf },
 }
 
 impl SceneSpec {
@@ -63,6 +65,11 @@ impl fmt::Display for SceneSpec {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             SceneSpec::Mesh { name } => write!(f, "{name}"),
+            SceneSpec::File { path } => write!(
+                f,
+                "{}",
+                path.file_stem().unwrap_or_default().to_string_lossy()
+            ),
             SceneSpec::Analytic { shape, triangles } => {
                 write!(f, "{}-{}", shape.name(), short_count(*triangles))
             }
@@ -247,6 +254,8 @@ pub struct Sweep {
     pub reference_max_triangles: u64,
     /// ...and at most this many pixels.
     pub reference_max_pixels: u64,
+    /// Scene files (`--scene`): when given, the sweep is exactly one case per file.
+    pub scene_file_cases: Vec<Case>,
 }
 
 const ALL_SHADINGS: [ShadingModel; 3] = [
@@ -280,6 +289,7 @@ impl Sweep {
                 frames: 5,
                 reference_max_triangles: 1_000_000,
                 reference_max_pixels: 1920 * 1080,
+                scene_file_cases: Vec::new(),
             },
             Preset::Full => Sweep {
                 preset,
@@ -316,6 +326,7 @@ impl Sweep {
                 frames: 5,
                 reference_max_triangles: 500_000,
                 reference_max_pixels: 1920 * 1080,
+                scene_file_cases: Vec::new(),
             },
         }
     }
@@ -360,6 +371,9 @@ impl Sweep {
 
     /// The cases to run, in order, without duplicates (empty when an axis is empty).
     pub fn cases(&self) -> Vec<Case> {
+        if !self.scene_file_cases.is_empty() {
+            return self.scene_file_cases.clone();
+        }
         let Some(base) = self.base_case() else {
             return Vec::new();
         };

@@ -15,15 +15,44 @@
 //!   (front plane at its near side, back plane at its far side, `s_b = 0.3`, towards the
 //!   background colour).
 
-use super::plan::{Case, SceneSpec, Shape};
+use super::plan::{Case, SceneSpec, Shape, Terms};
 use crate::analytic::{AnalyticScene, AnalyticSurface};
 use crate::error::{Error, Result};
 use crate::scene::{
-    auto_camera, load_mesh_scene, world_bounds, Camera, DepthCue, Light, LightKind, Material,
-    Scene, ShadingModel,
+    auto_camera, load_mesh_scene, load_scene_file, world_bounds, Camera, DepthCue, Light,
+    LightKind, Material, Scene, ShadingModel,
 };
 use glam::Vec3;
 use std::path::{Path, PathBuf};
+
+/// The case that benches the scene file at `path` exactly: its size (or the default size),
+/// its lights, its terms; labelled with its first mesh's shading model.
+pub fn scene_file_case(path: &Path) -> Result<Case> {
+    let loaded = load_scene_file(path)?;
+    let scene = &loaded.scene;
+    let (width, height) = loaded
+        .image_size
+        .unwrap_or(crate::scene::DEFAULT_IMAGE_SIZE);
+    let shading = scene
+        .instances
+        .first()
+        .map(|i| i.shading)
+        .unwrap_or(ShadingModel::Phong);
+    Ok(Case {
+        scene: SceneSpec::File {
+            path: path.to_path_buf(),
+        },
+        shading,
+        width,
+        height,
+        lights: u32::try_from(scene.lights.len()).unwrap_or(u32::MAX),
+        terms: Terms {
+            specular: scene.materials.iter().any(|m| m.specular != Vec3::ZERO),
+            attenuation: scene.lights.iter().any(|l| l.is_attenuated()),
+            depth_cue: scene.depth_cue.is_some(),
+        },
+    })
+}
 
 /// The scenes of one case.
 pub struct CaseScene {
@@ -193,6 +222,14 @@ impl SceneBuilder {
                     instance.shading = case.shading;
                 }
                 Ok(CaseScene { scene, truth: None })
+            }
+            SceneSpec::File { path } => {
+                let loaded = load_scene_file(path)?;
+                self.warnings.extend(loaded.warnings);
+                Ok(CaseScene {
+                    scene: loaded.scene,
+                    truth: None,
+                })
             }
             SceneSpec::Analytic { shape, triangles } => {
                 let surface = surface(*shape);

@@ -29,6 +29,11 @@ pub struct BenchArgs {
     #[arg(long, value_name = "LIST", value_delimiter = ',', value_parser = parse_scene_arg)]
     pub scenes: Option<Vec<SceneArg>>,
 
+    /// Bench exactly these scene files (comma-separated TOML paths): each is one case with
+    /// its own camera, lights, materials and size; the sweep axes below do not apply.
+    #[arg(long, value_name = "FILE.toml,…", value_delimiter = ',', conflicts_with_all = ["scenes", "triangles", "shading", "sizes", "lights", "terms", "grid"])]
+    pub scene: Option<Vec<PathBuf>>,
+
     /// Triangle counts of the analytic shapes, e.g. 100,10k,2M.
     #[arg(long, value_name = "N,…", value_delimiter = ',', value_parser = parse_count)]
     pub triangles: Option<Vec<u64>>,
@@ -130,7 +135,7 @@ fn shading_model(arg: ShadingArg) -> ShadingModel {
 }
 
 /// The sweep the flags ask for.
-pub fn sweep(args: &BenchArgs) -> Sweep {
+pub fn sweep(args: &BenchArgs) -> Result<Sweep> {
     let mut sweep = Sweep::preset(match args.preset {
         PresetArg::Quick => Preset::Quick,
         PresetArg::Full => Preset::Full,
@@ -165,7 +170,13 @@ pub fn sweep(args: &BenchArgs) -> Sweep {
     if let Some(n) = args.reference_max_pixels {
         sweep.reference_max_pixels = n;
     }
-    sweep
+    if let Some(files) = &args.scene {
+        sweep.scene_file_cases = files
+            .iter()
+            .map(|path| crate::bench::scenes::scene_file_case(path))
+            .collect::<Result<_>>()?;
+    }
+    Ok(sweep)
 }
 
 /// `../shared/meshes` next to the crate, else `../shared/meshes` from the working folder.
@@ -179,7 +190,7 @@ fn default_meshes_dir() -> PathBuf {
 }
 
 pub fn run_bench(args: &BenchArgs) -> Result<()> {
-    let sweep = sweep(args);
+    let sweep = sweep(args)?;
     let config = RunConfig {
         meshes_dir: args.meshes.clone().unwrap_or_else(default_meshes_dir),
         scenes_explicit: args.scenes.is_some(),
@@ -275,7 +286,7 @@ mod tests {
             "2",
         ])
         .expect("valid flags");
-        let s = sweep(&args);
+        let s = sweep(&args).unwrap();
         assert_eq!(s.meshes, ["teapot"]);
         assert_eq!(s.triangle_counts, [1_000, 2_000_000]);
         assert_eq!(s.shadings, [ShadingModel::Flat, ShadingModel::Phong]);
