@@ -11,15 +11,17 @@ bool tile_overlaps(TriRecord rec, uint tile_x, uint tile_y) {
     if (x1 < rec.bbox.x || x0 > rec.bbox.z || y1 < rec.bbox.y || y0 > rec.bbox.w) {
         return false;
     }
-    const int64_t scale = int64_t(1u << SUBPIXEL_BITS);
-    const int64_t half_px = scale / 2;
+    const int scale = int(1u << SUBPIXEL_BITS);
+    const int half_px = scale / 2;
     bool overlaps = true;
     for (int e = 0; e < 3; e++) {
         int a = rec.edge_a[e];
         int b = rec.edge_b[e];
-        int64_t px = int64_t(a > 0 ? x1 : x0) * scale + half_px;
-        int64_t py = int64_t(b > 0 ? y1 : y0) * scale + half_px;
-        overlaps = overlaps && !i64_negative(int64_t(a) * px + int64_t(b) * py + edge_c(rec, e));
+        // Subpixel corner coordinates of the tile fit in 32 bits (images up to 16384 pixels),
+        // so each product is a widening multiply of two 32-bit values.
+        int px = (a > 0 ? x1 : x0) * scale + half_px;
+        int py = (b > 0 ? y1 : y0) * scale + half_px;
+        overlaps = overlaps && !i64_negative(int64_t(a) * int64_t(px) + int64_t(b) * int64_t(py) + edge_c(rec, e));
     }
     return overlaps;
 }

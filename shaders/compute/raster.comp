@@ -34,8 +34,11 @@ layout(local_size_x = TILE_SIZE) in;
 const int SCALE = int(1u << SUBPIXEL_BITS);
 // Tile-local form (A, B, q) of one edge, (0, 0, 0) when the edge is non-negative at every
 // pixel centre of the tile.
-ivec3 local_edge(int a, int b, int64_t c, int64_t origin_x, int64_t origin_y) {
-    int64_t e_origin = int64_t(a) * origin_x + int64_t(b) * origin_y + c;
+// origin_x, origin_y: subpixel coordinates of the tile's first pixel centre (< 2^23, so
+// 32-bit: each product below is of two sign-extended 32-bit values, a single widening
+// multiply on a CPU without 64-bit vector multiplies).
+ivec3 local_edge(int a, int b, int64_t c, int origin_x, int origin_y) {
+    int64_t e_origin = int64_t(a) * int64_t(origin_x) + int64_t(b) * int64_t(origin_y) + c;
     int64_t reach = int64_t(SCALE) * int64_t(TILE_SIZE - 1u);
     int64_t e_min = e_origin + (a < 0 ? int64_t(a) * reach : int64_t(0)) + (b < 0 ? int64_t(b) * reach : int64_t(0));
     if (!i64_negative(e_min)) {
@@ -68,8 +71,8 @@ void main() {
     bool column_in_image = px < params.width;
     int tile_x0 = int(tile_x * TILE_SIZE);
     int tile_y0 = int(py0);
-    int64_t origin_x = int64_t(tile_x0) * SCALE + SCALE / 2;
-    int64_t origin_y = int64_t(tile_y0) * SCALE + SCALE / 2;
+    int origin_x = tile_x0 * SCALE + SCALE / 2;
+    int origin_y = tile_y0 * SCALE + SCALE / 2;
     float origin_fx = float(tile_x0) + 0.5;
     float origin_fy = float(tile_y0) + 0.5;
 
