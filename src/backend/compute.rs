@@ -6,12 +6,13 @@ use crate::error::Result;
 use crate::frame::{Frame, RenderOptions};
 use crate::gpu::{GpuContext, KernelCache};
 use crate::raster::constants::{BINDING_COUNT, TEXEL_BINDING_COUNT};
-use crate::raster::{run_frame, FrameStats, SceneData};
+use crate::raster::{run_frame, BufferCache, FrameStats, SceneData};
 use crate::scene::Scene;
 
 /// The compute-kernel rasterizer; render many frames with one.
 pub struct ComputeBackend {
-    // Field order is drop order: pipelines before the device.
+    // Field order is drop order: buffers and pipelines before the device.
+    buffers: BufferCache,
     kernels: KernelCache,
     ctx: GpuContext,
     max_chunk_triangles: Option<u32>,
@@ -22,6 +23,7 @@ impl ComputeBackend {
         let ctx = GpuContext::new(&config.device, config.validation)?;
         let kernels = KernelCache::new(&ctx, BINDING_COUNT, TEXEL_BINDING_COUNT)?;
         Ok(ComputeBackend {
+            buffers: BufferCache::default(),
             kernels,
             ctx,
             max_chunk_triangles: None,
@@ -43,6 +45,7 @@ impl ComputeBackend {
             &data,
             options,
             self.max_chunk_triangles,
+            &mut self.buffers,
         )
     }
 

@@ -13,6 +13,104 @@ fn bytes(count: u64, size: u64) -> u64 {
     count.max(1) * size
 }
 
+/// What decides the sizes of a frame's buffers: frames with equal keys reuse one set
+/// (allocating them anew every frame costs the allocation and, on a CPU device, the first
+/// touch of every page inside the passes).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) struct BufferKey {
+    vertices: u32,
+    triangles: u32,
+    pieces: u32,
+    list_entries: u32,
+    width: u32,
+    height: u32,
+    instances: usize,
+    materials: usize,
+    lights: usize,
+    keep_linear: bool,
+    keep_visibility: bool,
+    count_coverage: bool,
+}
+
+impl BufferKey {
+    /// True when buffers made for `self` serve a frame that wants `wanted`: the same sizes,
+    /// and piece and tile-list capacities at least as large (a frame that had to grow them
+    /// keeps the grown ones for the next frame).
+    fn serves(&self, wanted: &BufferKey) -> bool {
+        BufferKey {
+            pieces: wanted.pieces,
+            list_entries: wanted.list_entries,
+            ..*self
+        } == *wanted
+            && self.pieces >= wanted.pieces
+            && self.list_entries >= wanted.list_entries
+    }
+
+    /// Clipped pieces the buffers hold.
+    pub fn piece_capacity(&self) -> u32 {
+        self.pieces
+    }
+
+    /// Tile-list entries the buffers hold.
+    pub fn list_capacity(&self) -> u32 {
+        self.list_entries
+    }
+
+    pub fn new(data: &SceneData, p: &GpuFrameParams, options: &RenderOptions) -> Self {
+        BufferKey {
+            vertices: p.num_vertices,
+            triangles: p.num_triangles,
+            pieces: p.piece_capacity,
+            list_entries: p.list_capacity,
+            width: p.width,
+            height: p.height,
+            instances: data.instances.len(),
+            materials: data.materials.len(),
+            lights: data.lights.len(),
+            keep_linear: options.keep_linear,
+            keep_visibility: options.keep_visibility,
+            count_coverage: options.count_coverage,
+        }
+    }
+}
+
+/// The buffers of the last frame, kept for the next one with the same [`BufferKey`].
+#[derive(Default)]
+pub struct BufferCache(Option<(BufferKey, FrameBuffers)>);
+
+impl BufferCache {
+    /// Buffers for a frame that wants `wanted` (made from `p`): the kept ones when they
+    /// serve it, with the scene's small inputs rewritten, or new ones; with the key they
+    /// were made for (its capacities may exceed the wanted ones).
+    pub(super) fn take(
+        &mut self,
+        ctx: &GpuContext,
+        wanted: BufferKey,
+        data: &SceneData,
+        p: &GpuFrameParams,
+        options: &RenderOptions,
+    ) -> Result<(BufferKey, FrameBuffers)> {
+        match self.0.take() {
+            Some((kept, buffers)) if kept.serves(&wanted) => {
+                buffers
+                    .instances
+                    .write(bytemuck::cast_slice(&data.instances))?;
+                buffers
+                    .materials
+                    .write(bytemuck::cast_slice(&data.materials))?;
+                buffers.lights.write(bytemuck::cast_slice(&data.lights))?;
+                Ok((kept, buffers))
+            }
+            _ => Ok((wanted, FrameBuffers::allocate(ctx, data, p, options)?)),
+        }
+    }
+
+    /// Keeps `buffers` for the next frame.
+    pub(super) fn keep(&mut self, key: BufferKey, buffers: FrameBuffers) {
+        self.0 = Some((key, buffers));
+    }
+}
+
 /// Every buffer the kernels bind, by what it holds.
 pub(super) struct FrameBuffers {
     pub params: Buffer,

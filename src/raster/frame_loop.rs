@@ -7,6 +7,7 @@
 //! shades the pixels its triangles won. One chunk — the common case — is one submission.
 
 use super::buffers::FrameBuffers;
+use super::buffers::{BufferCache, BufferKey};
 use super::chunks::{self, Chunk};
 use super::constants::*;
 use super::kernels::SpecValues;
@@ -305,6 +306,7 @@ pub fn run_frame(
     data: &SceneData,
     options: &RenderOptions,
     max_chunk_triangles: Option<u32>,
+    cache: &mut BufferCache,
 ) -> Result<(Frame, FrameStats)> {
     let start = std::time::Instant::now();
     let spec = data.features.spec_values();
@@ -339,7 +341,10 @@ pub fn run_frame(
     let mut retries = 0;
     loop {
         let upload_start = std::time::Instant::now();
-        let buffers = FrameBuffers::allocate(ctx, data, &capacity, options)?;
+        let wanted = BufferKey::new(data, &capacity, options);
+        let (key, buffers) = cache.take(ctx, wanted, data, &capacity, options)?;
+        capacity.piece_capacity = key.piece_capacity();
+        capacity.list_capacity = key.list_capacity();
         let upload_seconds = upload_start.elapsed().as_secs_f64();
         let attempt = run_attempt(ctx, kernels, spec, &capacity, &views, &buffers, options)?;
         if attempt.overflowed(&capacity) {
@@ -389,6 +394,7 @@ pub fn run_frame(
             readback_seconds,
             gpu_buffer_bytes: buffers.total_bytes(),
         };
+        cache.keep(key, buffers);
         return Ok((frame, stats));
     }
 }
@@ -399,8 +405,12 @@ fn read_frame(
     options: &RenderOptions,
 ) -> Result<Frame> {
     let pixels = p.width as usize * p.height as usize;
-    let packed: Vec<u32> = buffers.rgba8.read(pixels)?;
-    let rgba8: Vec<u8> = packed.iter().flat_map(|p| p.to_le_bytes()).collect();
+    // The kernels pack R | G << 8 | B << 16 | A << 24: in little-endian memory that is
+    // already the byte order R, G, B, A.
+    let mut rgba8: Vec<u8> = buffers.rgba8.read(4 * pixels)?;
+    if cfg!(target_endian = "big") {
+        rgba8.chunks_exact_mut(4).for_each(<[u8]>::reverse);
+    }
     let linear_rgb = if options.keep_linear {
         let v: Vec<[f32; 4]> = buffers.linear.read(pixels)?;
         Some(v.into_iter().map(|c| [c[0], c[1], c[2]]).collect())

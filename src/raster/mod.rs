@@ -11,6 +11,7 @@ pub mod passes;
 pub mod scene_data;
 mod stats;
 
+pub use buffers::BufferCache;
 pub use frame_loop::run_frame;
 pub use kernels::{KernelId, SpecValues};
 pub use scene_data::{SceneData, SceneFeatures};
