@@ -6,7 +6,7 @@
 #endif
 
 vec3 illuminate(vec3 p_world_rel, vec3 n_world, uint material_index) {
-    Material m = LOAD_MATERIAL(material_index);
+    Material m = ONE_MATERIAL ? materials[0] : LOAD_MATERIAL(material_index);
     vec3 v = normalize(-p_world_rel);
     vec3 intensity = params.ambient.xyz * m.ambient.xyz;
     for (uint i = 0u; i < NUM_LIGHTS; i++) {

@@ -12,6 +12,9 @@ layout(constant_id = SPEC_AFFINE) const bool AFFINE = false;
 layout(constant_id = SPEC_COUNT_COVERAGE) const bool COUNT_COVERAGE = false;
 layout(constant_id = SPEC_KEEP_LINEAR) const bool KEEP_LINEAR = false;
 layout(constant_id = SPEC_CULL_BACK) const bool CULL_BACK = false;
+// The scene has exactly one material: it is read from a constant index (one load for every
+// lane) instead of the index each vertex carries.
+layout(constant_id = SPEC_ONE_MATERIAL) const bool ONE_MATERIAL = false;
 
 const uint SHADING_FLAT = 0u;
 const uint SHADING_GOURAUD = 1u;

@@ -94,8 +94,9 @@ pub const SPEC_AFFINE: u32 = 5;
 pub const SPEC_COUNT_COVERAGE: u32 = 6;
 pub const SPEC_KEEP_LINEAR: u32 = 7;
 pub const SPEC_CULL_BACK: u32 = 8;
+pub const SPEC_ONE_MATERIAL: u32 = 9;
 /// Number of specialization constants.
-pub const SPEC_COUNT: u32 = 9;
+pub const SPEC_COUNT: u32 = 10;
 
 /// Every constant above, as handed to GLSL.
 pub const GLSL_DEFINES: &[(&str, u32)] = &[
@@ -161,4 +162,5 @@ pub const GLSL_LAYOUT_IDS: &[(&str, u32)] = &[
     ("SPEC_COUNT_COVERAGE", SPEC_COUNT_COVERAGE),
     ("SPEC_KEEP_LINEAR", SPEC_KEEP_LINEAR),
     ("SPEC_CULL_BACK", SPEC_CULL_BACK),
+    ("SPEC_ONE_MATERIAL", SPEC_ONE_MATERIAL),
 ];

@@ -43,7 +43,11 @@ impl KernelId {
     fn reads_constant(self, id: u32) -> bool {
         let lighting = matches!(
             id,
-            SPEC_SHADING_MASK | SPEC_NUM_LIGHTS | SPEC_HAS_ATTENUATION | SPEC_HAS_SPECULAR
+            SPEC_SHADING_MASK
+                | SPEC_NUM_LIGHTS
+                | SPEC_HAS_ATTENUATION
+                | SPEC_HAS_SPECULAR
+                | SPEC_ONE_MATERIAL
         );
         match self {
             KernelId::Vertex => lighting,

@@ -22,6 +22,8 @@ pub struct SceneFeatures {
     pub count_coverage: bool,
     pub keep_linear: bool,
     pub cull_back: bool,
+    /// The scene has exactly one material.
+    pub one_material: bool,
 }
 
 impl SceneFeatures {
@@ -37,6 +39,7 @@ impl SceneFeatures {
             .with(SPEC_COUNT_COVERAGE, u32::from(self.count_coverage))
             .with(SPEC_KEEP_LINEAR, u32::from(self.keep_linear))
             .with(SPEC_CULL_BACK, u32::from(self.cull_back))
+            .with(SPEC_ONE_MATERIAL, u32::from(self.one_material))
     }
 }
 
@@ -177,6 +180,7 @@ impl SceneData {
             count_coverage: options.count_coverage,
             keep_linear: options.keep_linear,
             cull_back: scene.cull_back_faces,
+            one_material: scene.materials.len() == 1,
         };
 
         // The pixel ray, consistent with Camera::view_to_clip (y points down the image).
