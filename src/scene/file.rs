@@ -24,8 +24,10 @@
 //! `near` and `far` default to bracketing the scene's bounding sphere.
 //!
 //! `[[mesh]]` (one or more), each with exactly one of:
-//! - `path = "file.obj"`: an OBJ file, relative to the scene file (see
-//!   [`load_obj`] for how MTL materials map); one instance per mesh in the file;
+//! - `path = "file.obj"`: a mesh file (`.obj`, `.ply`, `.stl`, `.off`, `.gltf`, `.glb`;
+//!   see [`load_model`]), relative to the scene file (see
+//!   [`load_obj`](super::obj::load_obj) for how MTL materials map); one instance per
+//!   mesh in the file (glTF node transforms are applied before the `[[mesh]]` one);
 //! - `sphere = { radius = 1, segments = 32, rings = 16 }` (the defaults; radius > 0,
 //!   segments >= 3, rings >= 2): a UV sphere with exact normals;
 //! - `plane = { size = 1 }` (size > 0): a square in the XZ plane facing +Y;
@@ -54,8 +56,8 @@
 //! and `color` (`[r, g, b]`, default the background).
 
 use super::framing::{auto_camera, world_bounds, AUTO_FOV_Y_DEGREES};
+use super::load::load_model;
 use super::mesh_scene::{default_lights, DEFAULT_AMBIENT, DEFAULT_BACKGROUND};
-use super::obj::load_obj;
 use super::shapes::{plane, uv_sphere};
 use super::types::{
     Camera, DepthCue, Interpolation, Light, LightKind, Material, MeshInstance, Scene, ShadingModel,
@@ -378,9 +380,14 @@ fn load_mesh_section(
 
     let (meshes, mut mesh_materials) = if let Some(rel) = &section.path {
         let full = base_dir.join(rel);
-        let loaded = load_obj(&full, crease)?;
+        let loaded = load_model(&full, crease)?;
         warnings.extend(loaded.warnings);
-        (loaded.meshes, loaded.materials)
+        let meshes = loaded
+            .parts
+            .into_iter()
+            .map(|p| (p.mesh, p.object_to_world))
+            .collect();
+        (meshes, loaded.materials)
     } else {
         if crease.is_some() {
             warnings.push(format!(
@@ -419,7 +426,7 @@ fn load_mesh_section(
             plane(size)
         };
         let material = Material::default_named(&mesh.name);
-        (vec![mesh], vec![material])
+        (vec![(mesh, Mat4::IDENTITY)], vec![material])
     };
 
     if let Some(o) = &section.material {
@@ -466,11 +473,11 @@ fn load_mesh_section(
 
     let offset = materials.len() as u32;
     materials.extend(mesh_materials);
-    for mut mesh in meshes {
+    for (mut mesh, placement) in meshes {
         mesh.material += offset;
         instances.push(MeshInstance {
             mesh,
-            object_to_world: transform,
+            object_to_world: transform * placement,
             shading,
         });
     }

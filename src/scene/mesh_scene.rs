@@ -1,10 +1,11 @@
-//! A complete default scene around one OBJ file: default lights and an automatic camera.
+//! A complete default scene around one mesh file (any format [`load_model`] reads):
+//! default lights and an automatic camera.
 
 use super::framing::{auto_camera, world_bounds};
-use super::obj::load_obj;
+use super::load::load_model;
 use super::types::{Interpolation, Light, LightKind, MeshInstance, Scene, ShadingModel};
 use crate::error::{Error, Result};
-use glam::{Mat4, Vec3};
+use glam::Vec3;
 use std::path::Path;
 
 /// Ambient intensity `I_a` of [`load_mesh_scene`].
@@ -35,7 +36,7 @@ pub fn default_lights() -> Vec<Light> {
     ]
 }
 
-/// Loads `path` (see [`load_obj`]) and builds a scene around it: every mesh with the
+/// Loads `path` (see [`load_model`]) and builds a scene around it: every mesh with the
 /// identity transform and `shading`, [`default_lights`], [`DEFAULT_AMBIENT`], the
 /// [`auto_camera`] for `aspect = width / height`, [`DEFAULT_BACKGROUND`], no culling,
 /// perspective-correct interpolation, no depth cue. Returns the loader's warnings.
@@ -45,13 +46,13 @@ pub fn load_mesh_scene(
     crease_angle_degrees: Option<f32>,
     aspect: f32,
 ) -> Result<(Scene, Vec<String>)> {
-    let loaded = load_obj(path, crease_angle_degrees)?;
+    let loaded = load_model(path, crease_angle_degrees)?;
     let instances: Vec<MeshInstance> = loaded
-        .meshes
+        .parts
         .into_iter()
-        .map(|mesh| MeshInstance {
-            mesh,
-            object_to_world: Mat4::IDENTITY,
+        .map(|part| MeshInstance {
+            mesh: part.mesh,
+            object_to_world: part.object_to_world,
             shading,
         })
         .collect();

@@ -1,5 +1,7 @@
 //! Scene description: camera, lights, materials, depth cue, meshes, and their loaders.
 //!
+//! - [`load`](mod@load): any supported mesh file → placed meshes and materials ([`load_model`]).
+//! - [`formats`]: PLY, STL, OFF and glTF readers and the format detection.
 //! - [`obj`]: Wavefront OBJ/MTL files → meshes and materials ([`load_obj`]).
 //! - [`normals`]: computed (area-weighted, welded, optionally creased) vertex normals.
 //! - [`shapes`]: analytic meshes (UV sphere, plane, quad).
@@ -12,7 +14,9 @@
 mod camera;
 pub mod demo;
 pub mod file;
+pub mod formats;
 pub mod framing;
+pub mod load;
 pub mod mesh_scene;
 pub mod normals;
 pub mod obj;
@@ -23,6 +27,7 @@ pub mod validate;
 pub use demo::{demo_scene, DEMO_SIZE};
 pub use file::{load_scene_file, parse_scene, LoadedScene, DEFAULT_IMAGE_SIZE};
 pub use framing::{auto_camera, world_bounds};
+pub use load::{load_model, LoadedModel, LoadedPart};
 pub use mesh_scene::{default_lights, load_mesh_scene};
 pub use obj::{load_obj, LoadedObj};
 pub use types::*;

@@ -138,7 +138,10 @@ pub fn load_obj(path: &Path, crease_angle_degrees: Option<f32>) -> Result<Loaded
 
     let mut materials: Vec<Material> = tobj_materials
         .iter()
-        .map(|m| convert_material(m, &shown, &mut warnings))
+        .map(|m| {
+            texture_warnings(m, &shown, &base_dir, &mut warnings);
+            convert_material(m, &shown, &mut warnings)
+        })
         .collect();
     let mut default_index: Option<u32> = None;
     let mut meshes = Vec::with_capacity(models.len());
@@ -286,12 +289,46 @@ fn convert_material(m: &tobj::Material, obj: &str, warnings: &mut Vec<String>) -
             MTL_DEFAULT_SHININESS
         }
     };
+    if shininess < 1.0 && specular.max_element() > 0.0 {
+        warnings.push(format!(
+            "{obj}: material '{}': Ns {shininess} with Ks {specular} makes the highlight \
+             (R·V)^n = 1 everywhere: every lit point gets the full Ks added (a flat, washed-out \
+             blob); 3ds Max exporters write this. Use --shininess N (e.g. 32) or fix the MTL",
+            m.name
+        ));
+    }
     Material {
         name: m.name.clone(),
         ambient,
         diffuse,
         specular,
         shininess,
+    }
+}
+
+/// Warns about `map_Kd` / `map_Ka` textures: read, not yet rendered (the material's
+/// colour is used), or missing (resolved relative to the OBJ file's folder).
+fn texture_warnings(m: &tobj::Material, obj: &str, base_dir: &Path, warnings: &mut Vec<String>) {
+    for (key, texture) in [
+        ("map_Kd", &m.diffuse_texture),
+        ("map_Ka", &m.ambient_texture),
+    ] {
+        let Some(name) = texture.as_deref().map(str::trim).filter(|t| !t.is_empty()) else {
+            continue;
+        };
+        let mut file = base_dir.join(name);
+        if !file.exists() && name.contains('\\') {
+            file = base_dir.join(name.replace('\\', "/"));
+        }
+        let state = if file.exists() {
+            "is read but textures are not yet rendered"
+        } else {
+            "is missing"
+        };
+        warnings.push(format!(
+            "{obj}: material '{}': {key} texture '{name}' {state}; the material's colour is used",
+            m.name
+        ));
     }
 }
 

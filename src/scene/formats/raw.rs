@@ -1,0 +1,86 @@
+//! The common output of the hand-written readers, and its conversion into a [`Mesh`].
+
+use crate::scene::normals;
+use crate::scene::types::Mesh;
+use glam::Vec3;
+
+/// One mesh as a file stores it: indices are checked, coordinates are finite.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RawMesh {
+    pub name: String,
+    pub positions: Vec<Vec3>,
+    /// One per position when the file has them.
+    pub normals: Option<Vec<Vec3>>,
+    /// Per-vertex colour in [0, 1] when the file has one (read, not yet rendered).
+    pub colors: Option<Vec<Vec3>>,
+    pub triangles: Vec<[u32; 3]>,
+}
+
+/// Appends the fan triangulation `(p0, p_k, p_k+1)` of one polygon (at least 3 corners).
+pub fn fan(polygon: &[u32], out: &mut Vec<[u32; 3]>) {
+    for k in 1..polygon.len().saturating_sub(1) {
+        out.push([polygon[0], polygon[k], polygon[k + 1]]);
+    }
+}
+
+/// A mesh with its normals: the file's (normalized, bad ones replaced) or computed ones
+/// (smooth, split along `crease_angle_degrees` when given). Returns the mesh, the
+/// vertex colours when they still line up with its vertices, and warnings (each starting
+/// with `shown`, the file's name).
+pub fn into_mesh(
+    raw: RawMesh,
+    material: u32,
+    crease_angle_degrees: Option<f32>,
+    shown: &str,
+) -> (Mesh, Option<Vec<Vec3>>, Vec<String>) {
+    let mut warnings = Vec::new();
+    let mut mesh = Mesh {
+        name: raw.name,
+        positions_object: raw.positions,
+        normals_object: Vec::new(),
+        triangles: raw.triangles,
+        material,
+    };
+    match raw.normals {
+        Some(n) if n.len() == mesh.positions_object.len() => {
+            mesh.normals_object = n;
+            let replaced = normals::repair_file_normals(&mut mesh);
+            if replaced > 0 {
+                warnings.push(format!(
+                    "{shown}: {replaced} normal(s) of zero length or not finite were \
+                     replaced by computed ones"
+                ));
+            }
+            if crease_angle_degrees.is_some() {
+                warnings.push(format!(
+                    "{shown}: the crease angle is not applied: the normals come from the file"
+                ));
+            }
+        }
+        _ => normals::compute_normals(&mut mesh, crease_angle_degrees),
+    }
+    // Crease splitting adds vertices; colours then no longer line up (and are unused).
+    let colors = raw
+        .colors
+        .filter(|c| c.len() == mesh.positions_object.len());
+    (mesh, colors, warnings)
+}
+
+/// The warning for per-vertex colours that are read but not rendered.
+pub fn colors_not_rendered(shown: &str, what: &str) -> String {
+    format!("{shown}: {what} are read but not yet rendered; the material colour is used")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fan_of_a_pentagon() {
+        let mut out = Vec::new();
+        fan(&[4, 5, 6, 7, 8], &mut out);
+        assert_eq!(out, vec![[4, 5, 6], [4, 6, 7], [4, 7, 8]]);
+        fan(&[1, 2], &mut out);
+        assert_eq!(out.len(), 3);
+    }
+}

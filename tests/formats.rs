@@ -1,0 +1,104 @@
+//! Every file of `../shared/meshes/formats/` (third-party meshes in PLY, STL, OFF, glTF
+//! and OBJ) loads with the triangle count its README gives (counted there by an
+//! independent parser; polygons fan-triangulated, glTF instances counted per node),
+//! names what it uses that is not rendered in a warning, and renders: the f64 reference
+//! renderer, through the default mesh scene and its automatic camera, covers a fair
+//! share of the image with the file's triangles. Skipped when the folder is absent.
+
+use std::path::PathBuf;
+use tileshade::scene::{load_mesh_scene, load_model};
+use tileshade::{RenderOptions, ShadingModel, NO_TRIANGLE};
+
+fn formats_dir() -> Option<PathBuf> {
+    let dir = PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../shared/meshes/formats"
+    ));
+    if dir.is_dir() {
+        Some(dir)
+    } else {
+        eprintln!("skipped: {} is absent", dir.display());
+        None
+    }
+}
+
+/// Loads `rel`, checks its triangle count and that each of `warn` appears in a warning,
+/// renders it and checks that its triangles cover at least 3 % of the image.
+fn check(rel: &str, triangles: usize, warn: &[&str]) {
+    let Some(dir) = formats_dir() else { return };
+    let path = dir.join(rel);
+    let model = load_model(&path, None).unwrap_or_else(|e| panic!("{rel}: {e}"));
+    assert_eq!(model.triangle_count(), triangles, "{rel}");
+    for needle in warn {
+        assert!(
+            model
+                .warnings
+                .iter()
+                .any(|w| w.contains(needle) && w.contains(rel.rsplit('/').next().unwrap())),
+            "{rel}: no warning names '{needle}': {:?}",
+            model.warnings
+        );
+    }
+    let (w, h) = (64, 48);
+    let (scene, _) =
+        load_mesh_scene(&path, ShadingModel::Phong, None, w as f32 / h as f32).expect("scene");
+    assert_eq!(scene.triangle_count(), triangles);
+    let mut options = RenderOptions::new(w, h);
+    options.keep_visibility = true;
+    let frame = tileshade::reference::render(&scene, &options).expect("reference render");
+    let vis = frame.visibility.expect("visibility");
+    let covered = vis.iter().filter(|&&t| t != NO_TRIANGLE).count();
+    assert!(
+        covered * 100 >= vis.len() * 3,
+        "{rel}: only {covered} of {} pixels covered",
+        vis.len()
+    );
+}
+
+macro_rules! files {
+    ($($name:ident: $rel:literal, $tris:expr, [$($warn:literal),*];)*) => {
+        $(#[test] fn $name() { check($rel, $tris, &[$($warn),*]); })*
+    };
+}
+
+files! {
+    ply_bunny: "ply/bun_zipper_res2.ply", 16301, ["confidence"];
+    ply_lucy: "ply/lucy.ply", 99970, [];
+    ply_cube_vertex_index: "ply/cube.ply", 12, [];
+    ply_suzanne_mixed_polygons: "ply/suzanne.ply", 968, [];
+    ply_reference_rgba: "ply/reference.ply", 1610, ["per-vertex colours"];
+    ply_big_endian_doubles: "ply/platonic_shelf_big_endian.ply", 80, [];
+    ply_icosahedron_normals: "ply/icosahedron.ply", 20, [];
+    ply_fuze_texture: "ply/fuze.ply", 1000, ["per-vertex colours", "fuze uv.jpg", "texcoord"];
+    ply_stratocaster: "ply/stratocaster.ply", 8660, [];
+    // No count in the README (trimesh reads no faces): 39290 is what an independent
+    // Python reader of the strips (split at -1, degenerate joins dropped) counts.
+    ply_elephant_tristrips: "ply/elephant_tristrips.ply", 39290, ["strips"];
+    ply_multi_rgb_uv: "ply/multi.ply", 2, ["per-vertex colours"];
+    stl_cube_colour_header: "stl/20mm-xyz-cube.stl", 260, ["colours"];
+    stl_vase: "stl/Vase.stl", 10910, [];
+    stl_binary_with_solid_header: "stl/idler_riser.STL", 1572, [];
+    stl_ascii_crlf: "stl/ADIS16480.STL", 7436, [];
+    stl_spider_ascii: "stl/Spider_ascii.stl", 1368, [];
+    stl_ascii_tab: "stl/sphereWithHole.stl", 285, [];
+    stl_featuretype: "stl/featuretype.STL", 3476, [];
+    stl_gears: "stl/gears.stl", 19426, [];
+    off_dodecahedron: "off/dodec.off", 36, [];
+    off_vertcube_coff: "off/vertcube.off", 12, ["per-vertex colours"];
+    off_facecube: "off/facecube.off", 12, ["per-face colours"];
+    off_mushroom: "off/mushroom.off", 448, [];
+    off_elephant: "off/elephant.off", 5558, [];
+    off_cube_quad: "off/cube_quad.off", 12, [];
+    off_mesh_with_colors: "off/mesh_with_colors.off", 6, ["colours"];
+    off_comments: "off/comments.off", 12, ["per-face colours"];
+    off_wuson: "off/Wuson.off", 3732, [];
+    gltf_box_textured: "gltf/BoxTextured/BoxTextured.gltf", 12, ["CesiumLogoFlat.png"];
+    gltf_box_textured_embedded: "gltf/BoxTextured-Embedded/BoxTextured.gltf", 12, ["embedded baseColorTexture"];
+    gltf_duck: "gltf/Duck.glb", 4212, ["baseColorTexture", "camera"];
+    gltf_milk_truck_instanced: "gltf/CesiumMilkTruck.glb", 3624, ["animation"];
+    gltf_box_interleaved: "gltf/BoxInterleaved.glb", 12, [];
+    gltf_morph_targets: "gltf/MorphPrimitivesTest/MorphPrimitivesTest.gltf", 32, ["morph targets", "uv_texture.jpg"];
+    gltf_vertex_colours: "gltf/cubevc.glb", 48, ["COLOR_0"];
+    obj_fuze_texture_with_space: "obj/fuze/fuze.obj", 1000, ["map_Kd", "fuze uv.jpg", "Ns 0"];
+    obj_capsule_texture: "obj/capsule/capsule.obj", 10200, ["map_Kd", "capsule0.jpg"];
+}
