@@ -12,6 +12,9 @@ use std::path::{Path, PathBuf};
 use tileshade::scene::{load_mesh_scene, load_model};
 use tileshade::{RenderOptions, ShadingModel};
 
+/// Writes a model to a path in one format.
+type Writer = dyn Fn(&Model, &Path);
+
 struct Model {
     positions: Vec<Vec3>,
     triangles: Vec<[u32; 3]>,
@@ -227,7 +230,7 @@ fn one_model_in_every_format_renders_identically() {
         .filter(|&&t| t != tileshade::NO_TRIANGLE)
         .count();
     assert!(covered > obj_vis.len() / 10, "the teapot is visible");
-    let files: Vec<(&str, Box<dyn Fn(&Model, &Path)>)> = vec![
+    let files: Vec<(&str, Box<Writer>)> = vec![
         ("teapot_ascii.ply", Box::new(write_ply_ascii)),
         (
             "teapot_le.ply",
