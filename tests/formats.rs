@@ -2,8 +2,8 @@
 //! and OBJ) loads with the triangle count its README gives (counted there by an
 //! independent parser; polygons fan-triangulated, glTF instances counted per node),
 //! names what it uses that is not rendered in a warning, and renders: the f64 reference
-//! renderer, through the default mesh scene and its automatic camera, covers a fair
-//! share of the image with the file's triangles. Skipped when the folder is absent.
+//! renderer, through the default mesh scene and its automatic camera, shows the
+//! file's triangles filling 0.9 of the image's limiting dimension. Skipped when the folder is absent.
 
 use std::path::PathBuf;
 use tileshade::scene::{load_mesh_scene, load_model};
@@ -23,7 +23,8 @@ fn formats_dir() -> Option<PathBuf> {
 }
 
 /// Loads `rel`, checks its triangle count and that each of `warn` appears in a warning,
-/// renders it and checks that its triangles cover at least 3 % of the image.
+/// renders it and checks that its triangles cover at least 3 % of the image and that
+/// their pixel box fills 0.9 of the limiting dimension.
 fn check(rel: &str, triangles: usize, warn: &[&str]) {
     let Some(dir) = formats_dir() else { return };
     let path = dir.join(rel);
@@ -50,9 +51,24 @@ fn check(rel: &str, triangles: usize, warn: &[&str]) {
     let covered = vis.iter().filter(|&&t| t != NO_TRIANGLE).count();
     assert!(
         covered * 100 >= vis.len() * 3,
-        "{rel}: only {covered} of {} pixels covered",
-        vis.len()
+        "{rel}: only {covered} pixels covered"
     );
+    // The automatic camera makes the model's pixel box fill 0.9 of the limiting
+    // dimension (within two pixels).
+    let (mut x0, mut x1, mut y0, mut y1) = (w, 0, h, 0);
+    for (i, &t) in vis.iter().enumerate() {
+        if t != NO_TRIANGLE {
+            let (x, y) = (i as u32 % w, i as u32 / w);
+            (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
+        }
+    }
+    let (sx, sy) = ((x1 - x0 + 1) as f32, (y1 - y0 + 1) as f32);
+    let off = if sx / w as f32 > sy / h as f32 {
+        sx - 0.9 * w as f32
+    } else {
+        sy - 0.9 * h as f32
+    };
+    assert!(off.abs() <= 2.0, "{rel}: box {x0}..{x1} x {y0}..{y1}");
 }
 
 macro_rules! files {

@@ -1,5 +1,6 @@
 //! Flags and their parsing. Every value error names the flag it came from.
 
+use crate::scene::{Light, UpAxis, View};
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
@@ -58,7 +59,7 @@ pub enum InterpolationArg {
 
 #[derive(Debug, clap::Args)]
 pub struct RenderArgs {
-    /// Wavefront OBJ file to render (its MTL materials are used). Lit by two default
+    /// Mesh file to render: .obj (with its MTL), .ply, .stl, .off, .gltf or .glb. Lit by two default
     /// lights, camera framed automatically. Conflicts with --scene.
     #[arg(value_name = "MESH", conflicts_with = "scene")]
     pub mesh: Option<PathBuf>,
@@ -112,6 +113,46 @@ pub struct RenderArgs {
     /// Background colour, e.g. 0,0,0.
     #[arg(long, value_name = "R,G,B", value_parser = parse_colour, allow_hyphen_values = true)]
     pub background: Option<[f32; 3]>,
+
+    /// Share of the image (width or height, whichever limits) that the model's
+    /// projected bounding box fills, in (0, 1] [default: 0.9].
+    #[arg(long, value_name = "SHARE", value_parser = parse_fill, requires = "mesh", conflicts_with = "eye")]
+    pub fill: Option<f32>,
+
+    /// Model axis that points up [default: +z for STL, +y otherwise].
+    #[arg(long, value_name = "+x|-x|+y|-y|+z|-z", value_parser = UpAxis::parse, requires = "mesh", allow_hyphen_values = true)]
+    pub up: Option<UpAxis>,
+
+    /// Named view of the automatic camera [default: a little right of and above the front].
+    #[arg(long, value_name = "front|back|left|right|top|bottom|iso", value_parser = View::parse, requires = "mesh", conflicts_with = "eye")]
+    pub view: Option<View>,
+
+    /// Camera azimuth around the up axis, degrees from the front towards the right
+    /// (replaces the --view's).
+    #[arg(long, value_name = "DEG", value_parser = parse_azimuth, requires = "mesh", conflicts_with = "eye", allow_hyphen_values = true)]
+    pub azimuth: Option<f32>,
+
+    /// Camera elevation above the horizon, degrees in [-90, 90] (replaces the --view's).
+    #[arg(long, value_name = "DEG", value_parser = parse_elevation, requires = "mesh", conflicts_with = "eye", allow_hyphen_values = true)]
+    pub elevation: Option<f32>,
+
+    /// Surface colour k_d O_d (and k_a O_d) of every material, e.g. 0.8,0.3,0.2.
+    #[arg(long, value_name = "R,G,B", value_parser = parse_colour, allow_hyphen_values = true)]
+    pub color: Option<[f32; 3]>,
+
+    /// Highlight colour k_s O_s of every material.
+    #[arg(long, value_name = "R,G,B", value_parser = parse_colour, allow_hyphen_values = true)]
+    pub specular: Option<[f32; 3]>,
+
+    /// Phong exponent n of every material (>= 0).
+    #[arg(long, value_name = "N", value_parser = parse_shininess, allow_hyphen_values = true)]
+    pub shininess: Option<f32>,
+
+    /// A light replacing the default ones (repeat for several):
+    /// point:X,Y,Z[:I[:C1,C2,C3]] or dir:X,Y,Z[:I], I = one intensity or R,G,B
+    /// (may exceed 1), C1,C2,C3 = attenuation, position in world space (after --up).
+    #[arg(long, value_name = "SPEC", value_parser = crate::scene::parse_light, allow_hyphen_values = true)]
+    pub light: Vec<Light>,
 
     /// Which renderer produces the image.
     #[arg(long, value_enum, default_value = "compute")]
@@ -196,6 +237,46 @@ fn parse_fov(text: &str) -> Result<f32, String> {
     Ok(v)
 }
 
+fn parse_number(text: &str) -> Result<f32, String> {
+    let v: f32 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{text}' is not a number"))?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(format!("'{text}' is not finite"))
+    }
+}
+
+fn parse_fill(text: &str) -> Result<f32, String> {
+    let v = parse_number(text)?;
+    if !(v > 0.0 && v <= 1.0) {
+        return Err(format!("{v}: the fill must be in (0, 1]"));
+    }
+    Ok(v)
+}
+
+fn parse_azimuth(text: &str) -> Result<f32, String> {
+    parse_number(text)
+}
+
+fn parse_elevation(text: &str) -> Result<f32, String> {
+    let v = parse_number(text)?;
+    if !(-90.0..=90.0).contains(&v) {
+        return Err(format!("{v}: the elevation must be in [-90, 90] degrees"));
+    }
+    Ok(v)
+}
+
+fn parse_shininess(text: &str) -> Result<f32, String> {
+    let v = parse_number(text)?;
+    if v < 0.0 {
+        return Err(format!("{v}: the shininess must be >= 0"));
+    }
+    Ok(v)
+}
+
 fn parse_crease(text: &str) -> Result<f32, String> {
     let v: f32 = text
         .trim()
@@ -230,6 +311,10 @@ mod tests {
         assert!(parse_fov("180").is_err());
         assert_eq!(parse_fov("45"), Ok(45.0));
         assert!(parse_crease("200").is_err());
+        assert!(parse_fill("0").is_err() && parse_fill("1.5").is_err());
+        assert_eq!(parse_fill("0.75"), Ok(0.75));
+        assert!(parse_elevation("91").is_err());
+        assert!(parse_shininess("-1").is_err() && parse_shininess("inf").is_err());
     }
 
     #[test]

@@ -41,12 +41,20 @@ fn assemble(args: &RenderArgs) -> Result<Assembled> {
     } else if let Some(path) = &args.mesh {
         let size = args.size.unwrap_or(MESH_DEFAULT_SIZE);
         let aspect = size.0 as f32 / size.1 as f32;
-        let (scene, warnings) = scene::load_mesh_scene(
-            path,
-            shading.unwrap_or(ShadingModel::Phong),
-            args.crease_angle,
+        let options = scene::MeshSceneOptions {
+            shading: shading.unwrap_or(ShadingModel::Phong),
+            crease_angle_degrees: args.crease_angle,
             aspect,
-        )?;
+            up: args.up,
+            framing: scene::Framing::from_flags(
+                args.fill,
+                args.view,
+                args.azimuth,
+                args.elevation,
+                args.fov,
+            ),
+        };
+        let (scene, warnings) = scene::load_mesh_scene_with(path, &options)?;
         camera_is_auto = false;
         (scene, size, warnings)
     } else {
@@ -94,6 +102,13 @@ fn assemble(args: &RenderArgs) -> Result<Assembled> {
             scene.camera = scene::auto_camera(lo, hi, size.0 as f32 / size.1 as f32);
         }
     }
+    scene::SceneOverrides {
+        color: args.color.map(Vec3::from_array),
+        specular: args.specular.map(Vec3::from_array),
+        shininess: args.shininess,
+        lights: args.light.clone(),
+    }
+    .apply(&mut scene);
     if let Some(fov) = args.fov {
         scene.camera.fov_y_degrees = fov;
     }

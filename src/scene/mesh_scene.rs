@@ -1,7 +1,8 @@
 //! A complete default scene around one mesh file (any format [`load_model`] reads):
 //! default lights and an automatic camera.
 
-use super::framing::{auto_camera, world_bounds};
+use super::formats::Format;
+use super::framing::{frame_camera, Framing, UpAxis};
 use super::load::load_model;
 use super::types::{Interpolation, Light, LightKind, MeshInstance, Scene, ShadingModel};
 use crate::error::{Error, Result};
@@ -36,34 +37,86 @@ pub fn default_lights() -> Vec<Light> {
     ]
 }
 
-/// Loads `path` (see [`load_model`]) and builds a scene around it: every mesh with the
-/// identity transform and `shading`, [`default_lights`], [`DEFAULT_AMBIENT`], the
-/// [`auto_camera`] for `aspect = width / height`, [`DEFAULT_BACKGROUND`], no culling,
-/// perspective-correct interpolation, no depth cue. Returns the loader's warnings.
+/// How [`load_mesh_scene_with`] builds the scene around a mesh file.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MeshSceneOptions {
+    pub shading: ShadingModel,
+    pub crease_angle_degrees: Option<f32>,
+    /// `width / height` of the image.
+    pub aspect: f32,
+    /// The model axis that points up; `None`: +Z for STL (the 3D-printing and CAD
+    /// convention), +Y for every other format.
+    pub up: Option<UpAxis>,
+    pub framing: Framing,
+}
+
+impl MeshSceneOptions {
+    /// Phong, smooth normals, default up and framing.
+    pub fn new(aspect: f32) -> Self {
+        MeshSceneOptions {
+            shading: ShadingModel::Phong,
+            crease_angle_degrees: None,
+            aspect,
+            up: None,
+            framing: Framing::default(),
+        }
+    }
+}
+
+/// The up axis a format conventionally uses.
+pub fn default_up(format: Format) -> UpAxis {
+    match format {
+        Format::Stl => UpAxis::PosZ,
+        _ => UpAxis::PosY,
+    }
+}
+
+/// [`load_mesh_scene_with`] with `shading`, `crease_angle_degrees`, `aspect` and
+/// otherwise [`MeshSceneOptions::new`].
 pub fn load_mesh_scene(
     path: &Path,
     shading: ShadingModel,
     crease_angle_degrees: Option<f32>,
     aspect: f32,
 ) -> Result<(Scene, Vec<String>)> {
-    let loaded = load_model(path, crease_angle_degrees)?;
+    load_mesh_scene_with(
+        path,
+        &MeshSceneOptions {
+            shading,
+            crease_angle_degrees,
+            ..MeshSceneOptions::new(aspect)
+        },
+    )
+}
+
+/// Loads `path` (see [`load_model`]) and builds a scene around it: every mesh placed by
+/// the file's transforms, then turned so that `options.up` becomes +Y, with
+/// `options.shading`; [`default_lights`], [`DEFAULT_AMBIENT`], the [`frame_camera`] of
+/// `options.framing`, [`DEFAULT_BACKGROUND`], no culling, perspective-correct
+/// interpolation, no depth cue. Returns the loader's warnings.
+pub fn load_mesh_scene_with(
+    path: &Path,
+    options: &MeshSceneOptions,
+) -> Result<(Scene, Vec<String>)> {
+    let loaded = load_model(path, options.crease_angle_degrees)?;
+    let up = options.up.unwrap_or(default_up(loaded.format)).to_y_up();
     let instances: Vec<MeshInstance> = loaded
         .parts
         .into_iter()
         .map(|part| MeshInstance {
             mesh: part.mesh,
-            object_to_world: part.object_to_world,
-            shading,
+            object_to_world: up * part.object_to_world,
+            shading: options.shading,
         })
         .collect();
-    let (lo, hi) = world_bounds(&instances)
+    let camera = frame_camera(&instances, options.aspect, &options.framing)
         .ok_or_else(|| Error::load(path.display().to_string(), None, "no vertices"))?;
     let scene = Scene {
         instances,
         materials: loaded.materials,
         lights: default_lights(),
         ambient: DEFAULT_AMBIENT,
-        camera: auto_camera(lo, hi, aspect),
+        camera,
         depth_cue: None,
         background: DEFAULT_BACKGROUND,
         cull_back_faces: false,
@@ -76,6 +129,7 @@ pub fn load_mesh_scene(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scene::framing::world_bounds;
 
     #[test]
     fn teapot_scene_is_framed_and_lit() {
@@ -91,7 +145,9 @@ mod tests {
             .iter()
             .all(|i| i.shading == ShadingModel::Gouraud));
         let (lo, hi) = world_bounds(&scene.instances).expect("bounds");
-        assert_eq!(scene.camera.target_world, (lo + hi) * 0.5);
+        // The target is near the centre (shifted to centre the projected box).
+        let off = (scene.camera.target_world - (lo + hi) * 0.5).length();
+        assert!(off < 0.1 * (hi - lo).length(), "{off}");
         // Both lights come from the camera's side, so the visible side is lit.
         let to_eye = scene.camera.eye_world - scene.camera.target_world;
         for light in &scene.lights {

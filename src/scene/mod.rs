@@ -8,6 +8,7 @@
 //! - [`framing`]: scene bounds and an automatic camera ([`auto_camera`]).
 //! - [`file`]: the TOML scene format ([`load_scene_file`]).
 //! - [`mesh_scene`]: a default scene around one OBJ file ([`load_mesh_scene`]).
+//! - [`overrides`]: `--color`, `--specular`, `--shininess`, `--light` ([`SceneOverrides`]).
 //! - [`demo`]: the built-in flat / Gouraud / Phong demo ([`demo_scene`]).
 //! - [`validate`](mod@validate): the invariants every backend relies on ([`validate()`]).
 
@@ -20,15 +21,17 @@ pub mod load;
 pub mod mesh_scene;
 pub mod normals;
 pub mod obj;
+pub mod overrides;
 pub mod shapes;
 pub mod types;
 pub mod validate;
 
 pub use demo::{demo_scene, DEMO_SIZE};
 pub use file::{load_scene_file, parse_scene, LoadedScene, DEFAULT_IMAGE_SIZE};
-pub use framing::{auto_camera, world_bounds};
+pub use framing::{auto_camera, frame_camera, world_bounds, Framing, UpAxis, View};
 pub use load::{load_model, LoadedModel, LoadedPart};
-pub use mesh_scene::{default_lights, load_mesh_scene};
+pub use mesh_scene::{default_lights, load_mesh_scene, load_mesh_scene_with, MeshSceneOptions};
 pub use obj::{load_obj, LoadedObj};
+pub use overrides::{parse_light, SceneOverrides};
 pub use types::*;
 pub use validate::validate;
