@@ -118,3 +118,20 @@ files! {
     obj_fuze_texture_with_space: "obj/fuze/fuze.obj", 1000, ["map_Kd", "fuze uv.jpg", "Ns 0"];
     obj_capsule_texture: "obj/capsule/capsule.obj", 10200, ["map_Kd", "capsule0.jpg"];
 }
+
+/// Copies in `tests/data` (see its README), so each format is covered without the
+/// shared folder: same counts as the README of `../shared/meshes/formats/`.
+#[test]
+fn copies_in_tests_data_load() {
+    for (name, triangles) in [
+        ("platonic_shelf_big_endian.ply", 80),
+        ("icosahedron.ply", 20),
+        ("mesh_with_colors.off", 6),
+        ("BoxInterleaved.glb", 12),
+        ("20mm-xyz-cube.stl", 260),
+    ] {
+        let path = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data")).join(name);
+        let model = load_model(&path, None).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(model.triangle_count(), triangles, "{name}");
+    }
+}

@@ -9,7 +9,7 @@ mod common;
 use base64::Engine;
 use glam::Vec3;
 use std::path::{Path, PathBuf};
-use tileshade::scene::{load_mesh_scene, load_model};
+use tileshade::scene::{load_mesh_scene_with, load_model, MeshSceneOptions, UpAxis};
 use tileshade::{RenderOptions, ShadingModel};
 
 /// Writes a model to a path in one format.
@@ -211,8 +211,14 @@ fn write_glb(m: &Model, path: &Path) {
 
 fn render(path: &Path) -> (Vec<u32>, Vec<u8>) {
     let (w, h) = (160, 120);
-    let (scene, _) = load_mesh_scene(path, ShadingModel::Phong, None, w as f32 / h as f32)
-        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    // The teapot is Y-up; say so, since STL defaults to +Z up.
+    let options = MeshSceneOptions {
+        shading: ShadingModel::Phong,
+        up: Some(UpAxis::PosY),
+        ..MeshSceneOptions::new(w as f32 / h as f32)
+    };
+    let (scene, _) =
+        load_mesh_scene_with(path, &options).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     assert_eq!(scene.triangle_count(), 992, "{}", path.display());
     let mut options = RenderOptions::new(w, h);
     options.keep_visibility = true;

@@ -840,6 +840,22 @@ mod tests {
         parse_scene(text, Path::new("scene.toml"), &root().join("tests/data"))
     }
 
+    #[test]
+    fn other_mesh_formats_load_by_path() {
+        let s = parse(
+            "[[mesh]]\npath = \"icosahedron.ply\"\n[[mesh]]\npath = \"BoxInterleaved.glb\"\nscale = 2\n\
+             [[mesh]]\npath = \"mesh_with_colors.off\"\n[[mesh]]\npath = \"20mm-xyz-cube.stl\"\n",
+        )
+        .expect("scene");
+        assert_eq!(s.scene.triangle_count(), 20 + 12 + 6 + 260);
+        // The GLB's node transform comes after the [[mesh]] scale.
+        let glb = &s.scene.instances[1];
+        let len = glb.object_to_world.transform_vector3(Vec3::X).length();
+        assert!((len - 2.0).abs() < 1e-5, "{:?}", glb.object_to_world);
+        let msg = error("[[mesh]]\npath = \"teapot.3ds\"\n");
+        assert!(msg.contains("teapot.3ds"), "{msg}");
+    }
+
     fn error(text: &str) -> String {
         match parse(text) {
             Ok(_) => panic!("parsed:\n{text}"),

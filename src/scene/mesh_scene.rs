@@ -158,4 +158,18 @@ mod tests {
             assert!(direction_world.dot(to_eye) < 0.0);
         }
     }
+
+    #[test]
+    fn stl_is_z_up_by_default_and_up_is_overridable() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/20mm-xyz-cube.stl");
+        let (scene, _) = load_mesh_scene(&path, ShadingModel::Flat, None, 1.0).expect("stl");
+        assert_eq!(scene.instances[0].object_to_world, UpAxis::PosZ.to_y_up());
+        let options = MeshSceneOptions {
+            up: Some(UpAxis::PosY),
+            ..MeshSceneOptions::new(1.0)
+        };
+        let (scene, _) = load_mesh_scene_with(&path, &options).expect("stl");
+        assert_eq!(scene.instances[0].object_to_world, glam::Mat4::IDENTITY);
+        assert_eq!(default_up(Format::Ply), UpAxis::PosY);
+    }
 }

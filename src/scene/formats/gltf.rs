@@ -334,6 +334,9 @@ fn visit(
             let Some(raw) = read_primitive(&primitive, buffers, shown, &label, notes)? else {
                 continue;
             };
+            if raw.triangles.is_empty() {
+                continue;
+            }
             let material = match primitive.material().index() {
                 Some(i) if i < model.materials.len() => i as u32,
                 _ => default_material(&mut model.materials),

@@ -628,10 +628,16 @@ pub fn parse_ply(bytes: &[u8], shown: &str) -> Result<(RawMesh, Vec<String>)> {
             unused.join(", ")
         ));
     }
+    let dir = std::path::Path::new(shown).parent();
     for t in &header.texture_files {
+        let found = dir.is_some_and(|d| d.join(t).is_file());
+        let state = if found {
+            "is read but textures are not yet rendered"
+        } else {
+            "is missing"
+        };
         warnings.push(format!(
-            "{shown}: texture '{t}' (TextureFile comment) is not yet rendered; the material \
-             colour is used"
+            "{shown}: texture '{t}' (TextureFile comment) {state}; the material colour is used"
         ));
     }
     if let Body::Binary { bytes, pos, .. } = &body {
