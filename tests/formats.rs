@@ -6,7 +6,7 @@
 //! file's triangles filling 0.9 of the image's limiting dimension. Skipped when the folder is absent.
 
 use std::path::PathBuf;
-use tileshade::scene::{load_mesh_scene, load_model};
+use tileshade::scene::{load_mesh_scene_with, load_model, MeshSceneOptions};
 use tileshade::{RenderOptions, ShadingModel, NO_TRIANGLE};
 
 fn formats_dir() -> Option<PathBuf> {
@@ -41,8 +41,11 @@ fn check(rel: &str, triangles: usize, warn: &[&str]) {
         );
     }
     let (w, h) = (64, 48);
-    let (scene, _) =
-        load_mesh_scene(&path, ShadingModel::Phong, None, w as f32 / h as f32).expect("scene");
+    let options = MeshSceneOptions {
+        shading: ShadingModel::Phong,
+        ..MeshSceneOptions::new(w as f32 / h as f32)
+    };
+    let (scene, _) = load_mesh_scene_with(&path, &options).expect("scene");
     assert_eq!(scene.triangle_count(), triangles);
     let mut options = RenderOptions::new(w, h);
     options.keep_visibility = true;

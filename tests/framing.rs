@@ -34,7 +34,7 @@ fn covered_box(vis: &[u32], w: u32) -> (u32, u32, u32, u32) {
 fn scene(path: &Path, aspect: f32, framing: Framing, up: Option<UpAxis>) -> Scene {
     let options = MeshSceneOptions {
         up,
-        framing,
+        framing: Some(framing),
         ..MeshSceneOptions::new(aspect)
     };
     load_mesh_scene_with(path, &options)

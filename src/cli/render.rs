@@ -46,13 +46,13 @@ fn assemble(args: &RenderArgs) -> Result<Assembled> {
             crease_angle_degrees: args.crease_angle,
             aspect,
             up: args.up,
-            framing: scene::Framing::from_flags(
+            framing: Some(scene::Framing::from_flags(
                 args.fill,
                 args.view,
                 args.azimuth,
                 args.elevation,
                 args.fov,
-            ),
+            )),
         };
         let (scene, warnings) = scene::load_mesh_scene_with(path, &options)?;
         camera_is_auto = false;

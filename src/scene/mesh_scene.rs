@@ -2,7 +2,7 @@
 //! default lights and an automatic camera.
 
 use super::formats::Format;
-use super::framing::{frame_camera, Framing, UpAxis};
+use super::framing::{auto_camera, frame_camera, world_bounds, Framing, UpAxis};
 use super::load::load_model;
 use super::types::{Interpolation, Light, LightKind, MeshInstance, Scene, ShadingModel};
 use crate::error::{Error, Result};
@@ -47,7 +47,10 @@ pub struct MeshSceneOptions {
     /// The model axis that points up; `None`: +Z for STL (the 3D-printing and CAD
     /// convention), +Y for every other format.
     pub up: Option<UpAxis>,
-    pub framing: Framing,
+    /// The [`frame_camera`] framing; `None`: the bounding-sphere [`auto_camera`] (what
+    /// [`load_mesh_scene`] keeps, so that the scenes of the tests and benchmarks built
+    /// on it do not change).
+    pub framing: Option<Framing>,
 }
 
 impl MeshSceneOptions {
@@ -58,7 +61,7 @@ impl MeshSceneOptions {
             crease_angle_degrees: None,
             aspect,
             up: None,
-            framing: Framing::default(),
+            framing: Some(Framing::default()),
         }
     }
 }
@@ -71,8 +74,9 @@ pub fn default_up(format: Format) -> UpAxis {
     }
 }
 
-/// [`load_mesh_scene_with`] with `shading`, `crease_angle_degrees`, `aspect` and
-/// otherwise [`MeshSceneOptions::new`].
+/// [`load_mesh_scene_with`] with `shading`, `crease_angle_degrees`, `aspect`, the
+/// bounding-sphere [`auto_camera`] (as before the framing flags) and otherwise
+/// [`MeshSceneOptions::new`].
 pub fn load_mesh_scene(
     path: &Path,
     shading: ShadingModel,
@@ -84,6 +88,7 @@ pub fn load_mesh_scene(
         &MeshSceneOptions {
             shading,
             crease_angle_degrees,
+            framing: None,
             ..MeshSceneOptions::new(aspect)
         },
     )
@@ -91,7 +96,7 @@ pub fn load_mesh_scene(
 
 /// Loads `path` (see [`load_model`]) and builds a scene around it: every mesh placed by
 /// the file's transforms, then turned so that `options.up` becomes +Y, with
-/// `options.shading`; [`default_lights`], [`DEFAULT_AMBIENT`], the [`frame_camera`] of
+/// `options.shading`; [`default_lights`], [`DEFAULT_AMBIENT`], the camera of
 /// `options.framing`, [`DEFAULT_BACKGROUND`], no culling, perspective-correct
 /// interpolation, no depth cue. Returns the loader's warnings.
 pub fn load_mesh_scene_with(
@@ -109,8 +114,11 @@ pub fn load_mesh_scene_with(
             shading: options.shading,
         })
         .collect();
-    let camera = frame_camera(&instances, options.aspect, &options.framing)
-        .ok_or_else(|| Error::load(path.display().to_string(), None, "no vertices"))?;
+    let camera = match &options.framing {
+        Some(framing) => frame_camera(&instances, options.aspect, framing),
+        None => world_bounds(&instances).map(|(lo, hi)| auto_camera(lo, hi, options.aspect)),
+    }
+    .ok_or_else(|| Error::load(path.display().to_string(), None, "no vertices"))?;
     let scene = Scene {
         instances,
         materials: loaded.materials,
@@ -129,7 +137,6 @@ pub fn load_mesh_scene_with(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::framing::world_bounds;
 
     #[test]
     fn teapot_scene_is_framed_and_lit() {
@@ -145,9 +152,7 @@ mod tests {
             .iter()
             .all(|i| i.shading == ShadingModel::Gouraud));
         let (lo, hi) = world_bounds(&scene.instances).expect("bounds");
-        // The target is near the centre (shifted to centre the projected box).
-        let off = (scene.camera.target_world - (lo + hi) * 0.5).length();
-        assert!(off < 0.1 * (hi - lo).length(), "{off}");
+        assert_eq!(scene.camera.target_world, (lo + hi) * 0.5);
         // Both lights come from the camera's side, so the visible side is lit.
         let to_eye = scene.camera.eye_world - scene.camera.target_world;
         for light in &scene.lights {

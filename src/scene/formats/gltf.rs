@@ -146,11 +146,44 @@ fn buffer_data(
     Ok(data)
 }
 
+/// Parses and validates the JSON (and GLB container). The crate's validation indexes
+/// the accessor a primitive's `POSITION` names before checking it exists (a panic on
+/// such a file, found by fuzzing), so attribute accessor indices are checked first.
+fn parse(bytes: &[u8], shown: &str) -> Result<gltf::Gltf> {
+    let invalid = |e: gltf::Error| Error::load(shown, None, format!("not valid glTF 2.0: {e}"));
+    let raw = gltf::Gltf::from_slice_without_validation(bytes).map_err(invalid)?;
+    let json = raw.document.into_json();
+    let accessors = json.accessors.len();
+    for (m, mesh) in json.meshes.iter().enumerate() {
+        for (k, primitive) in mesh.primitives.iter().enumerate() {
+            if let Some(bad) = primitive
+                .attributes
+                .values()
+                .find(|index| index.value() >= accessors)
+            {
+                return Err(Error::load(
+                    shown,
+                    None,
+                    format!(
+                        "not valid glTF 2.0: meshes[{m}].primitives[{k}] names accessor {} \
+                         but there are {accessors}",
+                        bad.value()
+                    ),
+                ));
+            }
+        }
+    }
+    let document = gltf::Document::from_json(json).map_err(invalid)?;
+    Ok(gltf::Gltf {
+        document,
+        blob: raw.blob,
+    })
+}
+
 /// Loads a `.gltf` / `.glb` file already read into `bytes`; `path` locates its buffers.
 pub fn load_gltf(path: &Path, bytes: &[u8]) -> Result<GltfModel> {
     let shown = path.display().to_string();
-    let gltf = gltf::Gltf::from_slice(bytes)
-        .map_err(|e| Error::load(&shown, None, format!("not valid glTF 2.0: {e}")))?;
+    let gltf = parse(bytes, &shown)?;
     let dir = path.parent().unwrap_or(Path::new(""));
     let buffers = gltf
         .buffers()
@@ -478,5 +511,13 @@ mod tests {
             br#"{"asset":{"version":"2.0"},"buffers":[{"byteLength":4,"uri":"nothere.bin"}]}"#;
         let msg = load_gltf(p, json).err().expect("missing").to_string();
         assert!(msg.contains("'nothere.bin' cannot be read"), "{msg}");
+        // Found by fuzzing: a POSITION accessor that does not exist (the crate's own
+        // validation panicked on it).
+        let json = br#"{"asset":{"version":"2.0"},"meshes":[{"primitives":[{"attributes":{"POSITION":2}}]}]}"#;
+        let msg = load_gltf(p, json).err().expect("no accessor").to_string();
+        assert!(
+            msg.contains("meshes[0].primitives[0] names accessor 2 but there are 0"),
+            "{msg}"
+        );
     }
 }
