@@ -268,7 +268,6 @@ fn texture_warning(
 #[derive(Default)]
 struct Notes {
     colours: usize,
-    uvs: usize,
     morph: Vec<String>,
     skipped_modes: Vec<String>,
     cameras: usize,
@@ -313,7 +312,6 @@ impl Notes {
                 "{shown}: {animations} animation(s) ignored (the rest pose is rendered)"
             ));
         }
-        let _ = self.uvs;
         let used: Vec<&str> = gltf.extensions_used().collect();
         if !used.is_empty() {
             warnings.push(format!(
@@ -399,6 +397,42 @@ fn default_material(materials: &mut Vec<Material>) -> u32 {
     (materials.len() - 1) as u32
 }
 
+/// The accessors [`read_primitive`] reads must have the types the glTF spec allows for
+/// them: the crate's readers trust that (`unreachable!` otherwise, found by fuzzing),
+/// and its validation does not check it. Sparse accessors are not supported.
+fn check_accessors(primitive: &gltf::Primitive) -> std::result::Result<(), String> {
+    use gltf::accessor::{DataType as T, Dimensions as D};
+    use gltf::Semantic;
+    let check = |a: gltf::Accessor, what: &str, types: &[T], dims: &[D]| {
+        if a.sparse().is_some() {
+            return Err(format!("{what}: sparse accessors are not supported"));
+        }
+        if !types.contains(&a.data_type()) || !dims.contains(&a.dimensions()) {
+            return Err(format!(
+                "{what}: accessor {} has type {:?} {:?}, which glTF does not allow here",
+                a.index(),
+                a.data_type(),
+                a.dimensions()
+            ));
+        }
+        Ok(())
+    };
+    if let Some(a) = primitive.indices() {
+        check(a, "indices", &[T::U8, T::U16, T::U32], &[D::Scalar])?;
+    }
+    for (semantic, a) in primitive.attributes() {
+        match semantic {
+            Semantic::Positions => check(a, "POSITION", &[T::F32], &[D::Vec3])?,
+            Semantic::Normals => check(a, "NORMAL", &[T::F32], &[D::Vec3])?,
+            Semantic::Colors(0) => {
+                check(a, "COLOR_0", &[T::F32, T::U8, T::U16], &[D::Vec3, D::Vec4])?
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
 fn read_primitive(
     primitive: &gltf::Primitive,
     buffers: &[Vec<u8>],
@@ -415,6 +449,7 @@ fn read_primitive(
         return Ok(None);
     }
     let err = |msg: String| Error::load(shown, None, format!("{label}: {msg}"));
+    check_accessors(primitive).map_err(err)?;
     let reader = primitive.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
     let positions: Vec<Vec3> = reader
         .read_positions()
@@ -465,7 +500,6 @@ fn read_primitive(
         .map(|c| c.into_rgb_f32().map(Vec3::from_array).collect())
         .filter(|c: &Vec<Vec3>| c.len() == nv);
     notes.colours += colors.is_some() as usize;
-    notes.uvs += reader.read_tex_coords(0).is_some() as usize;
     Ok(Some(RawMesh {
         name: String::new(),
         positions,
