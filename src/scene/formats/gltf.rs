@@ -207,7 +207,14 @@ pub fn load_gltf(path: &Path, bytes: &[u8]) -> Result<GltfModel> {
             pbr.roughness_factor(),
         ));
         if let Some(info) = pbr.base_color_texture() {
-            texture_warning(&shown, dir, &name, &info.texture(), &mut model.warnings);
+            texture_warning(
+                &shown,
+                dir,
+                &name,
+                gltf.document.as_json(),
+                &info.texture(),
+                &mut model.warnings,
+            );
         }
     }
     let Some(scene) = gltf.default_scene().or_else(|| gltf.scenes().next()) else {
@@ -232,16 +239,21 @@ pub fn load_gltf(path: &Path, bytes: &[u8]) -> Result<GltfModel> {
     Ok(model)
 }
 
+/// Warns about a base-colour texture: embedded, found or missing. Reads the image's
+/// JSON directly: the crate's `Image::source` unwraps a missing `uri` / `mimeType`
+/// (a panic found by fuzzing).
 fn texture_warning(
     shown: &str,
     dir: &Path,
     material: &str,
+    root: &gltf::json::Root,
     texture: &gltf::Texture,
     warnings: &mut Vec<String>,
 ) {
-    let image = texture.source();
-    match image.source() {
-        gltf::image::Source::Uri { uri, .. } if !uri.starts_with("data:") => {
+    let index = texture.source().index();
+    let uri = root.images.get(index).and_then(|i| i.uri.as_deref());
+    match uri {
+        Some(uri) if !uri.starts_with("data:") => {
             let file = dir.join(percent_decode(uri));
             if file.exists() {
                 warnings.push(format!(
@@ -257,9 +269,8 @@ fn texture_warning(
             }
         }
         _ => warnings.push(format!(
-            "{shown}: material '{material}': embedded baseColorTexture (image {}) is read but \
-             textures are not yet rendered; baseColorFactor is used",
-            image.index()
+            "{shown}: material '{material}': embedded baseColorTexture (image {index}) is read but \
+             textures are not yet rendered; baseColorFactor is used"
         )),
     }
 }
