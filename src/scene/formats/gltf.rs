@@ -564,5 +564,11 @@ mod tests {
             msg.contains("meshes[0].primitives[0] names accessor 2 but there are 0"),
             "{msg}"
         );
+        // Found by fuzzing: an image with neither uri nor bufferView (the crate's
+        // Image::source unwrapped it).
+        let json = br#"{"asset":{"version":"2.0"},"images":[{}],"textures":[{"source":0}],
+"materials":[{"pbrMetallicRoughness":{"baseColorTexture":{"index":0}}}]}"#;
+        let msg = load_gltf(p, json).err().expect("no scene").to_string();
+        assert!(msg.contains("no scene"), "{msg}");
     }
 }
