@@ -1,4 +1,4 @@
-# pip install pyvista   (into a venv: python3 -m venv /work/peers-venv && /work/peers-venv/bin/pip install pyvista)
+# pip install pyvista   (into a venv: python3 -m venv $HOME/.venvs/tileshade-peers && $HOME/.venvs/tileshade-peers/bin/pip install pyvista)
 """Render a tileshade scene file with PyVista/VTK offscreen and time it.
 
     GALLIUM_DRIVER=llvmpipe LP_NUM_THREADS=2 python pyvista_frame.py SCENE.toml \

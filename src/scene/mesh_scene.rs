@@ -1,10 +1,12 @@
-//! A complete default scene around one OBJ file: default lights and an automatic camera.
+//! A complete default scene around one mesh file (any format [`load_model`] reads):
+//! default lights and an automatic camera.
 
-use super::framing::{auto_camera, world_bounds};
-use super::obj::load_obj;
+use super::formats::Format;
+use super::framing::{auto_camera, frame_camera, world_bounds, Framing, UpAxis};
+use super::load::load_model;
 use super::types::{Interpolation, Light, LightKind, MeshInstance, Scene, ShadingModel};
 use crate::error::{Error, Result};
-use glam::{Mat4, Vec3};
+use glam::Vec3;
 use std::path::Path;
 
 /// Ambient intensity `I_a` of [`load_mesh_scene`].
@@ -35,34 +37,94 @@ pub fn default_lights() -> Vec<Light> {
     ]
 }
 
-/// Loads `path` (see [`load_obj`]) and builds a scene around it: every mesh with the
-/// identity transform and `shading`, [`default_lights`], [`DEFAULT_AMBIENT`], the
-/// [`auto_camera`] for `aspect = width / height`, [`DEFAULT_BACKGROUND`], no culling,
-/// perspective-correct interpolation, no depth cue. Returns the loader's warnings.
+/// How [`load_mesh_scene_with`] builds the scene around a mesh file.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MeshSceneOptions {
+    pub shading: ShadingModel,
+    pub crease_angle_degrees: Option<f32>,
+    /// `width / height` of the image.
+    pub aspect: f32,
+    /// The model axis that points up; `None`: +Z for STL (the 3D-printing and CAD
+    /// convention), +Y for every other format.
+    pub up: Option<UpAxis>,
+    /// The [`frame_camera`] framing; `None`: the bounding-sphere [`auto_camera`] (what
+    /// [`load_mesh_scene`] keeps, so that the scenes of the tests and benchmarks built
+    /// on it do not change).
+    pub framing: Option<Framing>,
+}
+
+impl MeshSceneOptions {
+    /// Phong, smooth normals, default up and framing.
+    pub fn new(aspect: f32) -> Self {
+        MeshSceneOptions {
+            shading: ShadingModel::Phong,
+            crease_angle_degrees: None,
+            aspect,
+            up: None,
+            framing: Some(Framing::default()),
+        }
+    }
+}
+
+/// The up axis a format conventionally uses.
+pub fn default_up(format: Format) -> UpAxis {
+    match format {
+        Format::Stl => UpAxis::PosZ,
+        _ => UpAxis::PosY,
+    }
+}
+
+/// [`load_mesh_scene_with`] with `shading`, `crease_angle_degrees`, `aspect`, the
+/// bounding-sphere [`auto_camera`] (as before the framing flags) and otherwise
+/// [`MeshSceneOptions::new`].
 pub fn load_mesh_scene(
     path: &Path,
     shading: ShadingModel,
     crease_angle_degrees: Option<f32>,
     aspect: f32,
 ) -> Result<(Scene, Vec<String>)> {
-    let loaded = load_obj(path, crease_angle_degrees)?;
-    let instances: Vec<MeshInstance> = loaded
-        .meshes
-        .into_iter()
-        .map(|mesh| MeshInstance {
-            mesh,
-            object_to_world: Mat4::IDENTITY,
+    load_mesh_scene_with(
+        path,
+        &MeshSceneOptions {
             shading,
+            crease_angle_degrees,
+            framing: None,
+            ..MeshSceneOptions::new(aspect)
+        },
+    )
+}
+
+/// Loads `path` (see [`load_model`]) and builds a scene around it: every mesh placed by
+/// the file's transforms, then turned so that `options.up` becomes +Y, with
+/// `options.shading`; [`default_lights`], [`DEFAULT_AMBIENT`], the camera of
+/// `options.framing`, [`DEFAULT_BACKGROUND`], no culling, perspective-correct
+/// interpolation, no depth cue. Returns the loader's warnings.
+pub fn load_mesh_scene_with(
+    path: &Path,
+    options: &MeshSceneOptions,
+) -> Result<(Scene, Vec<String>)> {
+    let loaded = load_model(path, options.crease_angle_degrees)?;
+    let up = options.up.unwrap_or(default_up(loaded.format)).to_y_up();
+    let instances: Vec<MeshInstance> = loaded
+        .parts
+        .into_iter()
+        .map(|part| MeshInstance {
+            mesh: part.mesh,
+            object_to_world: up * part.object_to_world,
+            shading: options.shading,
         })
         .collect();
-    let (lo, hi) = world_bounds(&instances)
-        .ok_or_else(|| Error::load(path.display().to_string(), None, "no vertices"))?;
+    let camera = match &options.framing {
+        Some(framing) => frame_camera(&instances, options.aspect, framing),
+        None => world_bounds(&instances).map(|(lo, hi)| auto_camera(lo, hi, options.aspect)),
+    }
+    .ok_or_else(|| Error::load(path.display().to_string(), None, "no vertices"))?;
     let scene = Scene {
         instances,
         materials: loaded.materials,
         lights: default_lights(),
         ambient: DEFAULT_AMBIENT,
-        camera: auto_camera(lo, hi, aspect),
+        camera,
         depth_cue: None,
         background: DEFAULT_BACKGROUND,
         cull_back_faces: false,
@@ -100,5 +162,19 @@ mod tests {
             assert!((direction_world.length() - 1.0).abs() < 1e-6);
             assert!(direction_world.dot(to_eye) < 0.0);
         }
+    }
+
+    #[test]
+    fn stl_is_z_up_by_default_and_up_is_overridable() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/20mm-xyz-cube.stl");
+        let (scene, _) = load_mesh_scene(&path, ShadingModel::Flat, None, 1.0).expect("stl");
+        assert_eq!(scene.instances[0].object_to_world, UpAxis::PosZ.to_y_up());
+        let options = MeshSceneOptions {
+            up: Some(UpAxis::PosY),
+            ..MeshSceneOptions::new(1.0)
+        };
+        let (scene, _) = load_mesh_scene_with(&path, &options).expect("stl");
+        assert_eq!(scene.instances[0].object_to_world, glam::Mat4::IDENTITY);
+        assert_eq!(default_up(Format::Ply), UpAxis::PosY);
     }
 }
