@@ -4,11 +4,13 @@
 //! - [`plan`]: the sweep axes, the presets and the list of cases (no GPU, no files);
 //! - [`scenes`]: the scene of each case (meshes, analytic shapes, light rig, terms);
 //! - [`run`](mod@run): measuring every case (GPU time per pass, wall time, memory, errors);
+//! - [`machine`]: CPU model, flags, clock, lanes and Mesa version of the machine;
 //! - [`results`]: what was measured, as plain data;
 //! - [`report`]: the stdout table, CSV and JSON;
 //! - [`charts`]: PNG charts.
 
 pub mod charts;
+pub mod machine;
 pub mod plan;
 pub mod report;
 pub mod results;

@@ -1,7 +1,7 @@
 //! The report writers: a table for stdout, CSV and JSON files (written atomically).
 
 use super::plan::shading_name;
-use super::results::{CaseResult, ErrorSummary, Report};
+use super::results::{pass_unit, CaseResult, ErrorSummary, Report};
 use crate::error::{Error, Result};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -35,6 +35,19 @@ fn pass_names(report: &Report) -> Vec<String> {
                 if !names.contains(&p.name) {
                     names.push(p.name.clone());
                 }
+            }
+        }
+    }
+    names
+}
+
+/// The compute passes with a per-item cost over all cases, in first-seen order.
+fn cost_names(report: &Report) -> Vec<String> {
+    let mut names: Vec<String> = Vec::new();
+    for c in &report.cases {
+        for p in &c.pass_costs {
+            if !names.contains(&p.name) {
+                names.push(p.name.clone());
             }
         }
     }
@@ -87,6 +100,8 @@ pub fn csv(report: &Report) -> String {
         "specular",
         "attenuation",
         "depth_cue",
+        "vertices",
+        "spec_key",
     ]
     .iter()
     .map(|s| s.to_string())
@@ -111,6 +126,13 @@ pub fn csv(report: &Report) -> String {
     for p in &passes {
         header.push(format!("graphics_pass_{p}_ms"));
     }
+    let costs = cost_names(report);
+    for p in &costs {
+        header.push(format!("compute_pass_{p}_ns_per_{}", pass_unit(p)));
+    }
+    header.push("compute_shade_ns_per_covered_pixel".into());
+    header.push("compute_triangles_in".into());
+    header.push("compute_pixels_shaded".into());
     header.push("gpu_ratio_compute_over_graphics".into());
     header.push("gpu_ratio_compute_over_graphics_draw".into());
     header.push("wall_ratio_compute_over_graphics".into());
@@ -149,6 +171,8 @@ pub fn csv(report: &Report) -> String {
             c.terms.specular.to_string(),
             c.terms.attenuation.to_string(),
             c.terms.depth_cue.to_string(),
+            c.vertices.to_string(),
+            opt(c.spec_key.clone()),
         ];
         for b in [&c.compute, &c.graphics] {
             match b {
@@ -175,6 +199,17 @@ pub fn csv(report: &Report) -> String {
                 );
             }
         }
+        for p in &costs {
+            row.push(optnum(
+                c.pass_costs
+                    .iter()
+                    .find(|q| &q.name == p)
+                    .map(|q| q.ns_per_item),
+            ));
+        }
+        row.push(optnum(c.shade_ns_per_covered_pixel));
+        row.push(opt(c.compute.as_ref().and_then(|b| b.triangles_in)));
+        row.push(opt(c.compute.as_ref().and_then(|b| b.pixels_shaded)));
         row.push(optnum(c.gpu_ratio));
         row.push(optnum(c.gpu_ratio_draw_only));
         row.push(optnum(c.wall_ratio));
@@ -216,6 +251,65 @@ fn ms(v: Option<f64>) -> String {
         }
         _ => String::from("-"),
     }
+}
+
+/// Nanoseconds with three significant digits (at least two decimals below 1).
+fn ns(v: Option<f64>) -> String {
+    match v {
+        Some(v) if v.is_finite() => {
+            if v >= 100.0 {
+                format!("{v:.0}")
+            } else if v >= 10.0 {
+                format!("{v:.1}")
+            } else if v >= 0.1 {
+                format!("{v:.2}")
+            } else {
+                format!("{v:.3}")
+            }
+        }
+        _ => String::from("-"),
+    }
+}
+
+/// Fixed-width lines: the first and last columns left-aligned, the others right-aligned.
+fn grid(header: &[String], rows: &[Vec<String>]) -> String {
+    let columns = header.len();
+    let widths: Vec<usize> = (0..columns)
+        .map(|i| {
+            rows.iter()
+                .filter_map(|r| r.get(i))
+                .map(|c| c.chars().count())
+                .chain(std::iter::once(header[i].chars().count()))
+                .max()
+                .unwrap_or(0)
+        })
+        .collect();
+    let line = |cells: &[String]| -> String {
+        let mut s = String::new();
+        for (i, cell) in cells.iter().enumerate() {
+            let pad = widths
+                .get(i)
+                .copied()
+                .unwrap_or(0)
+                .saturating_sub(cell.chars().count());
+            if i == 0 || i + 1 == columns {
+                s.push_str(cell);
+                s.push_str(&" ".repeat(pad));
+            } else {
+                s.push_str(&" ".repeat(pad));
+                s.push_str(cell);
+            }
+            s.push_str("  ");
+        }
+        s.trim_end().to_string()
+    };
+    let mut out = line(header);
+    out.push('\n');
+    for r in rows {
+        out.push_str(&line(r));
+        out.push('\n');
+    }
+    out
 }
 
 fn err_cell(e: &Option<ErrorSummary>) -> String {
@@ -273,31 +367,6 @@ pub fn table(report: &Report) -> String {
     .map(|s| s.to_string())
     .collect();
     let rows: Vec<Vec<String>> = report.cases.iter().map(table_row).collect();
-    let columns = header.len();
-    let widths: Vec<usize> = (0..columns)
-        .map(|i| {
-            rows.iter()
-                .map(|r| r[i].chars().count())
-                .chain(std::iter::once(header[i].chars().count()))
-                .max()
-                .unwrap_or(0)
-        })
-        .collect();
-    let line = |cells: &[String]| -> String {
-        let mut s = String::new();
-        for (i, cell) in cells.iter().enumerate() {
-            let pad = widths[i].saturating_sub(cell.chars().count());
-            if i == 0 || i + 1 == columns {
-                s.push_str(cell);
-                s.push_str(&" ".repeat(pad));
-            } else {
-                s.push_str(&" ".repeat(pad));
-                s.push_str(cell);
-            }
-            s.push_str("  ");
-        }
-        s.trim_end().to_string()
-    };
     let info = &report.info;
     let mut out = String::new();
     let _ = writeln!(
@@ -316,11 +385,51 @@ pub fn table(report: &Report) -> String {
         info.cpu_model,
         info.total_seconds
     );
-    out.push_str(&line(&header));
-    out.push('\n');
-    for r in &rows {
-        out.push_str(&line(r));
-        out.push('\n');
+    let m = &info.machine;
+    let _ = writeln!(
+        out,
+        "machine: {} ({} cores, {}), Mesa {}, {}; lane-op rate {}",
+        info.cpu_model,
+        m.cores,
+        m.cpu_mhz
+            .map(|v| format!("{v:.0} MHz"))
+            .unwrap_or_else(|| String::from("clock unknown")),
+        m.mesa_version.as_deref().unwrap_or("unknown"),
+        info.date,
+        m.lane_ops_summary()
+    );
+    out.push_str(&grid(&header, &rows));
+    let costs = cost_names(report);
+    if !costs.is_empty() {
+        let mut header: Vec<String> = vec![String::from("per-pass cost, ns per item")];
+        header.extend(costs.iter().map(|p| {
+            let unit = match pass_unit(p) {
+                "vertex" => "/vtx",
+                "pixel" => "/px",
+                _ => "/tri",
+            };
+            format!("{p}{unit}")
+        }));
+        header.push(String::from("shade/covered px"));
+        header.push(String::new());
+        let rows: Vec<Vec<String>> = report
+            .cases
+            .iter()
+            .filter(|c| !c.pass_costs.is_empty())
+            .map(|c| {
+                let mut row = vec![c.id.clone()];
+                row.extend(costs.iter().map(|p| {
+                    ns(c.pass_costs
+                        .iter()
+                        .find(|q| &q.name == p)
+                        .map(|q| q.ns_per_item))
+                }));
+                row.push(ns(c.shade_ns_per_covered_pixel));
+                row.push(String::new());
+                row
+            })
+            .collect();
+        out.push_str(&grid(&header, &rows));
     }
     let _ = writeln!(
         out,
@@ -335,7 +444,43 @@ pub fn table(report: &Report) -> String {
     out
 }
 
-/// Writes `results.csv` and `results.json` into `dir` (created when missing); returns
+/// `machine.txt`: the machine and run the CSV's rows were measured on, `key: value` lines.
+pub fn machine_text(report: &Report) -> String {
+    let info = &report.info;
+    let m = &info.machine;
+    let or_unknown = |v: Option<String>| v.unwrap_or_else(|| String::from("unknown"));
+    let lines = [
+        ("date", info.date.clone()),
+        ("cpu model", info.cpu_model.clone()),
+        ("cores (nproc)", m.cores.to_string()),
+        (
+            "cpu MHz (first core)",
+            or_unknown(m.cpu_mhz.map(|v| format!("{v:.3}"))),
+        ),
+        ("device", info.compute_device.clone()),
+        (
+            "simd lanes (32-bit)",
+            or_unknown(m.simd_lanes.map(|v| v.to_string())),
+        ),
+        (
+            "lane-ops/s",
+            or_unknown(m.lane_ops_per_second.map(|v| format!("{v:.4e}"))),
+        ),
+        ("mesa-vulkan-drivers", or_unknown(m.mesa_version.clone())),
+        ("graphics device", or_unknown(info.graphics_device.clone())),
+        ("LP_NUM_THREADS", or_unknown(info.lp_num_threads.clone())),
+        ("build", info.build.clone()),
+        ("preset", info.preset.clone()),
+        ("cpu flags", m.cpu_flags.clone()),
+    ];
+    let mut out = String::new();
+    for (k, v) in lines {
+        let _ = writeln!(out, "{k}: {v}");
+    }
+    out
+}
+
+/// Writes `results.csv`, `results.json` and `machine.txt` into `dir` (created when missing); returns
 /// their paths.
 pub fn write_files(report: &Report, dir: &Path) -> Result<Vec<std::path::PathBuf>> {
     std::fs::create_dir_all(dir).map_err(|source| Error::Io {
@@ -344,9 +489,11 @@ pub fn write_files(report: &Report, dir: &Path) -> Result<Vec<std::path::PathBuf
     })?;
     let csv_path = dir.join("results.csv");
     let json_path = dir.join("results.json");
+    let machine_path = dir.join("machine.txt");
     write_atomically(&csv_path, csv(report).as_bytes())?;
     write_atomically(&json_path, json(report)?.as_bytes())?;
-    Ok(vec![csv_path, json_path])
+    write_atomically(&machine_path, machine_text(report).as_bytes())?;
+    Ok(vec![csv_path, json_path, machine_path])
 }
 
 #[cfg(test)]
@@ -374,13 +521,23 @@ pub(crate) mod tests {
             host_overhead_ms: 2.0 * scale,
             gpu_buffer_bytes: Some(1 << 20),
             pixels_shaded: Some(1000),
+            triangles_in: None,
         };
         let results = cases
             .iter()
             .enumerate()
             .map(|(i, case): (usize, &Case)| {
                 let mut r = CaseResult::empty(case, 100 * (i as u64 + 1));
-                r.compute = Some(backend(1.0 + i as f64));
+                let compute = backend(1.0 + i as f64);
+                r.vertices = 50 * (i as u64 + 1);
+                (r.pass_costs, r.shade_ns_per_covered_pixel) =
+                    crate::bench::results::pass_costs(&compute, r.vertices, r.triangles, r.pixels);
+                r.spec_key = Some(format!(
+                    "models={} lights={} att=1 spec=1 cue=1 affine=0 cull=0",
+                    shading_name(case.shading),
+                    case.lights
+                ));
+                r.compute = Some(compute);
                 r.graphics = Some(backend(0.5 + i as f64));
                 r.gpu_ratio = Some(1.5);
                 if case.scene.is_analytic() {
@@ -412,6 +569,14 @@ pub(crate) mod tests {
             ..Report::default()
         };
         report.info.preset = "quick".into();
+        report.info.cpu_model = "Test CPU".into();
+        report.info.compute_device = "llvmpipe (LLVM 15.0.6, 256 bits)".into();
+        report.info.machine = crate::bench::machine::Machine::from_parts(
+            "model name\t: Test CPU\ncpu MHz\t\t: 2000.000\nflags\t\t: sse2 avx2\n",
+            "",
+            2,
+            &report.info.compute_device,
+        );
         report.info.notes.push("a note, with a comma".into());
         report.cases[1]
             .errors
@@ -449,6 +614,28 @@ pub(crate) mod tests {
             .position(|h| *h == "implementation_error_psnr_db")
             .unwrap_or(0);
         assert_eq!(first[psnr], "inf");
+        // Case 0: shade 1 ms over its pixels and over 1000 covered pixels (1 ms / 1000 =
+        // 1000 ns); raster 1 ms over the pixels.
+        let col = |name: &str| {
+            header
+                .iter()
+                .position(|h| *h == name)
+                .unwrap_or_else(|| panic!("no column {name}"))
+        };
+        let c0 = &report.cases[0];
+        assert_eq!(
+            first[col("compute_shade_ns_per_covered_pixel")],
+            "1000.000000"
+        );
+        assert_eq!(
+            first[col("compute_pass_raster_ns_per_pixel")],
+            num(1e6 / c0.pixels as f64)
+        );
+        assert_eq!(first[col("vertices")], "50");
+        assert_eq!(
+            first[col("spec_key")],
+            "models=flat lights=2 att=1 spec=1 cue=1 affine=0 cull=0"
+        );
         // The quoted error field keeps its commas and quotes.
         assert!(lines[2].ends_with("\"graphics: failed, \"\"badly\"\"\""));
     }
@@ -465,6 +652,15 @@ pub(crate) mod tests {
         assert_eq!(cases[0]["compute"]["gpu_ms"]["median"], 2.0);
         assert!(cases[0]["implementation_error"]["psnr_db"].is_null());
         assert_eq!(value["info"]["preset"], "quick");
+        assert_eq!(value["info"]["machine"]["simd_lanes"], 8);
+        assert_eq!(value["info"]["machine"]["lane_ops_per_second"], 32e9);
+        assert_eq!(value["info"]["machine"]["cpu_flags"], "sse2 avx2");
+        assert_eq!(cases[0]["pass_costs"][1]["name"], "shade");
+        assert_eq!(cases[0]["pass_costs"][1]["per"], "pixel");
+        assert_eq!(cases[0]["shade_ns_per_covered_pixel"], 1000.0);
+        assert!(cases[0]["spec_key"]
+            .as_str()
+            .is_some_and(|k| k.starts_with("models=flat ")));
     }
 
     #[test]
@@ -472,16 +668,44 @@ pub(crate) mod tests {
         let report = sample_report();
         let text = table(&report);
         let lines: Vec<&str> = text.lines().collect();
-        assert!(lines[1].starts_with("case"));
-        assert!(lines[1].contains("ratio"));
-        let row = lines[2];
+        assert!(lines[1].starts_with("machine: Test CPU (2 cores, 2000 MHz)"));
+        assert!(lines[1].ends_with("2 cores × 8 lanes × 2000 MHz = 32.0 G lane-ops/s"));
+        assert!(lines[2].starts_with("case"));
+        assert!(lines[2].contains("ratio"));
+        let row = lines[3];
         assert!(row.starts_with(&report.cases[0].id));
         assert!(row.contains("1.50"));
-        assert!(lines[3].contains("FAILED: graphics"));
+        assert!(lines[4].contains("FAILED: graphics"));
         // Right-aligned numeric columns end at the same character position.
         let end_of = |line: &str, needle: &str| line.find(needle).map(|i| i + needle.len());
-        assert_eq!(end_of(lines[1], "ratio"), end_of(lines[2], "1.50"));
+        assert_eq!(end_of(lines[2], "ratio"), end_of(lines[3], "1.50"));
+        // The per-pass cost table: one row per case, shade per covered pixel 1000 ns for
+        // case 0 (1 ms / 1000 pixels), right-aligned under its header.
+        let cost = 3 + report.cases.len();
+        assert!(lines[cost].starts_with("per-pass cost, ns per item"));
+        assert!(lines[cost].contains("raster/px"));
+        assert!(lines[cost + 1].starts_with(&report.cases[0].id));
+        assert_eq!(
+            end_of(lines[cost], "shade/covered px"),
+            end_of(lines[cost + 1], "1000")
+        );
         assert!(text.contains("note: a note, with a comma"));
+    }
+
+    #[test]
+    fn machine_file_records_the_machine() {
+        let mut report = sample_report();
+        report.info.date = "2026-12-16T03:00:00Z".into();
+        let text = machine_text(&report);
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines[0], "date: 2026-12-16T03:00:00Z");
+        assert_eq!(lines[1], "cpu model: Test CPU");
+        assert_eq!(lines[2], "cores (nproc): 2");
+        assert!(lines.contains(&"device: llvmpipe (LLVM 15.0.6, 256 bits)"));
+        assert!(lines.contains(&"simd lanes (32-bit): 8"));
+        assert!(lines.contains(&"lane-ops/s: 3.2000e10"));
+        assert!(lines.contains(&"mesa-vulkan-drivers: unknown"));
+        assert_eq!(lines.last(), Some(&"cpu flags: sse2 avx2"));
     }
 
     #[test]

@@ -1,5 +1,6 @@
 //! What a benchmark run found: plain data, written by the report writers and charts.
 
+use super::machine::Machine;
 use super::plan::{Case, Terms};
 use crate::metrics::Metrics;
 use crate::scene::ShadingModel;
@@ -66,6 +67,68 @@ pub struct BackendResult {
     /// Bytes of GPU buffers of one frame (when the backend reports them).
     pub gpu_buffer_bytes: Option<u64>,
     pub pixels_shaded: Option<u64>,
+    /// Triangles the frame took in (compute backend's `FrameStats::triangles_in`).
+    pub triangles_in: Option<u64>,
+}
+
+/// One compute pass's median time divided by the items it works on.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PassCost {
+    pub name: String,
+    /// What the time is divided by: `vertex`, `triangle` (input triangles) or `pixel`
+    /// (image pixels).
+    pub per: &'static str,
+    pub items: u64,
+    /// Median pass time in nanoseconds / `items`.
+    pub ns_per_item: f64,
+}
+
+/// What a compute pass's time is divided by: vertices for `vertex`; image pixels for
+/// `clear`, `raster` and `shade`; input triangles for the others (`setup`, `clip`,
+/// `bin_count`, `bin_scan`, `bin_scatter`).
+pub fn pass_unit(name: &str) -> &'static str {
+    match name {
+        "vertex" => "vertex",
+        "clear" | "raster" | "shade" => "pixel",
+        _ => "triangle",
+    }
+}
+
+/// Median ns per item of every pass of `b`, and of `shade` per covered pixel
+/// (`pixels_shaded`). Passes with no items are left out.
+pub fn pass_costs(
+    b: &BackendResult,
+    vertices: u64,
+    triangles: u64,
+    pixels: u64,
+) -> (Vec<PassCost>, Option<f64>) {
+    let triangles = b.triangles_in.unwrap_or(triangles);
+    let costs = b
+        .passes
+        .iter()
+        .filter_map(|p| {
+            let per = pass_unit(&p.name);
+            let items = match per {
+                "vertex" => vertices,
+                "pixel" => pixels,
+                _ => triangles,
+            };
+            (items > 0 && p.ms.median.is_finite()).then(|| PassCost {
+                name: p.name.clone(),
+                per,
+                items,
+                ns_per_item: p.ms.median * 1e6 / items as f64,
+            })
+        })
+        .collect();
+    let covered = b
+        .passes
+        .iter()
+        .find(|p| p.name == "shade")
+        .zip(b.pixels_shaded.filter(|&n| n > 0))
+        .map(|(p, n)| p.ms.median * 1e6 / n as f64)
+        .filter(|v| v.is_finite());
+    (costs, covered)
 }
 
 /// The error of one image against another (see [`crate::metrics`]).
@@ -107,6 +170,8 @@ pub struct CaseResult {
     pub scene: String,
     pub analytic: bool,
     pub triangles: u64,
+    /// Vertices of the scene's meshes (what the `vertex` pass transforms).
+    pub vertices: u64,
     pub shading: ShadingModel,
     pub width: u32,
     pub height: u32,
@@ -116,6 +181,13 @@ pub struct CaseResult {
     /// `None` when the case could not be rendered (see `errors`).
     pub compute: Option<BackendResult>,
     pub graphics: Option<BackendResult>,
+    /// The compute passes' median time per item (see [`pass_unit`]).
+    pub pass_costs: Vec<PassCost>,
+    /// The compute `shade` pass's median ns per covered (shaded) pixel.
+    pub shade_ns_per_covered_pixel: Option<f64>,
+    /// The compute kernels' specialization of this case's scene (see
+    /// [`super::scenes::spec_key`]).
+    pub spec_key: Option<String>,
     /// compute / graphics of the median GPU times.
     pub gpu_ratio: Option<f64>,
     /// compute / graphics of the median GPU times, the graphics side without its
@@ -153,6 +225,7 @@ impl CaseResult {
             scene: case.scene.to_string(),
             analytic: case.scene.is_analytic(),
             triangles,
+            vertices: 0,
             shading: case.shading,
             width: case.width,
             height: case.height,
@@ -161,6 +234,9 @@ impl CaseResult {
             terms: case.terms,
             compute: None,
             graphics: None,
+            pass_costs: Vec::new(),
+            shade_ns_per_covered_pixel: None,
+            spec_key: None,
             gpu_ratio: None,
             gpu_ratio_draw_only: None,
             wall_ratio: None,
@@ -194,6 +270,8 @@ pub struct RunInfo {
     pub reference_max_pixels: u64,
     pub cpu_cores: usize,
     pub cpu_model: String,
+    /// CPU flags, clock, SIMD lanes, lane-operation rate and Mesa version.
+    pub machine: Machine,
     pub lp_num_threads: Option<String>,
     pub build: String,
     pub total_seconds: f64,
@@ -208,4 +286,56 @@ pub struct RunInfo {
 pub struct Report {
     pub info: RunInfo,
     pub cases: Vec<CaseResult>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pass_costs_divide_by_their_items() {
+        let pass = |name: &str, ms: f64| PassSpread {
+            name: name.into(),
+            ms: Spread::of(&[ms]),
+        };
+        let b = BackendResult {
+            passes: vec![
+                pass("vertex", 1.0),
+                pass("setup", 2.0),
+                pass("bin_scan", 0.5),
+                pass("clear", 0.1),
+                pass("shade", 4.0),
+            ],
+            pixels_shaded: Some(2_000),
+            triangles_in: Some(4_000),
+            ..BackendResult::default()
+        };
+        // 1 ms over 500 vertices = 2000 ns; 2 ms over 4000 triangles (triangles_in wins
+        // over the scene's count) = 500 ns; 4 ms over 10,000 pixels = 400 ns, over 2000
+        // covered ones = 2000 ns.
+        let (costs, covered) = pass_costs(&b, 500, 999, 10_000);
+        let got: Vec<(&str, &str, u64, f64)> = costs
+            .iter()
+            .map(|c| (c.name.as_str(), c.per, c.items, c.ns_per_item))
+            .collect();
+        assert_eq!(
+            got,
+            [
+                ("vertex", "vertex", 500, 2000.0),
+                ("setup", "triangle", 4000, 500.0),
+                ("bin_scan", "triangle", 4000, 125.0),
+                ("clear", "pixel", 10_000, 10.0),
+                ("shade", "pixel", 10_000, 400.0),
+            ]
+        );
+        assert_eq!(covered, Some(2000.0));
+        // Nothing covered, no vertices: those costs are left out.
+        let empty = BackendResult {
+            pixels_shaded: Some(0),
+            ..b
+        };
+        let (costs, covered) = pass_costs(&empty, 0, 10, 10);
+        assert!(costs.iter().all(|c| c.name != "vertex"));
+        assert_eq!(covered, None);
+    }
 }

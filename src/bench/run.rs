@@ -6,12 +6,14 @@
 //! linear colour and visibility, compared with the analytic truth (analytic cases) and
 //! the f64 reference (cases within the reference thresholds, rendered once per case).
 
+use super::machine::Machine;
 use super::plan::{Case, SceneSpec, Sweep};
+use super::results::pass_costs;
 use super::results::{
     BackendResult, CaseResult, ErrorSummary, PassSpread, Report, RunInfo, Spread,
 };
-use super::scenes::SceneBuilder;
-use crate::backend::{self, Backend, BackendConfig, BackendKind, RenderStats};
+use super::scenes::{scene_spec_key, SceneBuilder};
+use crate::backend::{self, Backend, BackendConfig, BackendKind, BackendStats, RenderStats};
 use crate::error::{Error, Result};
 use crate::frame::{Frame, RenderOptions};
 use std::path::PathBuf;
@@ -155,6 +157,10 @@ pub fn summarize(runs: &[RenderStats]) -> BackendResult {
         wall_ms,
         gpu_buffer_bytes: runs.last().and_then(|r| r.gpu_buffer_bytes),
         pixels_shaded: runs.last().and_then(|r| r.pixels_shaded),
+        triangles_in: runs.last().and_then(|r| match &r.detail {
+            BackendStats::Compute(f) => Some(f.triangles_in),
+            _ => None,
+        }),
     }
 }
 
@@ -184,18 +190,6 @@ pub fn utc_date(unix_seconds: u64) -> String {
         secs / 60 % 60,
         secs % 60
     )
-}
-
-fn cpu_model() -> String {
-    std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|t| {
-            t.lines()
-                .find(|l| l.starts_with("model name"))
-                .and_then(|l| l.split_once(':'))
-                .map(|(_, v)| v.trim().to_string())
-        })
-        .unwrap_or_else(|| String::from("unknown"))
 }
 
 fn progress_bar(len: usize, show: bool) -> indicatif::ProgressBar {
@@ -283,6 +277,12 @@ pub fn run(config: &RunConfig) -> Result<Report> {
         };
         let triangles = built.scene.triangle_count() as u64;
         let mut r = CaseResult::empty(case, triangles);
+        r.vertices = built
+            .scene
+            .instances
+            .iter()
+            .map(|i| i.mesh.positions_object.len() as u64)
+            .sum();
         r.peak_rss_per_case = per_case_rss;
 
         let compute_frame = match measure(compute.as_mut(), &built.scene, case, sweep.frames) {
@@ -308,6 +308,10 @@ pub fn run(config: &RunConfig) -> Result<Report> {
             },
             None => None,
         };
+        if let Some(c) = &r.compute {
+            (r.pass_costs, r.shade_ns_per_covered_pixel) =
+                pass_costs(c, r.vertices, triangles, case.pixels());
+        }
         if let (Some(c), Some(g)) = (&r.compute, &r.graphics) {
             r.gpu_ratio = Some(c.gpu_ms.median / g.gpu_ms.median).filter(|x| x.is_finite());
             r.wall_ratio = Some(c.wall_ms.median / g.wall_ms.median).filter(|x| x.is_finite());
@@ -348,6 +352,11 @@ pub fn run(config: &RunConfig) -> Result<Report> {
             }
         }
         r.peak_rss_bytes = proc_status_bytes("VmHWM");
+        // After the peak RSS is read: the key builds the scene's arrays once more.
+        match scene_spec_key(&built.scene, case.width, case.height) {
+            Ok(key) => r.spec_key = Some(key),
+            Err(e) => r.errors.push(format!("specialization key: {e}")),
+        }
         results.push(r);
         bar.inc(1);
     }
@@ -376,6 +385,18 @@ pub fn run(config: &RunConfig) -> Result<Report> {
              analytic::tessellate; model error = compute vs the ray-cast truth",
         ));
     }
+    let machine = Machine::detect(compute.device());
+    notes.push(format!(
+        "per-pass cost: median pass time / items (vertex: ns per vertex; setup, clip, bin_*: \
+         ns per input triangle; clear, raster, shade: ns per image pixel; shade also per \
+         covered pixel); lane-op rate {} (cores × 32-bit SIMD lanes of the device name × \
+         cpu MHz of the first core): 1 ns per item = {} lane-ops per item at that rate",
+        machine.lane_ops_summary(),
+        machine
+            .lane_ops_per_second
+            .map(|r| format!("{:.1}", r / 1e9))
+            .unwrap_or_else(|| String::from("?"))
+    ));
     let info = RunInfo {
         date: utc_date(
             std::time::SystemTime::now()
@@ -395,7 +416,8 @@ pub fn run(config: &RunConfig) -> Result<Report> {
         cpu_cores: std::thread::available_parallelism()
             .map(|n| n.get())
             .unwrap_or(1),
-        cpu_model: cpu_model(),
+        cpu_model: machine.cpu_model.clone(),
+        machine,
         lp_num_threads: std::env::var("LP_NUM_THREADS").ok(),
         build: String::from(if cfg!(debug_assertions) {
             "debug"
@@ -448,6 +470,13 @@ mod tests {
         assert_eq!(s.wall_ms.median, 7.0);
         assert_eq!(s.host_overhead_ms, 2.0);
         assert_eq!(s.gpu_buffer_bytes, Some(4096));
+        assert_eq!(s.triangles_in, None);
+        let mut compute = run(1.0, 1.0, 3.0);
+        compute.detail = crate::backend::BackendStats::Compute(crate::raster::FrameStats {
+            triangles_in: 321,
+            ..Default::default()
+        });
+        assert_eq!(summarize(&[compute]).triangles_in, Some(321));
         let spread = Spread::of(&[0.0, 10.0]);
         assert_eq!((spread.p10, spread.p90, spread.median), (1.0, 9.0, 5.0));
     }

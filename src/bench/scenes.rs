@@ -15,9 +15,11 @@
 //!   (front plane at its near side, back plane at its far side, `s_b = 0.3`, towards the
 //!   background colour).
 
-use super::plan::{Case, SceneSpec, Shape, Terms};
+use super::plan::{shading_name, Case, SceneSpec, Shape, Terms};
 use crate::analytic::{AnalyticScene, AnalyticSurface};
 use crate::error::{Error, Result};
+use crate::frame::RenderOptions;
+use crate::raster::{SceneData, SceneFeatures};
 use crate::scene::{
     auto_camera, load_mesh_scene, load_scene_file, world_bounds, Camera, DepthCue, Light,
     LightKind, Material, Scene, ShadingModel,
@@ -52,6 +54,42 @@ pub fn scene_file_case(path: &Path) -> Result<Case> {
             depth_cue: scene.depth_cue.is_some(),
         },
     })
+}
+
+/// The compute kernels' specialization key of `scene` at `width × height`, from the same
+/// [`SceneFeatures`] the compute backend specialises on (the timed frames keep neither
+/// linear colour nor coverage counts): e.g. `models=phong lights=1 att=0 spec=1 cue=0
+/// affine=0 cull=0`.
+pub fn scene_spec_key(scene: &Scene, width: u32, height: u32) -> Result<String> {
+    let data = SceneData::new(scene, &RenderOptions::new(width, height))?;
+    Ok(spec_key(&data.features))
+}
+
+/// The compact string of [`scene_spec_key`] for `features`.
+pub fn spec_key(f: &SceneFeatures) -> String {
+    let models: Vec<&str> = [
+        ShadingModel::Flat,
+        ShadingModel::Gouraud,
+        ShadingModel::Phong,
+    ]
+    .into_iter()
+    .filter(|m| f.shading_mask & (1 << m.index()) != 0)
+    .map(shading_name)
+    .collect();
+    format!(
+        "models={} lights={} att={} spec={} cue={} affine={} cull={}",
+        if models.is_empty() {
+            String::from("none")
+        } else {
+            models.join("+")
+        },
+        f.num_lights,
+        u8::from(f.attenuation),
+        u8::from(f.specular),
+        u8::from(f.depth_cue),
+        u8::from(f.affine),
+        u8::from(f.cull_back)
+    )
 }
 
 /// The scenes of one case.
@@ -260,5 +298,58 @@ impl SceneBuilder {
                 })
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spec_keys_name_every_feature() {
+        let f = SceneFeatures {
+            shading_mask: (1 << ShadingModel::Flat.index()) | (1 << ShadingModel::Phong.index()),
+            num_lights: 3,
+            attenuation: true,
+            specular: false,
+            depth_cue: true,
+            affine: false,
+            cull_back: true,
+            ..SceneFeatures::default()
+        };
+        assert_eq!(
+            spec_key(&f),
+            "models=flat+phong lights=3 att=1 spec=0 cue=1 affine=0 cull=1"
+        );
+        assert_eq!(
+            spec_key(&SceneFeatures::default()),
+            "models=none lights=0 att=0 spec=0 cue=0 affine=0 cull=0"
+        );
+    }
+
+    #[test]
+    fn spec_key_of_a_bench_case_follows_its_terms() {
+        let case = Case {
+            scene: SceneSpec::Analytic {
+                shape: Shape::Sphere,
+                triangles: 200,
+            },
+            shading: ShadingModel::Gouraud,
+            width: 32,
+            height: 24,
+            lights: 2,
+            terms: Terms {
+                specular: false,
+                attenuation: true,
+                depth_cue: false,
+            },
+        };
+        let mut builder = SceneBuilder::new(Path::new("/nonexistent"));
+        let built = builder.build(&case).expect("analytic scenes need no files");
+        let key = scene_spec_key(&built.scene, 32, 24).expect("key");
+        assert_eq!(
+            key,
+            "models=gouraud lights=2 att=1 spec=0 cue=0 affine=0 cull=0"
+        );
     }
 }
