@@ -136,16 +136,68 @@ fn log_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo / 1.2, hi * 1.2)
 }
 
+/// The marker of a series' points.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Marker {
+    Circle,
+    Square,
+    Triangle,
+}
+
 /// One series on a log–log chart.
 struct Series {
     /// Legend entry (none for the second and later series of a group).
     label: Option<String>,
     colour: RGBColor,
     dashed: bool,
-    /// Join the points (in order of x) with a line.
+    marker: Marker,
+    /// Join the points with a line: in order of x, or in the given order with `in_order`.
     connect: bool,
+    in_order: bool,
     points: Vec<(f64, f64)>,
+    /// Text next to each point (empty: none).
+    point_labels: Vec<String>,
 }
+
+impl Series {
+    /// A series joined in order of x, circles (solid) or triangles (dashed), no point labels.
+    fn plain(
+        label: Option<String>,
+        colour: RGBColor,
+        dashed: bool,
+        connect: bool,
+        points: Vec<(f64, f64)>,
+    ) -> Series {
+        Series {
+            label,
+            colour,
+            dashed,
+            marker: if dashed {
+                Marker::Triangle
+            } else {
+                Marker::Circle
+            },
+            connect,
+            in_order: false,
+            points,
+            point_labels: Vec::new(),
+        }
+    }
+}
+
+/// A vertical dashed line across a chart at `x`, labelled (a peer renderer's time).
+#[derive(Clone, Debug, PartialEq)]
+pub struct VLine {
+    pub x: f64,
+    pub label: String,
+}
+
+const VLINE_COLOURS: [RGBColor; 4] = [
+    RGBColor(120, 60, 160),
+    RGBColor(200, 120, 0),
+    RGBColor(0, 130, 130),
+    RGBColor(90, 90, 90),
+];
 
 /// A compact tick label: 1k, 20k, 2M for large values, no trailing zeros otherwise.
 fn tick(v: f64) -> String {
@@ -168,18 +220,29 @@ fn tick(v: f64) -> String {
     }
 }
 
+/// A chart's title and axis descriptions.
+struct Titles<'a> {
+    title: &'a str,
+    x_desc: &'a str,
+    y_desc: &'a str,
+}
+
 fn loglog_chart(
     path: &Path,
-    title: &str,
-    x_desc: &str,
-    y_desc: &str,
+    titles: Titles<'_>,
     series: &[Series],
     front: &[(f64, f64)],
+    vlines: &[VLine],
     legend_at: SeriesLabelPosition,
 ) -> Result<()> {
+    let Titles {
+        title,
+        x_desc,
+        y_desc,
+    } = titles;
     let text = font_available();
     let all = || series.iter().flat_map(|s| s.points.iter());
-    let (x0, x1) = log_range(all().map(|p| p.0));
+    let (x0, x1) = log_range(all().map(|p| p.0).chain(vlines.iter().map(|v| v.x)));
     let (y0, y1) = log_range(all().map(|p| p.1));
     render_png(path, (960, 600), |root| {
         let e = |err: &dyn std::fmt::Display| chart_error(path, err);
@@ -199,6 +262,8 @@ fn loglog_chart(
                 .configure_mesh()
                 .x_desc(x_desc)
                 .y_desc(y_desc)
+                .x_labels(12)
+                .y_labels(12)
                 .x_label_formatter(&|v| tick(*v))
                 .y_label_formatter(&|v| tick(*v))
                 .label_style((FONT, 14))
@@ -206,9 +271,18 @@ fn loglog_chart(
                 .map_err(|x| e(&x))?;
         }
         for s in series {
-            let mut points = s.points.clone();
-            points.retain(|p| p.0 > 0.0 && p.1 > 0.0 && p.0.is_finite() && p.1.is_finite());
-            points.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let ok = |p: &(f64, f64)| p.0 > 0.0 && p.1 > 0.0 && p.0.is_finite() && p.1.is_finite();
+            let labelled: Vec<((f64, f64), String)> = s
+                .points
+                .iter()
+                .enumerate()
+                .filter(|(_, p)| ok(p))
+                .map(|(i, &p)| (p, s.point_labels.get(i).cloned().unwrap_or_default()))
+                .collect();
+            let mut points: Vec<(f64, f64)> = labelled.iter().map(|(p, _)| *p).collect();
+            if !s.in_order {
+                points.sort_by(|a, b| a.0.total_cmp(&b.0));
+            }
             let colour = s.colour;
             let style = colour.stroke_width(2);
             let line: Vec<(f64, f64)> = if s.connect {
@@ -226,21 +300,70 @@ fn loglog_chart(
                     .map_err(|x| e(&x))?
             };
             if let Some(label) = &s.label {
+                let (marker, dashed) = (s.marker, s.dashed);
                 anno.label(label.clone()).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+                    let (first, second) = if dashed {
+                        (vec![(0, 0), (8, 0)], vec![(13, 0), (21, 0)])
+                    } else {
+                        (vec![(0, 0), (21, 0)], vec![(21, 0), (21, 0)])
+                    };
+                    EmptyElement::at((x, y))
+                        + PathElement::new(first, colour.stroke_width(2))
+                        + PathElement::new(second, colour.stroke_width(2))
+                        + marker_element(marker, (10, 0), colour)
                 });
             }
-            if s.dashed {
+            chart
+                .draw_series(
+                    points
+                        .iter()
+                        .map(|&p| EmptyElement::at(p) + marker_element(s.marker, (0, 0), colour)),
+                )
+                .map_err(|x| e(&x))?;
+            if text {
                 chart
                     .draw_series(
-                        points
+                        labelled
                             .iter()
-                            .map(|&p| TriangleMarker::new(p, 5, colour.filled())),
+                            .filter(|(_, l)| !l.is_empty())
+                            .map(|(p, l)| {
+                                EmptyElement::at(*p)
+                                    + Text::new(
+                                        l.clone(),
+                                        (6, -16),
+                                        (FONT, 13).into_font().color(&colour),
+                                    )
+                            }),
                     )
                     .map_err(|x| e(&x))?;
-            } else {
+            }
+        }
+        for (k, v) in vlines.iter().enumerate() {
+            if !(v.x.is_finite() && v.x > 0.0) {
+                continue;
+            }
+            let colour = VLINE_COLOURS[k % VLINE_COLOURS.len()];
+            chart
+                .draw_series(DashedLineSeries::new(
+                    [(v.x, y0), (v.x, y1)],
+                    8,
+                    5,
+                    colour.stroke_width(2),
+                ))
+                .map_err(|x| e(&x))?;
+            if text {
+                // Labels stacked downwards from the top so neighbouring lines do not collide.
+                let step = (y1 / y0).powf(0.05);
+                let y = y1 / step.powi(k as i32 + 1);
                 chart
-                    .draw_series(points.iter().map(|&p| Circle::new(p, 4, colour.filled())))
+                    .draw_series(std::iter::once(
+                        EmptyElement::at((v.x, y))
+                            + Text::new(
+                                v.label.clone(),
+                                (5, 0),
+                                (FONT, 14).into_font().color(&colour),
+                            ),
+                    ))
                     .map_err(|x| e(&x))?;
             }
         }
@@ -272,6 +395,23 @@ fn loglog_chart(
     })
 }
 
+/// A filled marker of `kind` at pixel offset `at`.
+fn marker_element<DB: DrawingBackend>(
+    kind: Marker,
+    at: (i32, i32),
+    colour: RGBColor,
+) -> DynElement<'static, DB, (i32, i32)> {
+    match kind {
+        Marker::Circle => Circle::new(at, 4, colour.filled()).into_dyn(),
+        Marker::Square => Rectangle::new(
+            [(at.0 - 4, at.1 - 4), (at.0 + 4, at.1 + 4)],
+            colour.filled(),
+        )
+        .into_dyn(),
+        Marker::Triangle => TriangleMarker::new(at, 5, colour.filled()).into_dyn(),
+    }
+}
+
 fn shadings_in(cases: &[&CaseResult]) -> Vec<ShadingModel> {
     let mut out = Vec::new();
     for s in [
@@ -288,7 +428,12 @@ fn shadings_in(cases: &[&CaseResult]) -> Vec<ShadingModel> {
 
 /// Compute time vs model error, per shading model, with the Pareto front (cases at
 /// the base size, lights and terms).
-pub fn time_vs_error(report: &Report, base: Option<&Case>, path: &Path) -> Result<()> {
+pub fn time_vs_error(
+    report: &Report,
+    base: Option<&Case>,
+    vlines: &[VLine],
+    path: &Path,
+) -> Result<()> {
     let cases: Vec<&CaseResult> = report
         .cases
         .iter()
@@ -306,23 +451,7 @@ pub fn time_vs_error(report: &Report, base: Option<&Case>, path: &Path) -> Resul
                 .unwrap_or(f64::NAN),
         )
     };
-    let mut series = Vec::new();
-    for shading in shadings_in(&cases) {
-        let of_shading: Vec<&CaseResult> = cases
-            .iter()
-            .copied()
-            .filter(|c| c.shading == shading)
-            .collect();
-        for (k, (_, group)) in families(&of_shading).into_iter().enumerate() {
-            series.push(Series {
-                label: (k == 0).then(|| shading_name(shading).to_string()),
-                colour: colour_of(shading),
-                dashed: false,
-                connect: true,
-                points: group.iter().map(|c| point(c)).collect(),
-            });
-        }
-    }
+    let series = error_series(&cases, point);
     let points: Vec<(f64, f64)> = cases.iter().map(|c| point(c)).collect();
     let front: Vec<(f64, f64)> = pareto_front(&points)
         .into_iter()
@@ -330,13 +459,59 @@ pub fn time_vs_error(report: &Report, base: Option<&Case>, path: &Path) -> Resul
         .collect();
     loglog_chart(
         path,
-        "GPU time vs model error (analytic shapes; Pareto front ringed)",
-        "compute GPU time per frame, ms (median)",
-        "RMSE vs analytic truth, 8-bit levels",
+        Titles {
+            title: "GPU time vs model error (analytic shapes; Pareto front ringed)",
+            x_desc: "compute GPU time per frame, ms (median)",
+            y_desc: "RMSE vs analytic truth, 8-bit levels",
+        },
         &series,
         &front,
+        vlines,
         SeriesLabelPosition::UpperRight,
     )
+}
+
+/// One series per (shape, shading model) of the time-vs-error chart, its points in
+/// triangle-count order and labelled with the count; tori dashed with squares.
+fn error_series(cases: &[&CaseResult], point: impl Fn(&CaseResult) -> (f64, f64)) -> Vec<Series> {
+    let mut series = Vec::new();
+    for shading in shadings_in(cases) {
+        let of_shading: Vec<&CaseResult> = cases
+            .iter()
+            .copied()
+            .filter(|c| c.shading == shading)
+            .collect();
+        let mut groups = families(&of_shading);
+        groups.sort_by(|a, b| a.0.cmp(&b.0));
+        for (family, mut group) in groups {
+            group.sort_by_key(|c| c.triangles);
+            let torus = family == "torus";
+            series.push(Series {
+                label: Some(format!("{family} / {}", shading_name(shading))),
+                colour: colour_of(shading),
+                dashed: torus,
+                marker: if torus {
+                    Marker::Square
+                } else {
+                    Marker::Circle
+                },
+                connect: true,
+                in_order: true,
+                points: group.iter().map(|c| point(c)).collect(),
+                point_labels: group.iter().map(|c| count_label(c)).collect(),
+            });
+        }
+    }
+    series
+}
+
+/// The nominal triangle count of an analytic case's scene name (`sphere-20k` → `20k`),
+/// else its triangle count (`20k`).
+fn count_label(c: &CaseResult) -> String {
+    match c.scene.split_once('-') {
+        Some((_, n)) if c.analytic && !n.is_empty() => n.to_string(),
+        _ => tick(c.triangles as f64),
+    }
 }
 
 /// The family of a case's scene: `sphere` / `torus` for the analytic shapes (one
@@ -386,13 +561,13 @@ fn backend_series(
                 if points.is_empty() {
                     continue;
                 }
-                out.push(Series {
-                    label: (!labelled).then(|| format!("{name} {}", shading_name(s))),
-                    colour: colour_of(s),
+                out.push(Series::plain(
+                    (!labelled).then(|| format!("{name} {}", shading_name(s))),
+                    colour_of(s),
                     dashed,
-                    connect: connect_meshes || !fam.starts_with("mesh:"),
+                    connect_meshes || !fam.starts_with("mesh:"),
                     points,
-                });
+                ));
                 labelled = true;
             }
         }
@@ -415,10 +590,13 @@ pub fn time_vs_triangles(report: &Report, base: Option<&Case>, path: &Path) -> R
         .collect();
     loglog_chart(
         path,
-        "GPU time vs triangle count",
-        "triangles",
-        "GPU time per frame, ms (median)",
+        Titles {
+            title: "GPU time vs triangle count",
+            x_desc: "triangles",
+            y_desc: "GPU time per frame, ms (median)",
+        },
         &backend_series(&cases, |c| c.triangles as f64, false),
+        &[],
         &[],
         SeriesLabelPosition::UpperLeft,
     )
@@ -437,10 +615,13 @@ pub fn time_vs_pixels(report: &Report, base: Option<&Case>, path: &Path) -> Resu
         .collect();
     loglog_chart(
         path,
-        "GPU time vs image size",
-        "pixels",
-        "GPU time per frame, ms (median)",
+        Titles {
+            title: "GPU time vs image size",
+            x_desc: "pixels",
+            y_desc: "GPU time per frame, ms (median)",
+        },
         &backend_series(&cases, |c| c.pixels as f64, true),
+        &[],
         &[],
         SeriesLabelPosition::UpperLeft,
     )
@@ -606,7 +787,7 @@ pub fn write_all(report: &Report, base: Option<&Case>, dir: &Path) -> Result<Vec
         "passes.png",
     ]
     .map(|n| dir.join(n));
-    time_vs_error(report, base, &paths[0])?;
+    time_vs_error(report, base, &[], &paths[0])?;
     time_vs_triangles(report, base, &paths[1])?;
     time_vs_pixels(report, base, &paths[2])?;
     passes(report, &paths[3])?;
@@ -633,6 +814,84 @@ mod tests {
         assert_eq!(pareto_front(&points), vec![5, 0, 1, 4]);
         assert!(pareto_front(&[]).is_empty());
         assert_eq!(pareto_front(&[(1.0, 1.0), (1.0, 1.0)]), vec![0]);
+    }
+
+    #[test]
+    fn error_chart_has_one_line_per_shape_and_model_in_triangle_order() {
+        let report = sample_report();
+        let base = Sweep::preset(Preset::Quick).base_case();
+        // Reversed, so the order of the points cannot come from the order of the cases.
+        let cases: Vec<&CaseResult> = report
+            .cases
+            .iter()
+            .rev()
+            .filter(|c| c.model_error.is_some() && same_setup(c, base.as_ref()))
+            .collect();
+        let series = error_series(&cases, |c| (c.triangles as f64, 1.0));
+        let labels: Vec<String> = series.iter().filter_map(|s| s.label.clone()).collect();
+        assert_eq!(
+            labels,
+            [
+                "sphere / flat",
+                "torus / flat",
+                "sphere / gouraud",
+                "torus / gouraud",
+                "sphere / phong",
+                "torus / phong"
+            ]
+        );
+        for s in &series {
+            assert!(s.connect && s.in_order);
+            assert!(
+                s.points.windows(2).all(|w| w[0].0 < w[1].0),
+                "{:?}",
+                s.label
+            );
+        }
+        assert_eq!(series[0].point_labels, ["200", "5k", "50k"]);
+        assert_eq!(series[1].marker, Marker::Square);
+        assert!(series[1].dashed && !series[0].dashed);
+        assert_eq!(series[0].marker, Marker::Circle);
+    }
+
+    /// Pixels of exactly `colour` in the PNG at `path`.
+    fn pixels_of(path: &Path, colour: RGBColor) -> usize {
+        let img = image::open(path).expect("decodes").to_rgb8();
+        img.pixels()
+            .filter(|p| p.0 == [colour.0, colour.1, colour.2])
+            .count()
+    }
+
+    #[test]
+    fn peer_lines_are_drawn_on_the_time_axis() {
+        let dir =
+            std::env::temp_dir().join(format!("tileshade-bench-vlines-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("dir");
+        let report = sample_report();
+        let base = Sweep::preset(Preset::Quick).base_case();
+        let (with, without) = (dir.join("with.png"), dir.join("without.png"));
+        let lines = [
+            VLine {
+                x: 3.0,
+                label: "PyVista".into(),
+            },
+            VLine {
+                x: 400.0,
+                label: "f3d".into(),
+            },
+        ];
+        time_vs_error(&report, base.as_ref(), &lines, &with).expect("drawn");
+        time_vs_error(&report, base.as_ref(), &[], &without).expect("drawn");
+        assert_eq!(pixels_of(&without, VLINE_COLOURS[0]), 0);
+        // A dashed line across the plot (about 500 px high, 8 on 5 off, 2 px wide) and
+        // its label.
+        for colour in &VLINE_COLOURS[..2] {
+            let n = pixels_of(&with, *colour);
+            assert!(n > 400, "{colour:?}: {n} pixels");
+        }
+        // Both shapes' phong lines are there, in the phong colour.
+        assert!(pixels_of(&with, colour_of(ShadingModel::Phong)) > 500);
+        let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[test]
