@@ -178,3 +178,78 @@ fn demo_renders_a_png_of_the_requested_size() {
     assert_eq!(img.dimensions(), (240, 100));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn bench_peers_skip_a_missing_peer_with_a_note() {
+    if !have_vulkan() {
+        return;
+    }
+    let dir = scratch_dir("bench-peers");
+    let teapot = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/teapot.obj");
+    let scene = dir.join("teapot.toml");
+    std::fs::write(
+        &scene,
+        format!(
+            "[image]\nwidth = 64\nheight = 48\n\n[camera]\neye = [0, 2, 8]\ntarget = [0, 0.5, 0]\n\
+             up = [0, 1, 0]\nfov_y = 40\nnear = 0.5\nfar = 30\n\n[[mesh]]\npath = {:?}\n\
+             shading = \"gouraud\"\nmaterial = {{ ambient = [0.1, 0.1, 0.1], diffuse = [0.7, 0.7, 0.7], \
+             specular = [0, 0, 0], shininess = 8 }}\n\n[[light]]\nkind = \"point\"\n\
+             position = [3, 4, 5]\nattenuation = [1.0, 0.1, 0.0]\n",
+            teapot.display().to_string()
+        ),
+    )
+    .unwrap();
+    let out_dir = dir.join("out");
+    let out = tileshade()
+        .args([
+            "bench",
+            "--peers",
+            "--frames",
+            "1",
+            "--no-reference",
+            "--no-graphics",
+        ])
+        .arg("--scene")
+        .arg(&scene)
+        .arg("--out")
+        .arg(&out_dir)
+        .env("TILESHADE_PEERS_PYTHON", "/nonexistent")
+        .env("TILESHADE_PEERS_F3D", "/nonexistent/f3d")
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", stderr(&out));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("pyvista not importable (TILESHADE_PEERS_PYTHON=/nonexistent"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("f3d: /nonexistent/f3d not found"),
+        "{stdout}"
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join("results.json")).unwrap())
+            .unwrap();
+    let peers = &json["cases"][0]["peers"];
+    assert!(peers["pyvista"].is_null() && peers["f3d"].is_null());
+    let notes: Vec<&str> = peers["notes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|n| n.as_str())
+        .collect();
+    assert_eq!(notes.len(), 2, "{notes:?}");
+    assert!(notes.iter().all(|n| n.ends_with("skipped")), "{notes:?}");
+    // tileshade's own process ran: one cold run and one timed run.
+    assert_eq!(peers["tileshade_proc_s"]["samples"], 1);
+    assert!(peers["tileshade_proc_cold_s"].as_f64().unwrap() > 0.0);
+    assert!(out_dir.join("peers/teapot-tileshade.png").is_file());
+    assert!(out_dir.join("peers.png").is_file());
+    assert!(out_dir.join("machine.txt").is_file());
+    let key = json["cases"][0]["spec_key"].as_str().unwrap();
+    assert_eq!(
+        key,
+        "models=gouraud lights=1 att=1 spec=0 cue=0 affine=0 cull=0"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

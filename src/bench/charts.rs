@@ -350,17 +350,31 @@ fn loglog_chart(
                     5,
                     colour.stroke_width(2),
                 ))
-                .map_err(|x| e(&x))?;
+                .map_err(|x| e(&x))?
+                .label(v.label.clone())
+                .legend(move |(x, y)| {
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(0, 0), (8, 0)], colour.stroke_width(2))
+                        + PathElement::new(vec![(13, 0), (21, 0)], colour.stroke_width(2))
+                });
             if text {
-                // Labels stacked downwards from the top so neighbouring lines do not collide.
+                // Labels stacked upwards from the bottom (the legend is at the top), so
+                // neighbouring lines do not collide.
                 let step = (y1 / y0).powf(0.05);
-                let y = y1 / step.powi(k as i32 + 1);
+                let y = y0 * step.powi(k as i32 + 1);
+                // Right of the line, or left of it in the right part of the chart.
+                let right_part = (v.x / x0).ln() / (x1 / x0).ln() > 0.6;
+                let dx = if right_part {
+                    -5 - 8 * v.label.chars().count() as i32
+                } else {
+                    5
+                };
                 chart
                     .draw_series(std::iter::once(
                         EmptyElement::at((v.x, y))
                             + Text::new(
                                 v.label.clone(),
-                                (5, 0),
+                                (dx, 0),
                                 (FONT, 14).into_font().color(&colour),
                             ),
                     ))
@@ -381,7 +395,9 @@ fn loglog_chart(
                 )
                 .map_err(|x| e(&x))?;
         }
-        if text {
+        let any_label =
+            series.iter().any(|s| s.label.is_some()) || !front.is_empty() || !vlines.is_empty();
+        if text && any_label {
             chart
                 .configure_series_labels()
                 .label_font((FONT, 14))
@@ -774,6 +790,142 @@ pub fn passes(report: &Report, path: &Path) -> Result<()> {
     })
 }
 
+/// The peers' times on a frame-time axis (ms): PyVista's median frame, f3d's median
+/// whole process; the case id is added when several cases have peers.
+pub fn peer_lines(report: &Report) -> Vec<VLine> {
+    let with: Vec<&CaseResult> = report.cases.iter().filter(|c| c.peers.is_some()).collect();
+    let mut out = Vec::new();
+    for c in &with {
+        let Some(p) = &c.peers else { continue };
+        let suffix = if with.len() > 1 {
+            format!(" ({})", c.scene)
+        } else {
+            String::new()
+        };
+        if let Some(ms) = p.pyvista.as_ref().and_then(|v| v.median_ms) {
+            out.push(VLine {
+                x: ms,
+                label: format!("PyVista frame{suffix}"),
+            });
+        }
+        if let Some(f) = &p.f3d {
+            out.push(VLine {
+                x: f.median_s * 1e3,
+                label: format!("f3d process{suffix}"),
+            });
+        }
+    }
+    out
+}
+
+/// One bar per measured time of each case with peers (log scale, ms): tileshade's GPU
+/// frame, render call, whole process (median and cold) beside PyVista's frame and process
+/// and f3d's process.
+pub fn peers_chart(report: &Report, path: &Path) -> Result<()> {
+    let text = font_available();
+    let mut bars: Vec<(String, f64, RGBColor)> = Vec::new();
+    let tileshade = RGBColor(67, 110, 200);
+    let pyvista = VLINE_COLOURS[0];
+    let f3d = VLINE_COLOURS[1];
+    for c in report.cases.iter() {
+        let Some(p) = &c.peers else { continue };
+        let mut push = |what: &str, v: Option<f64>, colour: RGBColor| {
+            if let Some(v) = v.filter(|v| v.is_finite() && *v > 0.0) {
+                bars.push((format!("{}: {what}", c.scene), v, colour));
+            }
+        };
+        push(
+            "tileshade GPU frame",
+            c.compute.as_ref().map(|b| b.gpu_ms.median),
+            tileshade,
+        );
+        push(
+            "tileshade render call",
+            c.compute.as_ref().map(|b| b.wall_ms.median),
+            tileshade,
+        );
+        push(
+            "PyVista frame",
+            p.pyvista.as_ref().and_then(|v| v.median_ms),
+            pyvista,
+        );
+        push(
+            "tileshade process",
+            p.tileshade_proc_s.as_ref().map(|s| s.median * 1e3),
+            tileshade,
+        );
+        push(
+            "tileshade process, cold",
+            p.tileshade_proc_cold_s.map(|s| s * 1e3),
+            tileshade,
+        );
+        push(
+            "PyVista process",
+            p.pyvista.as_ref().map(|v| v.process_s * 1e3),
+            pyvista,
+        );
+        push("f3d process", p.f3d.as_ref().map(|f| f.median_s * 1e3), f3d);
+    }
+    let n = bars.len().max(1);
+    let (x0, x1) = log_range(bars.iter().map(|b| b.1));
+    let x0 = x0 / 2.0;
+    let height = (100 + 28 * n as u32).clamp(300, 3000);
+    let labels: Vec<String> = bars.iter().map(|b| b.0.clone()).collect();
+    let row = move |i: usize| (n - 1 - i) as f64;
+    render_png(path, (1000, height), |root| {
+        let e = |err: &dyn std::fmt::Display| chart_error(path, err);
+        let mut builder = ChartBuilder::on(root);
+        builder.margin(15);
+        if text {
+            builder
+                .caption(
+                    "tileshade and its peers on the same scene files (ms, log scale)",
+                    (FONT, 20),
+                )
+                .x_label_area_size(40)
+                .y_label_area_size(300);
+        }
+        let mut chart = builder
+            .build_cartesian_2d((x0..x1).log_scale(), -0.5f64..(n as f64 - 0.5))
+            .map_err(|x| e(&x))?;
+        if text {
+            let label = |y: &f64| -> String {
+                let r = y.round();
+                if (y - r).abs() < 1e-6 && r >= 0.0 && (r as usize) < n {
+                    labels.get(n - 1 - r as usize).cloned().unwrap_or_default()
+                } else {
+                    String::new()
+                }
+            };
+            chart
+                .configure_mesh()
+                .disable_y_mesh()
+                .y_labels(n)
+                .y_label_formatter(&label)
+                .x_label_formatter(&|v| tick(*v))
+                .x_desc("ms (frame: median; process: whole process, median unless cold)")
+                .label_style((FONT, 13))
+                .draw()
+                .map_err(|x| e(&x))?;
+        }
+        chart
+            .draw_series(bars.iter().enumerate().map(|(i, (_, v, colour))| {
+                let y = row(i);
+                Rectangle::new([(x0, y - 0.35), (*v, y + 0.35)], colour.filled())
+            }))
+            .map_err(|x| e(&x))?;
+        if text {
+            chart
+                .draw_series(bars.iter().enumerate().map(|(i, (_, v, _))| {
+                    EmptyElement::at((*v, row(i)))
+                        + Text::new(format!(" {}", tick(*v)), (2, -7), (FONT, 13).into_font())
+                }))
+                .map_err(|x| e(&x))?;
+        }
+        Ok(())
+    })
+}
+
 /// Writes every chart into `dir`; returns their paths.
 pub fn write_all(report: &Report, base: Option<&Case>, dir: &Path) -> Result<Vec<PathBuf>> {
     std::fs::create_dir_all(dir).map_err(|source| Error::Io {
@@ -787,11 +939,17 @@ pub fn write_all(report: &Report, base: Option<&Case>, dir: &Path) -> Result<Vec
         "passes.png",
     ]
     .map(|n| dir.join(n));
-    time_vs_error(report, base, &[], &paths[0])?;
+    time_vs_error(report, base, &peer_lines(report), &paths[0])?;
     time_vs_triangles(report, base, &paths[1])?;
     time_vs_pixels(report, base, &paths[2])?;
     passes(report, &paths[3])?;
-    Ok(paths.to_vec())
+    let mut written = paths.to_vec();
+    if report.cases.iter().any(|c| c.peers.is_some()) {
+        let peers = dir.join("peers.png");
+        peers_chart(report, &peers)?;
+        written.push(peers);
+    }
+    Ok(written)
 }
 
 #[cfg(test)]
@@ -891,6 +1049,38 @@ mod tests {
         }
         // Both shapes' phong lines are there, in the phong colour.
         assert!(pixels_of(&with, colour_of(ShadingModel::Phong)) > 500);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn peers_chart_and_lines() {
+        let report = crate::bench::report::tests::sample_with_peers();
+        let lines = peer_lines(&report);
+        let got: Vec<(f64, &str)> = lines.iter().map(|v| (v.x, v.label.as_str())).collect();
+        let (s0, s1) = (&report.cases[0].scene, &report.cases[1].scene);
+        assert_eq!(
+            got,
+            [
+                (4.0, format!("PyVista frame ({s0})").as_str()),
+                (2000.0, format!("f3d process ({s1})").as_str())
+            ]
+        );
+        let dir =
+            std::env::temp_dir().join(format!("tileshade-bench-peers-{}", std::process::id()));
+        let paths = write_all(&report, None, &dir).expect("charts");
+        assert_eq!(paths.len(), 5);
+        let peers = dir.join("peers.png");
+        assert_eq!(paths[4], peers);
+        let img = image::open(&peers).expect("decodes");
+        // Case 0: GPU, render call, PyVista frame, process, cold, PyVista process (6 bars);
+        // case 1: GPU, render call, f3d (3): 9 rows of 28 px + 100.
+        assert_eq!((img.width(), img.height()), (1000, 352));
+        assert!(pixels_of(&peers, VLINE_COLOURS[0]) > 1000, "PyVista bars");
+        assert!(pixels_of(&peers, VLINE_COLOURS[1]) > 500, "the f3d bar");
+        assert!(pixels_of(&dir.join("time_vs_error.png"), VLINE_COLOURS[0]) > 400);
+        // No peers, no peers chart.
+        let plain = write_all(&sample_report(), None, &dir).expect("charts");
+        assert_eq!(plain.len(), 4);
         let _ = std::fs::remove_dir_all(&dir);
     }
 

@@ -5,12 +5,14 @@
 //! - [`scenes`]: the scene of each case (meshes, analytic shapes, light rig, terms);
 //! - [`run`](mod@run): measuring every case (GPU time per pass, wall time, memory, errors);
 //! - [`machine`]: CPU model, flags, clock, lanes and Mesa version of the machine;
+//! - [`peers`]: PyVista, f3d and tileshade's own process on scene files (`--peers`);
 //! - [`results`]: what was measured, as plain data;
 //! - [`report`]: the stdout table, CSV and JSON;
 //! - [`charts`]: PNG charts.
 
 pub mod charts;
 pub mod machine;
+pub mod peers;
 pub mod plan;
 pub mod report;
 pub mod results;

@@ -54,6 +54,41 @@ fn cost_names(report: &Report) -> Vec<String> {
     names
 }
 
+const PEER_COLUMNS: [&str; 12] = [
+    "tileshade_proc_s_median",
+    "tileshade_proc_s_cold",
+    "pyvista_frame_ms_median",
+    "pyvista_proc_s",
+    "f3d_proc_s_median",
+    "ratio_frame_over_pyvista",
+    "ratio_wall_over_pyvista",
+    "ratio_proc_over_pyvista",
+    "ratio_proc_over_f3d",
+    "pyvista_version",
+    "f3d_version",
+    "peer_notes",
+];
+
+fn peer_cells(c: &CaseResult) -> Vec<String> {
+    let Some(p) = &c.peers else {
+        return vec![String::new(); PEER_COLUMNS.len()];
+    };
+    vec![
+        optnum(p.tileshade_proc_s.as_ref().map(|s| s.median)),
+        optnum(p.tileshade_proc_cold_s),
+        optnum(p.pyvista.as_ref().and_then(|v| v.median_ms)),
+        optnum(p.pyvista.as_ref().map(|v| v.process_s)),
+        optnum(p.f3d.as_ref().map(|f| f.median_s)),
+        optnum(p.frame_over_pyvista),
+        optnum(p.wall_over_pyvista),
+        optnum(p.proc_over_pyvista),
+        optnum(p.proc_over_f3d),
+        opt(p.pyvista.as_ref().map(|v| v.pyvista_version.clone())),
+        opt(p.f3d.as_ref().and_then(|f| f.f3d_version.clone())),
+        p.notes.join("; "),
+    ]
+}
+
 fn csv_field(text: &str) -> String {
     if text.contains([',', '"', '\n']) {
         format!("\"{}\"", text.replace('"', "\"\""))
@@ -133,6 +168,9 @@ pub fn csv(report: &Report) -> String {
     header.push("compute_shade_ns_per_covered_pixel".into());
     header.push("compute_triangles_in".into());
     header.push("compute_pixels_shaded".into());
+    for col in PEER_COLUMNS {
+        header.push(col.into());
+    }
     header.push("gpu_ratio_compute_over_graphics".into());
     header.push("gpu_ratio_compute_over_graphics_draw".into());
     header.push("wall_ratio_compute_over_graphics".into());
@@ -210,6 +248,7 @@ pub fn csv(report: &Report) -> String {
         row.push(optnum(c.shade_ns_per_covered_pixel));
         row.push(opt(c.compute.as_ref().and_then(|b| b.triangles_in)));
         row.push(opt(c.compute.as_ref().and_then(|b| b.pixels_shaded)));
+        row.extend(peer_cells(c));
         row.push(optnum(c.gpu_ratio));
         row.push(optnum(c.gpu_ratio_draw_only));
         row.push(optnum(c.wall_ratio));
@@ -427,6 +466,51 @@ pub fn table(report: &Report) -> String {
                 row.push(ns(c.shade_ns_per_covered_pixel));
                 row.push(String::new());
                 row
+            })
+            .collect();
+        out.push_str(&grid(&header, &rows));
+    }
+    let with_peers: Vec<&CaseResult> = report.cases.iter().filter(|c| c.peers.is_some()).collect();
+    if !with_peers.is_empty() {
+        let header: Vec<String> = [
+            "peers",
+            "gpu ms",
+            "wall ms",
+            "pyvista ms",
+            "frame/pyvista",
+            "tileshade proc s",
+            "cold s",
+            "pyvista proc s",
+            "f3d proc s",
+            "proc/pyvista",
+            "proc/f3d",
+            "",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        let sec = |v: Option<f64>| match v {
+            Some(v) if v.is_finite() => format!("{v:.2}"),
+            _ => String::from("-"),
+        };
+        let rows: Vec<Vec<String>> = with_peers
+            .iter()
+            .filter_map(|c| {
+                let p = c.peers.as_ref()?;
+                Some(vec![
+                    c.id.clone(),
+                    ms(c.compute.as_ref().map(|b| b.gpu_ms.median)),
+                    ms(c.compute.as_ref().map(|b| b.wall_ms.median)),
+                    ms(p.pyvista.as_ref().and_then(|v| v.median_ms)),
+                    sec(p.frame_over_pyvista),
+                    sec(p.tileshade_proc_s.as_ref().map(|s| s.median)),
+                    sec(p.tileshade_proc_cold_s),
+                    sec(p.pyvista.as_ref().map(|v| v.process_s)),
+                    sec(p.f3d.as_ref().map(|f| f.median_s)),
+                    sec(p.proc_over_pyvista),
+                    sec(p.proc_over_f3d),
+                    p.notes.join("; "),
+                ])
             })
             .collect();
         out.push_str(&grid(&header, &rows));
@@ -690,6 +774,89 @@ pub(crate) mod tests {
             end_of(lines[cost + 1], "1000")
         );
         assert!(text.contains("note: a note, with a comma"));
+    }
+
+    /// The sample report with peers on its first case.
+    pub(crate) fn sample_with_peers() -> Report {
+        use crate::bench::peers::{F3dRun, PeerResult, PyvistaRun};
+        let mut report = sample_report();
+        report.cases[0].peers = Some(PeerResult {
+            tileshade_proc_s: Some(Spread::of(&[0.5, 0.75])),
+            tileshade_proc_cold_s: Some(1.25),
+            pyvista: Some(PyvistaRun {
+                pyvista_version: "0.46.4".into(),
+                median_ms: Some(4.0),
+                process_s: 2.5,
+                ..PyvistaRun::default()
+            }),
+            f3d: None,
+            frame_over_pyvista: Some(0.5),
+            wall_over_pyvista: Some(2.0),
+            proc_over_pyvista: Some(0.25),
+            proc_over_f3d: None,
+            notes: vec!["f3d: f3d not found (TILESHADE_PEERS_F3D): skipped".into()],
+        });
+        report.cases[1].peers = Some(PeerResult {
+            f3d: Some(F3dRun {
+                process_s: vec![1.0, 2.0, 3.0],
+                median_s: 2.0,
+                ..F3dRun::default()
+            }),
+            ..PeerResult::default()
+        });
+        report
+    }
+
+    #[test]
+    fn peers_go_beside_tileshade() {
+        let report = sample_with_peers();
+        let text = csv(&report);
+        let lines: Vec<&str> = text.lines().collect();
+        let header: Vec<&str> = lines[0].split(',').collect();
+        let first: Vec<&str> = lines[1].split(',').collect();
+        let col = |name: &str| {
+            header
+                .iter()
+                .position(|h| *h == name)
+                .unwrap_or_else(|| panic!("no column {name}"))
+        };
+        assert_eq!(first[col("tileshade_proc_s_median")], "0.625000");
+        assert_eq!(first[col("tileshade_proc_s_cold")], "1.250000");
+        assert_eq!(first[col("pyvista_frame_ms_median")], "4.000000");
+        assert_eq!(first[col("pyvista_proc_s")], "2.500000");
+        assert_eq!(first[col("f3d_proc_s_median")], "");
+        assert_eq!(first[col("ratio_frame_over_pyvista")], "0.500000");
+        assert_eq!(first[col("pyvista_version")], "0.46.4");
+        assert_eq!(
+            first[col("peer_notes")],
+            "f3d: f3d not found (TILESHADE_PEERS_F3D): skipped"
+        );
+        // A case without peers has empty peer cells.
+        let third: Vec<&str> = lines[3].split(',').collect();
+        assert_eq!(third[col("tileshade_proc_s_median")], "");
+
+        let table = table(&report);
+        let peers_header = table
+            .lines()
+            .position(|l| l.starts_with("peers "))
+            .expect("a peers block");
+        let tlines: Vec<&str> = table.lines().collect();
+        let row = tlines[peers_header + 1];
+        assert!(row.starts_with(&report.cases[0].id));
+        assert!(row.contains("0.62") || row.contains("0.63"), "{row}");
+        assert!(row.ends_with("skipped"));
+        let end_of = |line: &str, needle: &str| line.find(needle).map(|i| i + needle.len());
+        assert_eq!(
+            end_of(tlines[peers_header], "frame/pyvista"),
+            end_of(row, "0.50")
+        );
+        assert!(tlines[peers_header + 2].contains("2.00"));
+
+        let value: serde_json::Value =
+            serde_json::from_str(&json(&report).expect("json")).expect("valid");
+        assert_eq!(value["cases"][0]["peers"]["pyvista"]["median_ms"], 4.0);
+        assert_eq!(value["cases"][0]["peers"]["tileshade_proc_cold_s"], 1.25);
+        assert!(value["cases"][2]["peers"].is_null());
     }
 
     #[test]

@@ -1,6 +1,7 @@
 //! What a benchmark run found: plain data, written by the report writers and charts.
 
 use super::machine::Machine;
+use super::peers::PeerResult;
 use super::plan::{Case, Terms};
 use crate::metrics::Metrics;
 use crate::scene::ShadingModel;
@@ -188,6 +189,8 @@ pub struct CaseResult {
     /// The compute kernels' specialization of this case's scene (see
     /// [`super::scenes::spec_key`]).
     pub spec_key: Option<String>,
+    /// Peer renderers and tileshade's whole process on this scene file (`--peers`).
+    pub peers: Option<PeerResult>,
     /// compute / graphics of the median GPU times.
     pub gpu_ratio: Option<f64>,
     /// compute / graphics of the median GPU times, the graphics side without its
@@ -237,6 +240,7 @@ impl CaseResult {
             pass_costs: Vec::new(),
             shade_ns_per_covered_pixel: None,
             spec_key: None,
+            peers: None,
             gpu_ratio: None,
             gpu_ratio_draw_only: None,
             wall_ratio: None,

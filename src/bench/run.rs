@@ -7,6 +7,7 @@
 //! the f64 reference (cases within the reference thresholds, rendered once per case).
 
 use super::machine::Machine;
+use super::peers::{run_peers, PeersConfig};
 use super::plan::{Case, SceneSpec, Sweep};
 use super::results::pass_costs;
 use super::results::{
@@ -30,6 +31,8 @@ pub struct RunConfig {
     pub renderer: BackendConfig,
     pub graphics: bool,
     pub reference: bool,
+    /// Run the peer renderers on every scene-file case (`--peers`).
+    pub peers: Option<PeersConfig>,
     /// Show a progress bar on stderr (indicatif hides it when stderr is no terminal).
     pub progress: bool,
 }
@@ -357,6 +360,11 @@ pub fn run(config: &RunConfig) -> Result<Report> {
             Ok(key) => r.spec_key = Some(key),
             Err(e) => r.errors.push(format!("specialization key: {e}")),
         }
+        if let (Some(peers), SceneSpec::File { path }) = (&config.peers, &case.scene) {
+            bar.set_message(format!("{}: peers", case.id()));
+            let stem = case.scene.to_string();
+            r.peers = Some(run_peers(peers, path, &stem, r.compute.as_ref()));
+        }
         results.push(r);
         bar.inc(1);
     }
@@ -383,6 +391,16 @@ pub fn run(config: &RunConfig) -> Result<Report> {
         notes.push(String::from(
             "analytic shapes: unit sphere and torus (R 1, r 0.35) tessellated by \
              analytic::tessellate; model error = compute vs the ray-cast truth",
+        ));
+    }
+    if config.peers.is_some() {
+        notes.push(String::from(
+            "peers: pyvista ms = one VTK Render() + glFinish, mesh already uploaded (compare \
+             with gpu ms: frame/pyvista); pyvista proc s = its process start (interpreter \
+             included) to the first frame read back; f3d proc s = one whole `f3d --output` \
+             process (Xvfb start excluded); tileshade proc s = one whole `tileshade render \
+             --scene FILE -o PNG` process (median of the runs after the first, cold = the \
+             first), PNG written",
         ));
     }
     let machine = Machine::detect(compute.device());

@@ -34,6 +34,13 @@ pub struct BenchArgs {
     #[arg(long, value_name = "FILE.toml,…", value_delimiter = ',', conflicts_with_all = ["scenes", "triangles", "shading", "sizes", "lights", "terms", "grid"])]
     pub scene: Option<Vec<PathBuf>>,
 
+    /// With --scene: also render each scene file with PyVista/VTK (bench/peers/
+    /// pyvista_frame.py, Python from TILESHADE_PEERS_PYTHON, default python3) and f3d
+    /// (bench/peers/f3d_frame.sh, when f3d and xvfb-run are on PATH), and time tileshade's
+    /// own `render --scene` process; a peer that is missing is a note. Files in OUT/peers.
+    #[arg(long, requires = "scene")]
+    pub peers: bool,
+
     /// Triangle counts of the analytic shapes, e.g. 100,10k,2M.
     #[arg(long, value_name = "N,…", value_delimiter = ',', value_parser = parse_count)]
     pub triangles: Option<Vec<u64>>,
@@ -198,6 +205,13 @@ pub fn run_bench(args: &BenchArgs) -> Result<()> {
         graphics: !args.no_graphics,
         reference: !args.no_reference,
         progress: true,
+        peers: args.peers.then(|| {
+            crate::bench::peers::PeersConfig::from_env(
+                sweep.frames,
+                args.out.join("peers"),
+                args.device.clone(),
+            )
+        }),
         sweep,
     };
     if config.sweep.cases().is_empty() {
@@ -310,6 +324,7 @@ mod tests {
             (vec!["--triangles", "many"], "--triangles"),
             (vec!["--frames", "0"], "--frames"),
             (vec!["--shading", "toon"], "--shading"),
+            (vec!["--peers"], "--scene"),
         ] {
             let err = parse(&args).expect_err("invalid");
             assert!(err.contains(flag), "{err}");
