@@ -80,7 +80,7 @@ fn colour_of(shading: ShadingModel) -> RGBColor {
     }
 }
 
-const PASS_COLOURS: [RGBColor; 8] = [
+const PASS_COLOURS: [RGBColor; 9] = [
     RGBColor(160, 160, 160),
     RGBColor(230, 159, 0),
     RGBColor(86, 180, 233),
@@ -89,6 +89,7 @@ const PASS_COLOURS: [RGBColor; 8] = [
     RGBColor(0, 114, 178),
     RGBColor(213, 94, 0),
     RGBColor(204, 121, 167),
+    RGBColor(110, 70, 40),
 ];
 
 fn chart_error(path: &Path, e: impl std::fmt::Display) -> Error {
@@ -1082,6 +1083,28 @@ mod tests {
         let plain = write_all(&sample_report(), None, &dir).expect("charts");
         assert_eq!(plain.len(), 4);
         let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn every_compute_pass_has_its_own_colour() {
+        // The compute backend's nine passes.
+        let passes = [
+            "clear",
+            "vertex",
+            "setup",
+            "clip",
+            "bin_count",
+            "bin_scan",
+            "bin_scatter",
+            "raster",
+            "shade",
+        ];
+        let colours: Vec<RGBColor> = (0..passes.len())
+            .map(|k| PASS_COLOURS[k % PASS_COLOURS.len()])
+            .collect();
+        for (i, a) in colours.iter().enumerate() {
+            assert!(colours[i + 1..].iter().all(|b| b != a), "{}", passes[i]);
+        }
     }
 
     #[test]
