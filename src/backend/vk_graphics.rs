@@ -12,11 +12,18 @@
 use super::{Backend, BackendConfig, BackendStats, RenderStats};
 use crate::error::Result;
 use crate::frame::{Frame, RenderOptions};
-use crate::gpu::{Buffer, GpuContext, GraphicsDraw, GraphicsEngine};
+use crate::gpu::{Buffer, GpuContext, GraphicsDraw, GraphicsEngine, GraphicsShaders};
 use crate::raster::constants::SCENE_INPUT_BINDING_COUNT;
 use crate::raster::SceneData;
 use crate::scene::Scene;
 use std::fmt;
+
+/// The shaders of `shaders/graphics/` this backend draws with.
+const SHADERS: GraphicsShaders = GraphicsShaders {
+    vertex: "graphics.vert",
+    fragment: "graphics.frag",
+    fragment_linear: "graphics_linear.frag",
+};
 
 /// What one graphics frame cost.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -59,7 +66,7 @@ pub struct VkGraphicsBackend {
 impl VkGraphicsBackend {
     pub fn new(config: &BackendConfig) -> Result<Self> {
         let ctx = GpuContext::new(&config.device, config.validation)?;
-        let engine = GraphicsEngine::new(&ctx, SCENE_INPUT_BINDING_COUNT)?;
+        let engine = GraphicsEngine::new(&ctx, SCENE_INPUT_BINDING_COUNT, SHADERS)?;
         Ok(VkGraphicsBackend { engine, ctx })
     }
 

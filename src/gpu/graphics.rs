@@ -31,10 +31,16 @@ const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 /// Timestamp slots: before the render pass, after it, after the copies.
 const TIMESTAMPS: u32 = 3;
 
-/// The vertex shader module (`crate::shaders`).
-const VERTEX_MODULE: &str = "graphics.vert";
-/// The fragment shader modules, indexed by `keep_linear as usize`.
-const FRAGMENT_MODULES: [&str; 2] = ["graphics.frag", "graphics_linear.frag"];
+/// The SPIR-V modules (names in `crate::shaders`) a [`GraphicsEngine`] draws with; the
+/// backend that owns the engine names them.
+#[derive(Clone, Copy, Debug)]
+pub struct GraphicsShaders {
+    pub vertex: &'static str,
+    /// The fragment shader writing colour (and ids) only.
+    pub fragment: &'static str,
+    /// The fragment shader that also writes the float colour (`keep_linear`).
+    pub fragment_linear: &'static str,
+}
 
 /// One draw: the scene buffers, the image size and what to read back.
 pub struct GraphicsDraw<'a> {
@@ -392,7 +398,7 @@ fn create_render_pass(device: &ash::Device, keep_linear: bool) -> Result<vk::Ren
 
 impl GraphicsEngine {
     /// The engine for shaders reading `binding_count` storage buffers.
-    pub fn new(ctx: &GpuContext, binding_count: u32) -> Result<Self> {
+    pub fn new(ctx: &GpuContext, binding_count: u32, shaders: GraphicsShaders) -> Result<Self> {
         let device = &ctx.owner.device;
         let mut this = GraphicsEngine {
             owner: ctx.owner.clone(),
@@ -422,8 +428,9 @@ impl GraphicsEngine {
         // SAFETY: valid create info referencing a live set layout; destroyed in Drop.
         this.pipeline_layout = unsafe { device.create_pipeline_layout(&layout_info, None) }
             .map_err(vk_err("vkCreatePipelineLayout"))?;
-        this.vertex_module = create_shader_module(device, crate::shaders::spirv(VERTEX_MODULE)?)?;
-        for (slot, name) in this.fragment_modules.iter_mut().zip(FRAGMENT_MODULES) {
+        this.vertex_module = create_shader_module(device, crate::shaders::spirv(shaders.vertex)?)?;
+        let fragment_modules = [shaders.fragment, shaders.fragment_linear];
+        for (slot, name) in this.fragment_modules.iter_mut().zip(fragment_modules) {
             *slot = create_shader_module(device, crate::shaders::spirv(name)?)?;
         }
         for (slot, keep_linear) in this.render_passes.iter_mut().zip([false, true]) {

@@ -13,7 +13,7 @@ mod validation;
 
 pub use buffer::{Buffer, MemoryUse};
 pub use context::{list_devices, DeviceInfo, DeviceSelector, GpuContext};
-pub use graphics::{GraphicsDraw, GraphicsEngine, GraphicsImages};
+pub use graphics::{GraphicsDraw, GraphicsEngine, GraphicsImages, GraphicsShaders};
 pub use kernel::{Kernel, KernelCache};
 pub use recorder::{PassTiming, Recorder};
 pub use texel::{TexelFormat, TexelView};
