@@ -160,6 +160,7 @@ fn build_scene(case: &Case) -> Scene {
         positions_object: positions,
         triangles: (0..n).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect(),
         material: 0,
+        colors_object: None,
     };
     let mut s = scene(
         vec![instance(mesh, ShadingModel::Flat)],

@@ -85,15 +85,15 @@ files! {
     ply_lucy: "ply/lucy.ply", 99970, [];
     ply_cube_vertex_index: "ply/cube.ply", 12, [];
     ply_suzanne_mixed_polygons: "ply/suzanne.ply", 968, [];
-    ply_reference_rgba: "ply/reference.ply", 1610, ["per-vertex colours"];
+    ply_reference_rgba: "ply/reference.ply", 1610, [];
     ply_big_endian_doubles: "ply/platonic_shelf_big_endian.ply", 80, [];
     ply_icosahedron_normals: "ply/icosahedron.ply", 20, [];
-    ply_fuze_texture: "ply/fuze.ply", 1000, ["per-vertex colours", "fuze uv.jpg", "texcoord"];
+    ply_fuze_texture: "ply/fuze.ply", 1000, ["fuze uv.jpg", "texcoord"];
     ply_stratocaster: "ply/stratocaster.ply", 8660, [];
     // No count in the README (trimesh reads no faces): 39290 is what an independent
     // Python reader of the strips (split at -1, degenerate joins dropped) counts.
     ply_elephant_tristrips: "ply/elephant_tristrips.ply", 39290, ["strips"];
-    ply_multi_rgb_uv: "ply/multi.ply", 2, ["per-vertex colours"];
+    ply_multi_rgb_uv: "ply/multi.ply", 2, [];
     stl_cube_colour_header: "stl/20mm-xyz-cube.stl", 260, ["colours"];
     stl_vase: "stl/Vase.stl", 10910, [];
     stl_binary_with_solid_header: "stl/idler_riser.STL", 1572, [];
@@ -103,7 +103,7 @@ files! {
     stl_featuretype: "stl/featuretype.STL", 3476, [];
     stl_gears: "stl/gears.stl", 19426, [];
     off_dodecahedron: "off/dodec.off", 36, [];
-    off_vertcube_coff: "off/vertcube.off", 12, ["per-vertex colours"];
+    off_vertcube_coff: "off/vertcube.off", 12, [];
     off_facecube: "off/facecube.off", 12, ["per-face colours"];
     off_mushroom: "off/mushroom.off", 448, [];
     off_elephant: "off/elephant.off", 5558, [];
@@ -117,9 +117,38 @@ files! {
     gltf_milk_truck_instanced: "gltf/CesiumMilkTruck.glb", 3624, ["animation"];
     gltf_box_interleaved: "gltf/BoxInterleaved.glb", 12, [];
     gltf_morph_targets: "gltf/MorphPrimitivesTest/MorphPrimitivesTest.gltf", 32, ["morph targets", "uv_texture.jpg"];
-    gltf_vertex_colours: "gltf/cubevc.glb", 48, ["COLOR_0"];
+    gltf_vertex_colours: "gltf/cubevc.glb", 48, [];
     obj_fuze_texture_with_space: "obj/fuze/fuze.obj", 1000, ["map_Kd", "fuze uv.jpg", "Ns 0"];
     obj_capsule_texture: "obj/capsule/capsule.obj", 10200, ["map_Kd", "capsule0.jpg"];
+}
+
+/// Files with per-vertex colours keep them on the mesh (one per vertex, in [0, 1]) and no
+/// longer warn that they are not rendered.
+#[test]
+fn vertex_colours_are_loaded_and_not_warned_about() {
+    let Some(dir) = formats_dir() else { return };
+    for rel in [
+        "ply/reference.ply",
+        "ply/fuze.ply",
+        "ply/multi.ply",
+        "off/vertcube.off",
+        "gltf/cubevc.glb",
+    ] {
+        let model = load_model(&dir.join(rel), None).unwrap_or_else(|e| panic!("{rel}: {e}"));
+        assert!(
+            !model.warnings.iter().any(|w| w.contains("not yet rendered")
+                && (w.contains("vertex colours") || w.contains("COLOR_0"))),
+            "{rel}: {:?}",
+            model.warnings
+        );
+        for part in &model.parts {
+            let colours = part.mesh.colors_object.as_ref().expect(rel);
+            assert_eq!(colours.len(), part.mesh.positions_object.len(), "{rel}");
+            assert!(colours
+                .iter()
+                .all(|c| c.min_element() >= 0.0 && c.max_element() <= 1.0));
+        }
+    }
 }
 
 /// Copies in `tests/data` (see its README), so each format is covered without the

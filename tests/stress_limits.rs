@@ -55,6 +55,7 @@ fn grid_mesh(quads: u32, lo: f32, hi: f32) -> tileshade::Mesh {
         normals_object: normals,
         triangles,
         material: 0,
+        colors_object: None,
     }
 }
 

@@ -74,6 +74,7 @@ fn triangle_mesh(corners: [Vec3; 3]) -> Mesh {
         normals_object: vec![Vec3::Z; 3],
         triangles: vec![[0, 1, 2]],
         material: 0,
+        colors_object: None,
     }
 }
 

@@ -17,7 +17,7 @@ fn check_raw(raw: &tileshade::scene::formats::RawMesh) {
         assert_eq!(colors.len(), n);
     }
     // The conversion into a renderable mesh (normals computed or repaired) must hold up.
-    let (mesh, _, _) = tileshade::scene::formats::raw::into_mesh(raw.clone(), 0, Some(40.0), "fuzz");
+    let (mesh, _) = tileshade::scene::formats::raw::into_mesh(raw.clone(), 0, Some(40.0), "fuzz");
     assert_eq!(mesh.normals_object.len(), mesh.positions_object.len());
     assert!(mesh.normals_object.iter().all(|v| v.is_finite()));
 }

@@ -5,8 +5,14 @@
 #define LOAD_MATERIAL(i) materials[i]
 #endif
 
-vec3 illuminate(vec3 p_world_rel, vec3 n_world, uint material_index) {
+// `colour`: the vertex colour at the point (1 without VERTEX_COLORS); it scales k_a O_d and
+// k_d O_d channel-wise, k_s O_s is the material's.
+vec3 illuminate(vec3 p_world_rel, vec3 n_world, uint material_index, vec3 colour) {
     Material m = ONE_MATERIAL ? materials[0] : LOAD_MATERIAL(material_index);
+    if (VERTEX_COLORS) {
+        m.ambient.xyz *= colour;
+        m.diffuse.xyz *= colour;
+    }
     vec3 v = normalize(-p_world_rel);
     vec3 intensity = params.ambient.xyz * m.ambient.xyz;
     for (uint i = 0u; i < NUM_LIGHTS; i++) {

@@ -1,4 +1,4 @@
-// The scene inputs (bindings 0..5, numbered in src/raster/constants.rs) and the vertex
+// The scene inputs (bindings 0..6, numbered in src/raster/constants.rs) and the vertex
 // transform of docs/RULES.md §1, shared by the compute kernels (through compute/common.glsl)
 // and the graphics shaders (through graphics/graphics_common.glsl). Needs types.glsl.
 
@@ -8,6 +8,8 @@ layout(std430, set = 0, binding = BINDING_INSTANCES) readonly buffer InstanceBuf
 layout(std430, set = 0, binding = BINDING_MATERIALS) readonly buffer MaterialBuf { Material materials[]; };
 layout(std430, set = 0, binding = BINDING_LIGHTS) readonly buffer LightBuf { Light lights[]; };
 layout(std430, set = 0, binding = BINDING_INDICES) readonly buffer IndexBuf { uint indices[]; };
+// rgb, 1 per vertex; read only when VERTEX_COLORS (otherwise a placeholder).
+layout(std430, set = 0, binding = BINDING_VERTEX_COLORS) readonly buffer VertexColorBuf { vec4 vertex_colors[]; };
 
 // One vertex transformed: object → camera-relative world → clip space, world normal, view depth.
 struct TransformedVertex {
@@ -17,6 +19,7 @@ struct TransformedVertex {
     vec3 n_world;            // unit, or zero when the object normal is zero
     uint material;
     uint instance;
+    vec3 colour;             // the vertex colour; 1 without VERTEX_COLORS
 };
 
 // LOAD_VERTEX_IN(i) / LOAD_INSTANCE(i): how the including shaders read their inputs (the
@@ -28,6 +31,14 @@ struct TransformedVertex {
 #ifndef LOAD_INSTANCE
 #define LOAD_INSTANCE(i) instances[i]
 #endif
+#ifndef LOAD_VERTEX_COLOR
+#define LOAD_VERTEX_COLOR(i) vertex_colors[i].xyz
+#endif
+
+// The colour of vertex `index`: its own with VERTEX_COLORS, else 1 (the material's colour).
+vec3 vertex_colour(uint index) {
+    return VERTEX_COLORS ? LOAD_VERTEX_COLOR(index) : vec3(1.0);
+}
 
 TransformedVertex transform_vertex(uint index) {
     VertexIn vin = LOAD_VERTEX_IN(index);
@@ -41,5 +52,6 @@ TransformedVertex transform_vertex(uint index) {
     v.clip = params.world_rel_to_clip * vec4(v.p_world_rel, 1.0);
     v.material = vin.material;
     v.instance = vin.instance;
+    v.colour = vertex_colour(index);
     return v;
 }

@@ -15,6 +15,9 @@ layout(constant_id = SPEC_CULL_BACK) const bool CULL_BACK = false;
 // The scene has exactly one material: it is read from a constant index (one load for every
 // lane) instead of the index each vertex carries.
 layout(constant_id = SPEC_ONE_MATERIAL) const bool ONE_MATERIAL = false;
+// Some mesh has per-vertex colours (binding BINDING_VERTEX_COLORS): a vertex colour scales
+// k_a O_d and k_d O_d (docs/RULES.md §7). Off: every colour is the constant 1 and folds away.
+layout(constant_id = SPEC_VERTEX_COLORS) const bool VERTEX_COLORS = false;
 
 const uint SHADING_FLAT = 0u;
 const uint SHADING_GOURAUD = 1u;

@@ -49,6 +49,7 @@ layout(binding = TEXEL_VERTICES_IN) uniform usamplerBuffer vertex_in_texels;    
 layout(binding = TEXEL_MATERIALS) uniform samplerBuffer material_texels;      // 3 texels a material
 layout(binding = TEXEL_INSTANCES) uniform samplerBuffer instance_texels;      // 9 texels an instance
 layout(binding = TEXEL_FLAT_COLORS) uniform samplerBuffer flat_colour_texels;
+layout(binding = TEXEL_VERTEX_COLORS) uniform samplerBuffer vertex_colour_texels;   // 1 texel a vertex
 
 VertexOut load_vertex_out(uint i) {
     int t = int(4u * i);
@@ -125,6 +126,7 @@ Instance load_instance(uint i) {
 #define LOAD_MATERIAL(i) load_material(i)
 #define LOAD_VERTEX_IN(i) load_vertex_in(i)
 #define LOAD_INSTANCE(i) load_instance(i)
+#define LOAD_VERTEX_COLOR(i) texelFetch(vertex_colour_texels, int(i)).xyz
 
 #include "scene_inputs.glsl"
 layout(std430, binding = BINDING_VERTICES_OUT) buffer VertexOutBuf { VertexOut vertices_out[]; };

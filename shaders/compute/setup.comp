@@ -46,7 +46,8 @@ void flat_colour(uint tri, uint i0, uint i1, uint i2) {
     }
     vec3 p_centroid = (p0 + p1 + p2) / 3.0;
     uint material = floatBitsToUint(v0.normal_world.w);
-    flat_colors[tri] = vec4(illuminate(p_centroid, n_face, material), 1.0);
+    vec3 colour = (vertex_colour(i0) + vertex_colour(i1) + vertex_colour(i2)) / 3.0;
+    flat_colors[tri] = vec4(illuminate(p_centroid, n_face, material, colour), 1.0);
 }
 
 void main() {

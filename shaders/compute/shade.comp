@@ -113,7 +113,13 @@ void main() {
                 vec3 face = cross(v1.world_rel.xyz - v0.world_rel.xyz, v2.world_rel.xyz - v0.world_rel.xyz);
                 n = normalize(face);
             }
-            intensity = illuminate(p_world_rel, n, floatBitsToUint(v0.normal_world.w));
+            vec3 vcolour = vec3(1.0);
+            if (VERTEX_COLORS) {
+                // Interpolated with the same (perspective-correct or affine) weights as N.
+                vcolour = bary.x * vertex_colour(corner.x) + bary.y * vertex_colour(corner.y)
+                    + bary.z * vertex_colour(corner.z);
+            }
+            intensity = illuminate(p_world_rel, n, floatBitsToUint(v0.normal_world.w), vcolour);
         }
         float view_depth = bary.x * v0.world_rel.w + bary.y * v1.world_rel.w + bary.z * v2.world_rel.w;
         colour = apply_depth_cue(intensity, view_depth);

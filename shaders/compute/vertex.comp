@@ -20,7 +20,7 @@ void main() {
     vout.normal_world = vec4(v.n_world, uintBitsToFloat(v.material));
     vout.gouraud = vec4(0.0);
     if (uses_shading(SHADING_GOURAUD) && shading_model_of_instance(v.instance) == SHADING_GOURAUD) {
-        vout.gouraud = vec4(illuminate(v.p_world_rel, v.n_world, v.material), 1.0);
+        vout.gouraud = vec4(illuminate(v.p_world_rel, v.n_world, v.material, v.colour), 1.0);
     }
     vertices_out[index] = vout;
 }

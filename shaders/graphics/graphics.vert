@@ -14,6 +14,7 @@ layout(location = VARYING_GOURAUD) out vec3 out_gouraud;
 layout(location = VARYING_FLAT_COLOUR) flat out vec3 out_flat_colour;
 layout(location = VARYING_TRIANGLE) flat out uvec3 out_triangle;   // id, material, model
 layout(location = VARYING_CLIP_W) out float out_clip_w;            // w when AFFINE, else 1
+layout(location = VARYING_VERTEX_COLOUR) out vec3 out_colour;      // 1 without VERTEX_COLORS
 
 vec3 flat_colour(uint tri) {
     TransformedVertex v0 = transform_vertex(indices[3u * tri]);
@@ -29,7 +30,8 @@ vec3 flat_colour(uint tri) {
         n_face = -n_face;
     }
     vec3 p_centroid = (p0 + p1 + p2) / 3.0;
-    return illuminate(p_centroid, n_face, v0.material);
+    vec3 colour = (v0.colour + v1.colour + v2.colour) / 3.0;
+    return illuminate(p_centroid, n_face, v0.material, colour);
 }
 
 void main() {
@@ -41,10 +43,11 @@ void main() {
     out_world_rel = v.p_world_rel;
     out_view_depth = v.view_depth;
     out_normal = v.n_world;
+    out_colour = v.colour;
     out_gouraud = vec3(0.0);
     out_flat_colour = vec3(0.0);
     if (uses_shading(SHADING_GOURAUD) && model == SHADING_GOURAUD) {
-        out_gouraud = illuminate(v.p_world_rel, v.n_world, v.material);
+        out_gouraud = illuminate(v.p_world_rel, v.n_world, v.material, v.colour);
     }
     // Only the provoking vertex's flat values reach the fragments.
     if (uses_shading(SHADING_FLAT) && model == SHADING_FLAT && corner_index == 3u * tri) {
@@ -57,6 +60,7 @@ void main() {
         out_world_rel *= w;
         out_view_depth *= w;
         out_normal *= w;
+        out_colour *= w;
         out_gouraud *= w;
         out_clip_w = w;
     }

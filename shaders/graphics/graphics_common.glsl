@@ -16,7 +16,7 @@ uint shading_model_of_instance(uint instance) {
     return instances[instance].info.x;
 }
 
-// Interface between the stages. Locations 0..3 and 6 are interpolated perspective-correct,
+// Interface between the stages. Locations 0..3, 6 and 7 are interpolated perspective-correct,
 // 4 and 5 are per triangle. For affine interpolation (AFFINE) the vertex shader outputs
 // f·w and w (location 6) and the fragment shader divides: with perspective-correct weights
 // λ_i / Σλ that gives Σ λ_i w_i f_i / Σ λ_i w_i, which is docs/RULES.md §6's affine weight,
@@ -30,3 +30,4 @@ uint shading_model_of_instance(uint instance) {
 #define VARYING_FLAT_COLOUR 4
 #define VARYING_TRIANGLE 5
 #define VARYING_CLIP_W 6
+#define VARYING_VERTEX_COLOUR 7

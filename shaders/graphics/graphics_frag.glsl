@@ -13,6 +13,7 @@ layout(location = VARYING_GOURAUD) in vec3 in_gouraud;
 layout(location = VARYING_FLAT_COLOUR) flat in vec3 in_flat_colour;
 layout(location = VARYING_TRIANGLE) flat in uvec3 in_triangle;   // id, material, model
 layout(location = VARYING_CLIP_W) in float in_clip_w;
+layout(location = VARYING_VERTEX_COLOUR) in vec3 in_vertex_colour;
 
 layout(location = 0) out vec4 out_colour;      // R8G8B8A8_UNORM
 layout(location = 1) out uint out_visibility;  // R32_UINT
@@ -31,7 +32,7 @@ vec3 face_normal(uint tri) {
 
 // docs/RULES.md §6's fallback when the weights are not finite: b = (1/3, 1/3, 1/3).
 void centroid_inputs(uint tri, uint model, out vec3 world_rel, out float view_depth,
-    out vec3 normal, out vec3 gouraud) {
+    out vec3 normal, out vec3 gouraud, out vec3 colour) {
     TransformedVertex v0 = transform_vertex(indices[3u * tri]);
     TransformedVertex v1 = transform_vertex(indices[3u * tri + 1u]);
     TransformedVertex v2 = transform_vertex(indices[3u * tri + 2u]);
@@ -39,11 +40,12 @@ void centroid_inputs(uint tri, uint model, out vec3 world_rel, out float view_de
     world_rel = b * v0.p_world_rel + b * v1.p_world_rel + b * v2.p_world_rel;
     view_depth = b * v0.view_depth + b * v1.view_depth + b * v2.view_depth;
     normal = b * v0.n_world + b * v1.n_world + b * v2.n_world;
+    colour = b * v0.colour + b * v1.colour + b * v2.colour;
     gouraud = vec3(0.0);
     if (uses_shading(SHADING_GOURAUD) && model == SHADING_GOURAUD) {
-        gouraud = b * illuminate(v0.p_world_rel, v0.n_world, v0.material)
-            + b * illuminate(v1.p_world_rel, v1.n_world, v1.material)
-            + b * illuminate(v2.p_world_rel, v2.n_world, v2.material);
+        gouraud = b * illuminate(v0.p_world_rel, v0.n_world, v0.material, v0.colour)
+            + b * illuminate(v1.p_world_rel, v1.n_world, v1.material, v1.colour)
+            + b * illuminate(v2.p_world_rel, v2.n_world, v2.material, v2.colour);
     }
 }
 
@@ -56,14 +58,16 @@ void main() {
     float view_depth = in_view_depth;
     vec3 normal = in_normal;
     vec3 gouraud = in_gouraud;
+    vec3 vcolour = in_vertex_colour;
     if (AFFINE) {
         // Perspective-correct f·w over perspective-correct w: the affine weights.
         world_rel /= in_clip_w;
         view_depth /= in_clip_w;
         normal /= in_clip_w;
         gouraud /= in_clip_w;
+        vcolour /= in_clip_w;
         if (!(in_clip_w > 0.0) || isinf(in_clip_w)) {
-            centroid_inputs(in_triangle.x, model, world_rel, view_depth, normal, gouraud);
+            centroid_inputs(in_triangle.x, model, world_rel, view_depth, normal, gouraud, vcolour);
         }
     }
     vec3 intensity;
@@ -79,7 +83,7 @@ void main() {
         } else {
             n = face_normal(in_triangle.x);
         }
-        intensity = illuminate(world_rel, n, in_triangle.y);
+        intensity = illuminate(world_rel, n, in_triangle.y, vcolour);
     }
     vec3 colour = clamp(apply_depth_cue(intensity, view_depth), 0.0, 1.0);
     out_colour = vec4(colour, 1.0);

@@ -96,6 +96,7 @@ fn torus(centre: DVec3, major: f64, minor: f64, nu: u32, nv: u32) -> Mesh {
         normals_object: normals,
         triangles,
         material: 0,
+        colors_object: None,
     }
 }
 
@@ -120,5 +121,6 @@ fn plane_grid(point: DVec3, normal: Vec3, h: f64, n: u32) -> Mesh {
         normals_object: normals,
         triangles: grid_triangles(n, n, |i, j| j * columns + i),
         material: 0,
+        colors_object: None,
     }
 }

@@ -86,11 +86,23 @@ impl VkGraphicsBackend {
         let materials = Buffer::checked_with_data(ctx, "the materials", &data.materials)?;
         let lights = Buffer::checked_with_data(ctx, "the lights", &data.lights)?;
         let indices = Buffer::checked_with_data(ctx, "the indices", &data.indices)?;
+        // A placeholder the shaders never read when no mesh has vertex colours.
+        let vertex_colors = if data.vertex_colors.is_empty() {
+            Buffer::checked_with_data(ctx, "the vertex colours (none)", &[[1.0f32; 4]])?
+        } else {
+            Buffer::checked_with_data(ctx, "the vertex colours", &data.vertex_colors)?
+        };
         let draw = GraphicsDraw {
             width: options.width,
             height: options.height,
             inputs: &[
-                &params, &vertices, &instances, &materials, &lights, &indices,
+                &params,
+                &vertices,
+                &instances,
+                &materials,
+                &lights,
+                &indices,
+                &vertex_colors,
             ],
             triangles: data.params.num_triangles,
             spec: &data.features.spec_values().0,

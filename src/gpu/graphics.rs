@@ -8,7 +8,7 @@
 //! a colour attachment `R8G8B8A8_UNORM`, a triangle-id attachment `R32_UINT` cleared to
 //! `u32::MAX`, optionally an `R32G32B32A32_SFLOAT` attachment for the unquantized colour, and
 //! a `D32_SFLOAT` depth attachment cleared to 1.0 (test LESS). Inputs are pulled from the
-//! same storage buffers the compute kernels read (bindings 0..5); one non-indexed draw of
+//! same storage buffers the compute kernels read (bindings 0..6); one non-indexed draw of
 //! `3 × triangles` vertices, so triangles are rasterized in id order and the lower id wins
 //! a depth tie. The attachments are copied to readback buffers after the pass.
 

@@ -30,6 +30,7 @@ pub(super) struct BufferKey {
     keep_linear: bool,
     keep_visibility: bool,
     count_coverage: bool,
+    vertex_colors: bool,
 }
 
 impl BufferKey {
@@ -70,6 +71,7 @@ impl BufferKey {
             keep_linear: options.keep_linear,
             keep_visibility: options.keep_visibility,
             count_coverage: options.count_coverage,
+            vertex_colors: data.features.vertex_colors,
         }
     }
 }
@@ -119,6 +121,8 @@ pub(super) struct FrameBuffers {
     pub materials: Buffer,
     pub lights: Buffer,
     pub indices: Buffer,
+    /// One vec4 a vertex with vertex colours, else a placeholder.
+    pub vertex_colors: Buffer,
     pub vertices_out: Buffer,
     pub records: Buffer,
     pub flat_colors: Buffer,
@@ -179,6 +183,16 @@ impl FrameBuffers {
                 bytes(u64::from(p.num_triangles), 12),
                 MemoryUse::Upload,
             )?,
+            vertex_colors: if data.features.vertex_colors {
+                Buffer::checked(
+                    ctx,
+                    "the vertex colours",
+                    bytes(u64::from(p.num_vertices), 16),
+                    MemoryUse::Upload,
+                )?
+            } else {
+                device_only("the vertex colours (none)", 16)?
+            },
             vertices_out: device_only(
                 "the vertex outputs",
                 bytes(u64::from(p.num_vertices), VERTEX_OUT_SIZE),
@@ -230,6 +244,7 @@ impl FrameBuffers {
         all[BINDING_MATERIALS as usize] = &self.materials;
         all[BINDING_LIGHTS as usize] = &self.lights;
         all[BINDING_INDICES as usize] = &self.indices;
+        all[BINDING_VERTEX_COLORS as usize] = &self.vertex_colors;
         all[BINDING_VERTICES_OUT as usize] = &self.vertices_out;
         all[BINDING_RECORDS as usize] = &self.records;
         all[BINDING_FLAT_COLORS as usize] = &self.flat_colors;
@@ -278,6 +293,11 @@ impl FrameBuffers {
             view(
                 TEXEL_FLAT_COLORS,
                 &self.flat_colors,
+                TexelFormat::Rgba32Float,
+            ),
+            view(
+                TEXEL_VERTEX_COLORS,
+                &self.vertex_colors,
                 TexelFormat::Rgba32Float,
             ),
         ];

@@ -12,12 +12,16 @@ pub struct Chunk {
     pub vertices: Vec<GpuVertexIn>,
     /// Three indices into `vertices` per triangle.
     pub indices: Vec<u32>,
+    /// The colours of `vertices` when the scene has vertex colours, otherwise empty.
+    pub vertex_colors: Vec<[f32; 4]>,
 }
 
 /// Splits `indices` (three per triangle into `vertices`) into chunks of at most
 /// `max_triangles` triangles and `max_vertices` distinct vertices, in triangle order.
+/// `vertex_colors` is empty or one per vertex; each chunk gets the colours of its vertices.
 pub fn split(
     vertices: &[GpuVertexIn],
+    vertex_colors: &[[f32; 4]],
     indices: &[u32],
     max_triangles: u32,
     max_vertices: u32,
@@ -29,6 +33,7 @@ pub fn split(
         triangle_base: 0,
         vertices: Vec::new(),
         indices: Vec::new(),
+        vertex_colors: Vec::new(),
     };
     let mut local: HashMap<u32, u32> = HashMap::new();
     for (tri, corners) in indices.chunks_exact(3).enumerate() {
@@ -43,6 +48,7 @@ pub fn split(
                     triangle_base: next_base,
                     vertices: Vec::new(),
                     indices: Vec::new(),
+                    vertex_colors: Vec::new(),
                 },
             ));
             local.clear();
@@ -50,6 +56,9 @@ pub fn split(
         for &v in corners {
             let index = *local.entry(v).or_insert_with(|| {
                 current.vertices.push(vertices[v as usize]);
+                if let Some(c) = vertex_colors.get(v as usize) {
+                    current.vertex_colors.push(*c);
+                }
                 (current.vertices.len() - 1) as u32
             });
             current.indices.push(index);
@@ -79,8 +88,9 @@ mod tests {
         let vertices: Vec<GpuVertexIn> = (0..50).map(vertex).collect();
         // A strip: triangle t uses vertices t, t+1, t+2 (shared between neighbours).
         let indices: Vec<u32> = (0..48u32).flat_map(|t| [t, t + 1, t + 2]).collect();
+        let colours: Vec<[f32; 4]> = (0..50).map(|i| [i as f32, 0.5, 0.25, 1.0]).collect();
         for (max_t, max_v) in [(7, 1000), (1000, 10), (5, 6), (1, 3), (1000, 1000)] {
-            let chunks = split(&vertices, &indices, max_t, max_v);
+            let chunks = split(&vertices, &colours, &indices, max_t, max_v);
             let mut next = 0u32;
             for c in &chunks {
                 assert_eq!(c.triangle_base, next);
@@ -93,19 +103,25 @@ mod tests {
                             c.vertices[corners[j] as usize],
                             vertices[indices[global + j] as usize]
                         );
+                        assert_eq!(
+                            c.vertex_colors[corners[j] as usize],
+                            colours[indices[global + j] as usize]
+                        );
                     }
                 }
                 next += (c.indices.len() / 3) as u32;
             }
             assert_eq!(next, 48);
         }
-        assert_eq!(split(&vertices, &indices, 1000, 1000).len(), 1);
-        assert_eq!(split(&vertices, &indices, 7, 1000).len(), 7);
+        assert_eq!(split(&vertices, &[], &indices, 1000, 1000).len(), 1);
+        let uncoloured = split(&vertices, &[], &indices, 7, 1000);
+        assert_eq!(uncoloured.len(), 7);
+        assert!(uncoloured.iter().all(|c| c.vertex_colors.is_empty()));
     }
 
     #[test]
     fn an_empty_scene_is_one_empty_chunk() {
-        let chunks = split(&[], &[], 10, 10);
+        let chunks = split(&[], &[], &[], 10, 10);
         assert_eq!(chunks.len(), 1);
         assert!(chunks[0].indices.is_empty());
     }

@@ -42,47 +42,51 @@ pub const FRAME_SHADE_ALL_TILES: u32 = 2;
 pub const FRAME_MERGE_VISIBILITY: u32 = 4;
 
 /// Descriptor bindings of set 0 (`shaders/common/scene_inputs.glsl` declares the scene
-/// inputs 0..5, which the graphics shaders share; `shaders/compute/common.glsl` the rest).
+/// inputs 0..6, which the graphics shaders share; `shaders/compute/common.glsl` the rest).
 pub const BINDING_PARAMS: u32 = 0;
 pub const BINDING_VERTICES_IN: u32 = 1;
 pub const BINDING_INSTANCES: u32 = 2;
 pub const BINDING_MATERIALS: u32 = 3;
 pub const BINDING_LIGHTS: u32 = 4;
 pub const BINDING_INDICES: u32 = 5;
-pub const BINDING_VERTICES_OUT: u32 = 6;
-pub const BINDING_RECORDS: u32 = 7;
-pub const BINDING_FLAT_COLORS: u32 = 8;
-pub const BINDING_COUNTERS: u32 = 9;
-pub const BINDING_TILE_COUNTS: u32 = 10;
-pub const BINDING_TILE_OFFSETS: u32 = 11;
-pub const BINDING_TILE_CURSORS: u32 = 12;
-pub const BINDING_TILE_LISTS: u32 = 13;
-pub const BINDING_VISIBILITY: u32 = 14;
-pub const BINDING_RGBA8: u32 = 15;
-pub const BINDING_LINEAR: u32 = 16;
-pub const BINDING_COVERAGE: u32 = 17;
-pub const BINDING_ACTIVE_TILES: u32 = 18;
-pub const BINDING_RASTER_DISPATCH: u32 = 19;
+/// Per-vertex colours (one `vec4` a vertex) when a mesh has them (`SPEC_VERTEX_COLORS`),
+/// otherwise a 16-byte placeholder no shader reads.
+pub const BINDING_VERTEX_COLORS: u32 = 6;
+pub const BINDING_VERTICES_OUT: u32 = 7;
+pub const BINDING_RECORDS: u32 = 8;
+pub const BINDING_FLAT_COLORS: u32 = 9;
+pub const BINDING_COUNTERS: u32 = 10;
+pub const BINDING_TILE_COUNTS: u32 = 11;
+pub const BINDING_TILE_OFFSETS: u32 = 12;
+pub const BINDING_TILE_CURSORS: u32 = 13;
+pub const BINDING_TILE_LISTS: u32 = 14;
+pub const BINDING_VISIBILITY: u32 = 15;
+pub const BINDING_RGBA8: u32 = 16;
+pub const BINDING_LINEAR: u32 = 17;
+pub const BINDING_COVERAGE: u32 = 18;
+pub const BINDING_ACTIVE_TILES: u32 = 19;
+pub const BINDING_RASTER_DISPATCH: u32 = 20;
 /// Triangles setup found crossing a clip plane, for setup_clip.
-pub const BINDING_CLIP_LIST: u32 = 20;
+pub const BINDING_CLIP_LIST: u32 = 21;
 /// Bindings of the compute kernels.
-pub const BINDING_COUNT: u32 = 21;
+pub const BINDING_COUNT: u32 = 22;
 
 /// Uniform-texel-buffer views (src/gpu/texel.rs) of storage bindings, after them: the
 /// per-item inputs kernels read at per-lane addresses (`shaders/compute/common.glsl`).
-pub const TEXEL_VERTICES_OUT: u32 = 21;
-pub const TEXEL_RECORDS: u32 = 22;
-pub const TEXEL_INDICES: u32 = 23;
-pub const TEXEL_TILE_LISTS: u32 = 24;
-pub const TEXEL_VISIBILITY: u32 = 25;
-pub const TEXEL_VERTICES_IN: u32 = 26;
-pub const TEXEL_MATERIALS: u32 = 27;
-pub const TEXEL_INSTANCES: u32 = 28;
-pub const TEXEL_FLAT_COLORS: u32 = 29;
+pub const TEXEL_VERTICES_OUT: u32 = 22;
+pub const TEXEL_RECORDS: u32 = 23;
+pub const TEXEL_INDICES: u32 = 24;
+pub const TEXEL_TILE_LISTS: u32 = 25;
+pub const TEXEL_VISIBILITY: u32 = 26;
+pub const TEXEL_VERTICES_IN: u32 = 27;
+pub const TEXEL_MATERIALS: u32 = 28;
+pub const TEXEL_INSTANCES: u32 = 29;
+pub const TEXEL_FLAT_COLORS: u32 = 30;
+pub const TEXEL_VERTEX_COLORS: u32 = 31;
 /// Number of texel-view bindings (numbered from `BINDING_COUNT`).
-pub const TEXEL_BINDING_COUNT: u32 = 9;
+pub const TEXEL_BINDING_COUNT: u32 = 10;
 /// Bindings of the graphics shaders: the scene inputs only.
-pub const SCENE_INPUT_BINDING_COUNT: u32 = 6;
+pub const SCENE_INPUT_BINDING_COUNT: u32 = 7;
 
 /// Specialization-constant ids (`shaders/common/types.glsl`).
 pub const SPEC_SHADING_MASK: u32 = 0;
@@ -95,8 +99,10 @@ pub const SPEC_COUNT_COVERAGE: u32 = 6;
 pub const SPEC_KEEP_LINEAR: u32 = 7;
 pub const SPEC_CULL_BACK: u32 = 8;
 pub const SPEC_ONE_MATERIAL: u32 = 9;
+/// Some mesh has per-vertex colours (`BINDING_VERTEX_COLORS` holds them).
+pub const SPEC_VERTEX_COLORS: u32 = 10;
 /// Number of specialization constants.
-pub const SPEC_COUNT: u32 = 10;
+pub const SPEC_COUNT: u32 = 11;
 
 /// Every constant above, as handed to GLSL.
 pub const GLSL_DEFINES: &[(&str, u32)] = &[
@@ -129,6 +135,7 @@ pub const GLSL_LAYOUT_IDS: &[(&str, u32)] = &[
     ("BINDING_MATERIALS", BINDING_MATERIALS),
     ("BINDING_LIGHTS", BINDING_LIGHTS),
     ("BINDING_INDICES", BINDING_INDICES),
+    ("BINDING_VERTEX_COLORS", BINDING_VERTEX_COLORS),
     ("BINDING_VERTICES_OUT", BINDING_VERTICES_OUT),
     ("BINDING_RECORDS", BINDING_RECORDS),
     ("BINDING_FLAT_COLORS", BINDING_FLAT_COLORS),
@@ -153,6 +160,7 @@ pub const GLSL_LAYOUT_IDS: &[(&str, u32)] = &[
     ("TEXEL_MATERIALS", TEXEL_MATERIALS),
     ("TEXEL_INSTANCES", TEXEL_INSTANCES),
     ("TEXEL_FLAT_COLORS", TEXEL_FLAT_COLORS),
+    ("TEXEL_VERTEX_COLORS", TEXEL_VERTEX_COLORS),
     ("SPEC_SHADING_MASK", SPEC_SHADING_MASK),
     ("SPEC_NUM_LIGHTS", SPEC_NUM_LIGHTS),
     ("SPEC_HAS_ATTENUATION", SPEC_HAS_ATTENUATION),
@@ -163,4 +171,5 @@ pub const GLSL_LAYOUT_IDS: &[(&str, u32)] = &[
     ("SPEC_KEEP_LINEAR", SPEC_KEEP_LINEAR),
     ("SPEC_CULL_BACK", SPEC_CULL_BACK),
     ("SPEC_ONE_MATERIAL", SPEC_ONE_MATERIAL),
+    ("SPEC_VERTEX_COLORS", SPEC_VERTEX_COLORS),
 ];

@@ -51,6 +51,8 @@ fn chunk_triangle_limit(limit: u64) -> u32 {
 struct ChunkView<'a> {
     triangle_base: u32,
     vertices: &'a [GpuVertexIn],
+    /// Empty when the scene has no vertex colours.
+    vertex_colors: &'a [[f32; 4]],
     indices: &'a [u32],
 }
 
@@ -70,6 +72,10 @@ impl FrameBuffers {
         self.params.write(bytemuck::bytes_of(params))?;
         self.vertices_in
             .write(bytemuck::cast_slice(chunk.vertices))?;
+        if !chunk.vertex_colors.is_empty() {
+            self.vertex_colors
+                .write(bytemuck::cast_slice(chunk.vertex_colors))?;
+        }
         self.indices.write(bytemuck::cast_slice(chunk.indices))
     }
 }
@@ -319,15 +325,23 @@ pub fn run_frame(
             vec![ChunkView {
                 triangle_base: 0,
                 vertices: &data.vertices,
+                vertex_colors: &data.vertex_colors,
                 indices: &data.indices,
             }]
         } else {
-            owned = chunks::split(&data.vertices, &data.indices, max_triangles, max_vertices);
+            owned = chunks::split(
+                &data.vertices,
+                &data.vertex_colors,
+                &data.indices,
+                max_triangles,
+                max_vertices,
+            );
             owned
                 .iter()
                 .map(|c| ChunkView {
                     triangle_base: c.triangle_base,
                     vertices: &c.vertices,
+                    vertex_colors: &c.vertex_colors,
                     indices: &c.indices,
                 })
                 .collect()

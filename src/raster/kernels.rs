@@ -48,6 +48,7 @@ impl KernelId {
                 | SPEC_HAS_ATTENUATION
                 | SPEC_HAS_SPECULAR
                 | SPEC_ONE_MATERIAL
+                | SPEC_VERTEX_COLORS
         );
         match self {
             KernelId::Vertex => lighting,

@@ -24,6 +24,8 @@ pub struct SceneFeatures {
     pub cull_back: bool,
     /// The scene has exactly one material.
     pub one_material: bool,
+    /// Some mesh has per-vertex colours ([`SceneData::vertex_colors`] holds them).
+    pub vertex_colors: bool,
 }
 
 impl SceneFeatures {
@@ -40,6 +42,7 @@ impl SceneFeatures {
             .with(SPEC_KEEP_LINEAR, u32::from(self.keep_linear))
             .with(SPEC_CULL_BACK, u32::from(self.cull_back))
             .with(SPEC_ONE_MATERIAL, u32::from(self.one_material))
+            .with(SPEC_VERTEX_COLORS, u32::from(self.vertex_colors))
     }
 }
 
@@ -52,6 +55,9 @@ pub struct SceneData {
     pub lights: Vec<GpuLight>,
     /// Three global vertex indices per triangle, instances in scene order.
     pub indices: Vec<u32>,
+    /// One colour (rgb, 1) per vertex of `vertices` when some mesh has vertex colours
+    /// (white for the vertices of meshes without), otherwise empty.
+    pub vertex_colors: Vec<[f32; 4]>,
     pub features: SceneFeatures,
 }
 
@@ -90,6 +96,26 @@ impl SceneData {
                 scene.materials.len()
             )));
         }
+        for inst in &scene.instances {
+            let mesh = &inst.mesh;
+            let colours = mesh.colors_object.as_ref().map_or(0, Vec::len);
+            if mesh.normals_object.len() != mesh.positions_object.len()
+                || (mesh.colors_object.is_some() && colours != mesh.positions_object.len())
+            {
+                return Err(Error::invalid(format!(
+                    "mesh '{}': {} positions, {} normals, {colours} vertex colours \
+                     (normals and colours must be one per position)",
+                    mesh.name,
+                    mesh.positions_object.len(),
+                    mesh.normals_object.len(),
+                )));
+            }
+        }
+        let has_vertex_colors = scene
+            .instances
+            .iter()
+            .any(|i| i.mesh.colors_object.is_some());
+        let mut vertex_colors = Vec::new();
         let camera = &scene.camera;
         let eye = camera.eye_world.as_dvec3();
         let aspect = width as f32 / height as f32;
@@ -125,6 +151,13 @@ impl SceneData {
                     material: mesh.material,
                 },
             ));
+            if has_vertex_colors {
+                match &mesh.colors_object {
+                    Some(c) => vertex_colors.extend(c.iter().map(|&c| vec4(c, 1.0))),
+                    None => vertex_colors
+                        .extend(std::iter::repeat_n([1.0; 4], mesh.positions_object.len())),
+                }
+            }
             for tri in &mesh.triangles {
                 for &i in tri {
                     indices.push(base + i);
@@ -181,6 +214,7 @@ impl SceneData {
             keep_linear: options.keep_linear,
             cull_back: scene.cull_back_faces,
             one_material: scene.materials.len() == 1,
+            vertex_colors: has_vertex_colors,
         };
 
         // The pixel ray, consistent with Camera::view_to_clip (y points down the image).
@@ -223,6 +257,7 @@ impl SceneData {
             materials,
             lights,
             indices,
+            vertex_colors,
             features,
         })
     }

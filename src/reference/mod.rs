@@ -14,7 +14,7 @@ pub mod geometry;
 pub mod interpolation;
 pub mod shading;
 
-pub use shading::shade_point;
+pub use shading::{shade_point, shade_point_coloured};
 
 use crate::frame::{Frame, RenderOptions, NO_TRIANGLE};
 use crate::scene::{Mesh, Scene, ShadingModel};
@@ -30,8 +30,8 @@ const TILE: u32 = 16;
 /// Renders `scene` at the options' size, following docs/RULES.md.
 ///
 /// `rgba8` is always filled; `linear_rgb`, `visibility` and `coverage` when the options
-/// ask. Errors: a width or height of 0, a mesh whose material index, triangle indices or
-/// normal count is out of range, or more triangles than 32-bit ids can count.
+/// ask. Errors: a width or height of 0, a mesh whose material index, triangle indices,
+/// normal or vertex-colour count is out of range, or more triangles than 32-bit ids can count.
 pub fn render(scene: &Scene, options: &RenderOptions) -> Result<Frame> {
     render_tiled(scene, options, TILE)
 }
@@ -59,25 +59,42 @@ struct Triangle {
     view_depth: [f64; 3],
     face_normal: DVec3,
     material: usize,
+    /// The vertex colours, when the mesh has them (Phong interpolates them).
+    colours: Option<[DVec3; 3]>,
     lighting: Lighting,
 }
 
 impl Triangle {
-    fn new(scene: &Scene, id: u32, material: usize, shading: ShadingModel, v: [Vertex; 3]) -> Self {
+    fn new(
+        scene: &Scene,
+        id: u32,
+        (material, shading): (usize, ShadingModel),
+        v: [Vertex; 3],
+        colours: Option<[DVec3; 3]>,
+    ) -> Self {
         let p_world_rel = v.map(|v| v.p_world_rel);
         let n_world = v.map(|v| v.n_world);
         let face_normal = shading::face_normal(&p_world_rel, &n_world);
         let m = &scene.materials[material];
-        let lighting = match shading {
-            ShadingModel::Flat => {
-                let centroid = (p_world_rel[0] + p_world_rel[1] + p_world_rel[2]) / 3.0;
-                Lighting::Flat(shade_point(scene, m, centroid, face_normal))
-            }
-            ShadingModel::Gouraud => Lighting::Gouraud(
-                [0, 1, 2].map(|i| shade_point(scene, m, p_world_rel[i], n_world[i])),
-            ),
-            ShadingModel::Phong => Lighting::Phong,
-        };
+        let colour_at = |i: usize| colours.map_or(DVec3::ONE, |c| c[i]);
+        let lighting =
+            match shading {
+                ShadingModel::Flat => {
+                    let centroid = (p_world_rel[0] + p_world_rel[1] + p_world_rel[2]) / 3.0;
+                    let colour = colours.map_or(DVec3::ONE, |c| (c[0] + c[1] + c[2]) / 3.0);
+                    Lighting::Flat(shade_point_coloured(
+                        scene,
+                        m,
+                        colour,
+                        centroid,
+                        face_normal,
+                    ))
+                }
+                ShadingModel::Gouraud => Lighting::Gouraud([0, 1, 2].map(|i| {
+                    shade_point_coloured(scene, m, colour_at(i), p_world_rel[i], n_world[i])
+                })),
+                ShadingModel::Phong => Lighting::Phong,
+            };
         Triangle {
             id,
             clip: v.map(|v| v.clip),
@@ -86,6 +103,7 @@ impl Triangle {
             view_depth: v.map(|v| v.view_depth),
             face_normal,
             material,
+            colours,
             lighting,
         }
     }
@@ -104,7 +122,8 @@ impl Triangle {
                 } else {
                     n.normalize()
                 };
-                shade_point(scene, &scene.materials[self.material], p, n)
+                let colour = self.colours.map_or(DVec3::ONE, mix3);
+                shade_point_coloured(scene, &scene.materials[self.material], colour, p, n)
             }
         };
         let d_v = b.dot(DVec3::from(self.view_depth));
@@ -148,6 +167,15 @@ fn validate_mesh(mesh: &Mesh, material_count: usize) -> Result<()> {
         )));
     }
     let vertex_count = mesh.positions_object.len();
+    if let Some(colours) = &mesh.colors_object {
+        if colours.len() != vertex_count {
+            return Err(Error::invalid(format!(
+                "mesh '{}': {} vertex colours for {vertex_count} positions",
+                mesh.name,
+                colours.len()
+            )));
+        }
+    }
     if let Some(t) = mesh
         .triangles
         .iter()
@@ -192,12 +220,16 @@ fn prepare(scene: &Scene, width: u32, height: u32) -> Result<Prepared> {
                 .collect();
             if !setups.is_empty() {
                 let triangle = prepared.triangles.len();
+                let colours = mesh
+                    .colors_object
+                    .as_ref()
+                    .map(|c| indices.map(|i| c[i as usize].as_dvec3()));
                 prepared.triangles.push(Triangle::new(
                     scene,
                     id,
-                    mesh.material as usize,
-                    instance.shading,
+                    (mesh.material as usize, instance.shading),
                     v,
+                    colours,
                 ));
                 prepared
                     .pieces

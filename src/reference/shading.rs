@@ -36,8 +36,21 @@ fn towards_light(light: &Light, eye_world: DVec3, p: DVec3) -> Option<(DVec3, f6
 ///     I += f_att I_p ((k_d O_d) NL + (k_s O_s) spec)
 /// ```
 pub fn shade_point(scene: &Scene, material: &Material, p_world_rel: DVec3, n: DVec3) -> DVec3 {
-    let ambient = material.ambient.as_dvec3();
-    let diffuse = material.diffuse.as_dvec3();
+    shade_point_coloured(scene, material, DVec3::ONE, p_world_rel, n)
+}
+
+/// [`shade_point`] with a vertex colour `colour` at the point: `k_a O_d` and `k_d O_d` are
+/// the material's ambient and diffuse multiplied channel-wise by it (docs/RULES.md §7;
+/// `colour = 1` is the material itself), `k_s O_s` is the material's.
+pub fn shade_point_coloured(
+    scene: &Scene,
+    material: &Material,
+    colour: DVec3,
+    p_world_rel: DVec3,
+    n: DVec3,
+) -> DVec3 {
+    let ambient = material.ambient.as_dvec3() * colour;
+    let diffuse = material.diffuse.as_dvec3() * colour;
     let specular = material.specular.as_dvec3();
     let shininess = f64::from(material.shininess);
     let eye_world = scene.camera.eye_world.as_dvec3();

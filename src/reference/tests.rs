@@ -46,6 +46,7 @@ fn mesh(
         normals_object: normals.iter().map(|&n| Vec3::from(n)).collect(),
         triangles: triangles.to_vec(),
         material,
+        colors_object: None,
     }
 }
 

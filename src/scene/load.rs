@@ -6,7 +6,7 @@ use super::formats::{self, Format};
 use super::obj::{load_obj, DEFAULT_MATERIAL_NAME};
 use super::types::{Material, Mesh};
 use crate::error::{Error, Result};
-use glam::{Mat4, Vec3};
+use glam::Mat4;
 use std::path::Path;
 
 /// One mesh of a loaded file, placed by the file's own transform (glTF nodes; identity
@@ -15,9 +15,6 @@ use std::path::Path;
 pub struct LoadedPart {
     pub mesh: Mesh,
     pub object_to_world: Mat4,
-    /// Per-vertex colours (aligned with `mesh.positions_object`) when the file has them.
-    /// Read, not yet rendered: the kernels and the reference have no per-vertex colour.
-    pub vertex_colors: Option<Vec<Vec3>>,
 }
 
 /// What [`load_model`] produces.
@@ -63,7 +60,6 @@ pub fn load_model(path: &Path, crease_angle_degrees: Option<f32>) -> Result<Load
                 .map(|mesh| LoadedPart {
                     mesh,
                     object_to_world: Mat4::IDENTITY,
-                    vertex_colors: None,
                 })
                 .collect(),
             materials: obj.materials,
@@ -80,13 +76,12 @@ pub fn load_model(path: &Path, crease_angle_degrees: Option<f32>) -> Result<Load
             .parts
             .into_iter()
             .map(|part| {
-                let (mesh, vertex_colors, w) =
+                let (mesh, w) =
                     formats::raw::into_mesh(part.mesh, part.material, crease_angle_degrees, &shown);
                 warnings.extend(w);
                 LoadedPart {
                     mesh,
                     object_to_world: part.object_to_world,
-                    vertex_colors,
                 }
             })
             .collect();
@@ -102,14 +97,13 @@ pub fn load_model(path: &Path, crease_angle_degrees: Option<f32>) -> Result<Load
         Format::Stl => formats::stl::parse_stl(&bytes, &shown)?,
         _ => formats::off::parse_off(&bytes, &shown)?,
     };
-    let (mesh, vertex_colors, w) = formats::raw::into_mesh(raw, 0, crease_angle_degrees, &shown);
+    let (mesh, w) = formats::raw::into_mesh(raw, 0, crease_angle_degrees, &shown);
     warnings.extend(w);
     Ok(LoadedModel {
         format,
         parts: vec![LoadedPart {
             mesh,
             object_to_world: Mat4::IDENTITY,
-            vertex_colors,
         }],
         materials: vec![Material::default_named(DEFAULT_MATERIAL_NAME)],
         warnings,

@@ -120,6 +120,8 @@ fn split_by_crease(mesh: &mut Mesh, angle_degrees: f32) {
     let mut new_normals = Vec::with_capacity(positions.len());
     let mut new_index: HashMap<(u32, [u32; 3]), u32> = HashMap::new();
     let mut new_triangles = Vec::with_capacity(mesh.triangles.len());
+    // The original vertex of each new one, to carry per-vertex attributes along.
+    let mut new_sources: Vec<u32> = Vec::with_capacity(positions.len());
     for (f, t) in mesh.triangles.iter().enumerate() {
         let own = unit[f];
         let mut out = [0u32; 3];
@@ -138,12 +140,17 @@ fn split_by_crease(mesh: &mut Mesh, angle_degrees: f32) {
             let normal = normalize_or(sum, cross[f]);
             let key = (v, position_key(normal));
             out[k] = *new_index.entry(key).or_insert_with(|| {
+                new_sources.push(v);
                 new_positions.push(positions[v as usize]);
                 new_normals.push(normal);
                 (new_positions.len() - 1) as u32
             });
         }
         new_triangles.push(out);
+    }
+    if let Some(colors) = &mesh.colors_object {
+        let split: Vec<Vec3> = new_sources.iter().map(|&v| colors[v as usize]).collect();
+        mesh.colors_object = Some(split);
     }
     mesh.positions_object = new_positions;
     mesh.normals_object = new_normals;
@@ -261,6 +268,24 @@ pub(crate) mod tests {
         let mut creased = shared.clone();
         compute_normals(&mut creased, Some(30.0));
         assert_eq!(creased.positions_object.len(), 24, "3 normals per corner");
+        assert_eq!(creased.colors_object, None);
+        // Vertex colours follow their vertex into every copy the split makes: the colour
+        // of a corner is a function of its position here, so each copy must match it.
+        let colour_of = |p: Vec3| p + 0.5;
+        let mut coloured = shared.clone();
+        coloured.colors_object = Some(
+            coloured
+                .positions_object
+                .iter()
+                .map(|&p| colour_of(p))
+                .collect(),
+        );
+        compute_normals(&mut coloured, Some(30.0));
+        let colours = coloured.colors_object.as_ref().expect("colours kept");
+        assert_eq!(colours.len(), 24);
+        for (p, c) in coloured.positions_object.iter().zip(colours) {
+            assert_eq!(*c, colour_of(*p));
+        }
         let mut smooth = shared;
         compute_normals(&mut smooth, Some(100.0));
         assert_eq!(smooth.positions_object.len(), 8, "nothing split");

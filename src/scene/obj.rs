@@ -184,6 +184,7 @@ pub fn load_obj(path: &Path, crease_angle_degrees: Option<f32>) -> Result<Loaded
             normals_object: Vec::new(),
             triangles,
             material,
+            colors_object: None,
         };
         if file_normals.len() == out.positions_object.len() {
             out.normals_object = file_normals;

@@ -62,6 +62,7 @@ pub fn uv_sphere(radius: f32, segments: u32, rings: u32) -> Mesh {
         normals_object: normals,
         triangles,
         material: 0,
+        colors_object: None,
     }
 }
 
@@ -103,6 +104,7 @@ pub fn quad(corners: [Vec3; 4], normal: Vec3) -> Mesh {
         normals_object: vec![normal; 4],
         triangles,
         material: 0,
+        colors_object: None,
     }
 }
 

@@ -72,7 +72,8 @@ impl Material {
 ///
 /// Invariants (upheld by the loaders, checked by [`crate::scene::validate`]):
 /// `normals.len() == positions.len()`, normals are unit length, every index is
-/// `< positions.len()`, all coordinates are finite.
+/// `< positions.len()`, all coordinates are finite; vertex colours, when present, are one
+/// per position, finite and non-negative.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Mesh {
     pub name: String,
@@ -81,6 +82,10 @@ pub struct Mesh {
     pub triangles: Vec<[u32; 3]>,
     /// Index into [`Scene::materials`].
     pub material: u32,
+    /// Per-vertex colours (aligned with `positions_object`), when the mesh has them: a
+    /// vertex colour `c` scales the material's `k_a O_d` and `k_d O_d` channel-wise at that
+    /// vertex (docs/RULES.md §7); `k_s O_s` is not changed.
+    pub colors_object: Option<Vec<Vec3>>,
 }
 
 /// A mesh placed in the world.

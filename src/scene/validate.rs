@@ -113,6 +113,24 @@ pub fn validate(scene: &Scene) -> Result<()> {
                 mesh.positions_object.len()
             ));
         }
+        if let Some(colors) = &mesh.colors_object {
+            if colors.len() != mesh.positions_object.len() {
+                return bad(format!(
+                    "{what}: {} vertex colours for {} positions",
+                    colors.len(),
+                    mesh.positions_object.len()
+                ));
+            }
+            if let Some(v) = colors
+                .iter()
+                .position(|c| !(c.is_finite() && c.min_element() >= 0.0))
+            {
+                return bad(format!(
+                    "{what}: vertex colour {v} ({}) must be finite and non-negative",
+                    colors[v]
+                ));
+            }
+        }
         if let Some(v) = mesh.positions_object.iter().position(|p| !p.is_finite()) {
             return bad(format!("{what}: position {v} is not finite"));
         }

@@ -188,6 +188,7 @@ pub fn mesh(positions: &[Vec3], normals: &[Vec3], triangles: &[[u32; 3]]) -> Mes
         normals_object: normals.to_vec(),
         triangles: triangles.to_vec(),
         material: 0,
+        colors_object: None,
     }
 }
 

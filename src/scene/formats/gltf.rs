@@ -6,7 +6,7 @@
 //! part, placed by the product of its node's and ancestors' transforms; an instanced
 //! mesh gives one part per node. Triangle strips and fans become triangles; points and
 //! lines are skipped with a warning. Indices, positions, normals are used; `COLOR_0`
-//! is kept but not yet rendered; UVs, textures, morph targets, skins, animations and
+//! (its rgb) is rendered as the vertex colour; UVs, textures, morph targets, skins, animations and
 //! cameras are reported as not used (warnings naming them).
 //!
 //! # Materials
@@ -278,7 +278,6 @@ fn texture_warning(
 /// Things seen while walking the scene that are reported once.
 #[derive(Default)]
 struct Notes {
-    colours: usize,
     morph: Vec<String>,
     skipped_modes: Vec<String>,
     cameras: usize,
@@ -287,12 +286,6 @@ struct Notes {
 
 impl Notes {
     fn report(&self, shown: &str, gltf: &gltf::Gltf, warnings: &mut Vec<String>) {
-        if self.colours > 0 {
-            warnings.push(super::raw::colors_not_rendered(
-                shown,
-                &format!("vertex colours (COLOR_0, {} primitive(s))", self.colours),
-            ));
-        }
         if !self.morph.is_empty() {
             warnings.push(format!(
                 "{shown}: morph targets of {} are not applied (the base shape is rendered)",
@@ -510,7 +503,6 @@ fn read_primitive(
         .read_colors(0)
         .map(|c| c.into_rgb_f32().map(Vec3::from_array).collect())
         .filter(|c: &Vec<Vec3>| c.len() == nv);
-    notes.colours += colors.is_some() as usize;
     Ok(Some(RawMesh {
         name: String::new(),
         positions,

@@ -4,11 +4,11 @@
 //!
 //! A vertex line is `x y z [w (4OFF)] [nx ny nz (N)] [r g b [a] (C)] [s t (ST)]`; a face
 //! line is `n i_1 … i_n [colour]` (polygons are fan-triangulated). Per-vertex colours
-//! (floats in [0, 1] or integers 0–255) are kept on the mesh but not yet rendered, per-face
-//! colours are read and not rendered; both with a warning. Binary OFF and `nOFF` (other
+//! (floats in [0, 1] or integers 0–255) are rendered as vertex colours; per-face
+//! colours are read and not rendered, with a warning. Binary OFF and `nOFF` (other
 //! dimensions) are errors.
 
-use super::raw::{colors_not_rendered, fan, RawMesh};
+use super::raw::{fan, RawMesh};
 use super::text::{content_lines, finite};
 use crate::error::{Error, Result};
 use glam::Vec3;
@@ -246,7 +246,6 @@ pub fn parse_off(bytes: &[u8], shown: &str) -> Result<(RawMesh, Vec<String>)> {
     }
     if keyword.colour {
         mesh.colors = Some(colours);
-        warnings.push(colors_not_rendered(shown, "per-vertex colours (COFF)"));
     }
     if face_colours > 0 {
         warnings.push(format!(

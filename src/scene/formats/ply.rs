@@ -13,7 +13,7 @@
 //! The vertex element must come before `face` / `tristrips` (as in every exporter),
 //! so each index is checked where it is read.
 
-use super::raw::{colors_not_rendered, fan, RawMesh};
+use super::raw::{fan, RawMesh};
 use super::text::Tokens;
 use crate::error::{Error, Result};
 use glam::Vec3;
@@ -611,9 +611,6 @@ pub fn parse_ply(bytes: &[u8], shown: &str) -> Result<(RawMesh, Vec<String>)> {
             "{shown}: triangle strips were converted into {} triangles",
             mesh.triangles.len()
         ));
-    }
-    if mesh.colors.is_some() {
-        warnings.push(colors_not_rendered(shown, "per-vertex colours"));
     }
     if !skipped.is_empty() {
         warnings.push(format!(

@@ -11,7 +11,7 @@ pub struct RawMesh {
     pub positions: Vec<Vec3>,
     /// One per position when the file has them.
     pub normals: Option<Vec<Vec3>>,
-    /// Per-vertex colour in [0, 1] when the file has one (read, not yet rendered).
+    /// Per-vertex colour in [0, 1] when the file has one (rendered as the vertex colour).
     pub colors: Option<Vec<Vec3>>,
     pub triangles: Vec<[u32; 3]>,
 }
@@ -24,22 +24,38 @@ pub fn fan(polygon: &[u32], out: &mut Vec<[u32; 3]>) {
 }
 
 /// A mesh with its normals: the file's (normalized, bad ones replaced) or computed ones
-/// (smooth, split along `crease_angle_degrees` when given). Returns the mesh, the
-/// vertex colours when they still line up with its vertices, and warnings (each starting
-/// with `shown`, the file's name).
+/// (smooth, split along `crease_angle_degrees` when given; split vertices keep their
+/// colour). Returns the mesh (with its vertex colours when the file has one per vertex)
+/// and warnings (each starting with `shown`, the file's name).
 pub fn into_mesh(
     raw: RawMesh,
     material: u32,
     crease_angle_degrees: Option<f32>,
     shown: &str,
-) -> (Mesh, Option<Vec<Vec3>>, Vec<String>) {
+) -> (Mesh, Vec<String>) {
     let mut warnings = Vec::new();
+    let vertex_count = raw.positions.len();
     let mut mesh = Mesh {
         name: raw.name,
         positions_object: raw.positions,
         normals_object: Vec::new(),
         triangles: raw.triangles,
         material,
+        // Colours are in [0, 1] (the readers scale integer ones); anything else is clamped.
+        colors_object: raw.colors.filter(|c| c.len() == vertex_count).map(|c| {
+            c.into_iter()
+                .map(|v| {
+                    let unit = |x: f32| {
+                        if x.is_finite() {
+                            x.clamp(0.0, 1.0)
+                        } else {
+                            1.0
+                        }
+                    };
+                    Vec3::new(unit(v.x), unit(v.y), unit(v.z))
+                })
+                .collect()
+        }),
     };
     match raw.normals {
         Some(n) if n.len() == mesh.positions_object.len() => {
@@ -59,16 +75,7 @@ pub fn into_mesh(
         }
         _ => normals::compute_normals(&mut mesh, crease_angle_degrees),
     }
-    // Crease splitting adds vertices; colours then no longer line up (and are unused).
-    let colors = raw
-        .colors
-        .filter(|c| c.len() == mesh.positions_object.len());
-    (mesh, colors, warnings)
-}
-
-/// The warning for per-vertex colours that are read but not rendered.
-pub fn colors_not_rendered(shown: &str, what: &str) -> String {
-    format!("{shown}: {what} are read but not yet rendered; the material colour is used")
+    (mesh, warnings)
 }
 
 #[cfg(test)]
