@@ -279,7 +279,9 @@ mod tests {
         let colours = mesh.colors.expect("colours");
         assert_eq!(colours[0], Vec3::new(1.0, 0.0, 0.0));
         assert_eq!(colours[3], Vec3::ONE);
-        assert_eq!(warnings.len(), 2, "{warnings:?}");
+        // Vertex colours are rendered: the one warning is about the per-face colour.
+        assert_eq!(warnings.len(), 1, "{warnings:?}");
+        assert!(warnings[0].contains("per-face colours"), "{warnings:?}");
         let (mesh, _) = parse_off(
             b"OFF 4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n5 0 1 2 3 0\n",
             "t.off",
