@@ -4,11 +4,11 @@
 //!
 //! A vertex line is `x y z [w (4OFF)] [nx ny nz (N)] [r g b [a] (C)] [s t (ST)]`; a face
 //! line is `n i_1 … i_n [colour]` (polygons are fan-triangulated). Per-vertex colours
-//! (floats in [0, 1] or integers 0–255) are kept on the mesh but not yet rendered, per-face
-//! colours are read and not rendered; both with a warning. Binary OFF and `nOFF` (other
+//! (floats in [0, 1] or integers 0–255) are rendered as vertex colours; per-face
+//! colours are read and not rendered, with a warning. Binary OFF and `nOFF` (other
 //! dimensions) are errors.
 
-use super::raw::{colors_not_rendered, fan, RawMesh};
+use super::raw::{fan, RawMesh};
 use super::text::{content_lines, finite};
 use crate::error::{Error, Result};
 use glam::Vec3;
@@ -246,7 +246,6 @@ pub fn parse_off(bytes: &[u8], shown: &str) -> Result<(RawMesh, Vec<String>)> {
     }
     if keyword.colour {
         mesh.colors = Some(colours);
-        warnings.push(colors_not_rendered(shown, "per-vertex colours (COFF)"));
     }
     if face_colours > 0 {
         warnings.push(format!(
@@ -280,7 +279,9 @@ mod tests {
         let colours = mesh.colors.expect("colours");
         assert_eq!(colours[0], Vec3::new(1.0, 0.0, 0.0));
         assert_eq!(colours[3], Vec3::ONE);
-        assert_eq!(warnings.len(), 2, "{warnings:?}");
+        // Vertex colours are rendered: the one warning is about the per-face colour.
+        assert_eq!(warnings.len(), 1, "{warnings:?}");
+        assert!(warnings[0].contains("per-face colours"), "{warnings:?}");
         let (mesh, _) = parse_off(
             b"OFF 4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n5 0 1 2 3 0\n",
             "t.off",
