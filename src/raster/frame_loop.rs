@@ -204,6 +204,24 @@ impl Attempt {
     }
 }
 
+/// Uploads one chunk's parameters, vertices and indices and starts its command buffer.
+fn begin_chunk<'a>(
+    ctx: &'a GpuContext,
+    kernels: &'a mut KernelCache,
+    buffers: &FrameBuffers,
+    p: &GpuFrameParams,
+    view: &ChunkView<'_>,
+) -> Result<Recorder<'a>> {
+    buffers.upload(p, view)?;
+    Recorder::begin(
+        ctx,
+        kernels,
+        &buffers.bindings(),
+        &buffers.texel_views(),
+        PASS_SLOTS,
+    )
+}
+
 /// Runs every submission of one attempt; stops early when a chunk overflowed.
 fn run_attempt(
     ctx: &GpuContext,
@@ -240,14 +258,7 @@ fn run_attempt(
     if let [view] = views {
         // One chunk: the whole frame is one command buffer.
         let p = chunk_params(view);
-        buffers.upload(&p, view)?;
-        let mut rec = Recorder::begin(
-            ctx,
-            kernels,
-            &buffers.bindings(),
-            &buffers.texel_views(),
-            PASS_SLOTS,
-        )?;
+        let mut rec = begin_chunk(ctx, kernels, buffers, &p, view)?;
         record_clear(&mut rec, buffers, &p, true, plan, options)?;
         record_geometry(&mut rec, spec, &p, buffers)?;
         passes::shade::record(&mut rec, spec, plan.shade_tiles(&p, buffers))?;
@@ -258,14 +269,7 @@ fn run_attempt(
     // Several chunks: rasterize them all into the visibility buffer ...
     for (k, view) in views.iter().enumerate() {
         let p = chunk_params(view);
-        buffers.upload(&p, view)?;
-        let mut rec = Recorder::begin(
-            ctx,
-            kernels,
-            &buffers.bindings(),
-            &buffers.texel_views(),
-            PASS_SLOTS,
-        )?;
+        let mut rec = begin_chunk(ctx, kernels, buffers, &p, view)?;
         record_clear(&mut rec, buffers, &p, k == 0, plan, options)?;
         record_geometry(&mut rec, spec, &p, buffers)?;
         add_timings(&mut attempt.timings, rec.submit_and_wait()?);
@@ -281,14 +285,7 @@ fn run_attempt(
     let flat = spec.get(SPEC_SHADING_MASK) & (1 << crate::scene::ShadingModel::Flat.index()) != 0;
     for view in views {
         let p = chunk_params(view);
-        buffers.upload(&p, view)?;
-        let mut rec = Recorder::begin(
-            ctx,
-            kernels,
-            &buffers.bindings(),
-            &buffers.texel_views(),
-            PASS_SLOTS,
-        )?;
+        let mut rec = begin_chunk(ctx, kernels, buffers, &p, view)?;
         rec.fill(&buffers.counters, 0);
         rec.end_pass("clear")?;
         passes::vertex::record(&mut rec, spec, p.num_vertices)?;
