@@ -223,6 +223,7 @@ impl AnalyticScene {
             Vec3::Z
         };
         let side = towards_eye.cross(up).normalize();
+        let (near, far) = crate::scene::clip_planes(distance - radius, distance + radius);
         AnalyticScene {
             surface,
             material,
@@ -239,8 +240,8 @@ impl AnalyticScene {
                 target_world: c,
                 up_world: up,
                 fov_y_degrees,
-                near: 0.5 * (distance - radius).max(1e-3),
-                far: 2.0 * (distance + radius),
+                near,
+                far,
             },
             depth_cue: None,
             background: Vec3::splat(0.12),

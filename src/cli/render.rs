@@ -93,8 +93,8 @@ fn assemble(args: &RenderArgs) -> Result<Assembled> {
             // Keep the whole scene between the clip planes when the user moves the eye.
             let radius = (hi - lo).length() * 0.5;
             let distance = (scene.camera.eye_world - (lo + hi) * 0.5).length();
-            scene.camera.far = (distance + radius) * 1.05 + 1e-3;
-            scene.camera.near = ((distance - radius) * 0.95).max(scene.camera.far * 1e-4);
+            (scene.camera.near, scene.camera.far) =
+                scene::clip_planes(distance - radius, distance + radius);
         }
     }
     if camera_is_auto {

@@ -4,6 +4,16 @@
 use super::types::Camera;
 use glam::{Mat4, Vec3};
 
+/// Near and far planes for geometry whose view depths (distances along the view axis)
+/// lie in `[nearest, farthest]`: 5 % of margin on either side, and the near plane no
+/// closer than `farthest / 10⁴` (so the f32 depth buffer keeps its precision when the eye
+/// is inside or at the edge of the geometry). The one rule every automatic camera uses.
+pub fn clip_planes(nearest: f32, farthest: f32) -> (f32, f32) {
+    let far = farthest.max(f32::MIN_POSITIVE) * 1.05;
+    let near = (nearest * 0.95).max(far * 1e-4);
+    (near, far)
+}
+
 impl Camera {
     /// Unit vector from the eye towards the target, in world space.
     pub fn forward_world(&self) -> Vec3 {

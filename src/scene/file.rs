@@ -632,11 +632,11 @@ fn camera(ctx: &Ctx, c: &CameraSection, bounds: Option<(Vec3, Vec3)>) -> Result<
         None => (target, 1.0),
     };
     let d = (centre - eye).length();
-    let auto_far = (d + 2.0 * radius).max(c.near.unwrap_or(0.0) * 2.0);
-    let far = c.far.unwrap_or(auto_far);
-    let near = c
-        .near
-        .unwrap_or_else(|| (d - 2.0 * radius).max(auto_far * 1e-3).min(far * 0.5));
+    let (auto_near, auto_far) = crate::scene::clip_planes(d - radius, d + radius);
+    let far = c
+        .far
+        .unwrap_or_else(|| auto_far.max(c.near.unwrap_or(0.0) * 2.0));
+    let near = c.near.unwrap_or_else(|| auto_near.min(far * 0.5));
     if !(far > near && far.is_finite()) {
         return Err(ctx.error(
             t,

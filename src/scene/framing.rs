@@ -9,6 +9,7 @@
 //!   given on the command line gets.
 //! - [`UpAxis`]: which model axis points up; the model is turned so that it becomes +Y.
 
+use super::camera::clip_planes;
 use super::types::{Camera, MeshInstance};
 use glam::{Mat4, Vec3, Vec4};
 
@@ -60,13 +61,14 @@ pub fn auto_camera(scene_bounds_min: Vec3, scene_bounds_max: Vec3, aspect: f32) 
     // The sphere's tangent cone must fit in the narrower of the two half-angles.
     let distance = radius * MARGIN / half_y.min(half_x).sin();
     let eye = centre + AUTO_VIEW_DIRECTION.normalize() * distance;
+    let (near, far) = clip_planes(distance - radius, distance + radius);
     Camera {
         eye_world: eye,
         target_world: centre,
         up_world: Vec3::Y,
         fov_y_degrees: AUTO_FOV_Y_DEGREES,
-        near: (distance - 2.0 * radius).max(distance * 0.01),
-        far: distance + 2.0 * radius,
+        near,
+        far,
     }
 }
 
@@ -355,13 +357,13 @@ pub fn frame_camera(instances: &[MeshInstance], aspect: f32, framing: &Framing) 
     let (min_depth, max_depth) = uvw.iter().fold((f32::MAX, f32::MIN), |(lo, hi), p| {
         (lo.min(d - p.z), hi.max(d - p.z))
     });
-    let far = max_depth * 1.05 + radius * 1e-3;
+    let (near, far) = clip_planes(min_depth, max_depth + radius * 1e-3);
     Some(Camera {
         eye_world: eye,
         target_world: target,
         up_world: up_hint,
         fov_y_degrees: fov,
-        near: (min_depth * 0.95).max(far * 1e-5),
+        near,
         far,
     })
 }

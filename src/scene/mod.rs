@@ -13,6 +13,7 @@
 //! - [`validate`](mod@validate): the invariants every backend relies on ([`validate()`]).
 
 mod camera;
+pub use camera::clip_planes;
 pub mod demo;
 pub mod file;
 pub mod formats;
