@@ -644,6 +644,20 @@ pub fn time_vs_pixels(report: &Report, base: Option<&Case>, path: &Path) -> Resu
     )
 }
 
+/// The y-axis labels of a horizontal bar chart whose rows are `labels`, top to bottom
+/// (row k is drawn at y = n − 1 − k): the label at whole y values, nothing between.
+fn row_label(labels: &[String]) -> impl Fn(&f64) -> String + '_ {
+    let n = labels.len();
+    move |y: &f64| {
+        let r = y.round();
+        if (y - r).abs() < 1e-6 && r >= 0.0 && (r as usize) < n {
+            labels.get(n - 1 - r as usize).cloned().unwrap_or_default()
+        } else {
+            String::new()
+        }
+    }
+}
+
 /// Stacked per-pass GPU time of the compute rasterizer per case.
 pub fn passes(report: &Report, path: &Path) -> Result<()> {
     let text = font_available();
@@ -702,14 +716,7 @@ pub fn passes(report: &Report, path: &Path) -> Result<()> {
             .build_cartesian_2d(0.0f64..y_max, -0.5f64..(n as f64 - 0.5))
             .map_err(|x| e(&x))?;
         if text {
-            let label = |y: &f64| -> String {
-                let r = y.round();
-                if (y - r).abs() < 1e-6 && r >= 0.0 && (r as usize) < n {
-                    ids.get(n - 1 - r as usize).cloned().unwrap_or_default()
-                } else {
-                    String::new()
-                }
-            };
+            let label = row_label(&ids);
             chart
                 .configure_mesh()
                 .disable_y_mesh()
@@ -890,14 +897,7 @@ pub fn peers_chart(report: &Report, path: &Path) -> Result<()> {
             .build_cartesian_2d((x0..x1).log_scale(), -0.5f64..(n as f64 - 0.5))
             .map_err(|x| e(&x))?;
         if text {
-            let label = |y: &f64| -> String {
-                let r = y.round();
-                if (y - r).abs() < 1e-6 && r >= 0.0 && (r as usize) < n {
-                    labels.get(n - 1 - r as usize).cloned().unwrap_or_default()
-                } else {
-                    String::new()
-                }
-            };
+            let label = row_label(&labels);
             chart
                 .configure_mesh()
                 .disable_y_mesh()
