@@ -407,11 +407,16 @@ pub fn table(report: &Report) -> String {
     .collect();
     let rows: Vec<Vec<String>> = report.cases.iter().map(table_row).collect();
     let info = &report.info;
+    let sweep = if info.preset == "scene-file" {
+        String::from("scene files")
+    } else {
+        format!("{} preset", info.preset)
+    };
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "tileshade bench ({} preset, {} build) on {}; baseline: {}; {} timed frames per case after {} warm-up; {} CPU cores ({}), {:.1} s",
-        info.preset,
+        "tileshade bench ({}, {} build) on {}; baseline: {}; {} timed frames per case after {} warm-up; {} CPU cores ({}), {:.1} s",
+        sweep,
         info.build,
         info.compute_device,
         info.graphics_device

@@ -422,7 +422,12 @@ pub fn run(config: &RunConfig) -> Result<Report> {
                 .map(|d| d.as_secs())
                 .unwrap_or(0),
         ),
-        preset: format!("{:?}", sweep.preset).to_lowercase(),
+        // A sweep of scene files (`--scene`) has no preset: the files are its cases.
+        preset: if sweep.scene_file_cases.is_empty() {
+            format!("{:?}", sweep.preset).to_lowercase()
+        } else {
+            "scene-file".into()
+        },
         design: format!("{:?}", sweep.design),
         compute_device: compute.device().to_string(),
         graphics_device: graphics.as_ref().map(|g| g.device().to_string()),
