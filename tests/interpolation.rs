@@ -10,17 +10,6 @@ use tileshade::{
     DepthCue, Interpolation, MeshInstance, RenderOptions, Scene, ShadingModel, NO_TRIANGLE,
 };
 
-/// Barycentric coordinates of `p` in the triangle `a b c` (any dimension via dot products).
-fn barycentric(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> DVec3 {
-    let (v0, v1, v2) = (b - a, c - a, p - a);
-    let (d00, d01, d11) = (v0.dot(v0), v0.dot(v1), v1.dot(v1));
-    let (d20, d21) = (v2.dot(v0), v2.dot(v1));
-    let denom = d00 * d11 - d01 * d01;
-    let v = (d11 * d20 - d01 * d21) / denom;
-    let w = (d00 * d21 - d01 * d20) / denom;
-    DVec3::new(1.0 - v - w, v, w)
-}
-
 /// The camera at (0, 0, 5) looks at a big triangle in z = 0; the light sits so that the
 /// mirror direction of the eye peaks at the triangle's centroid, far from every vertex.
 #[test]

@@ -7,7 +7,7 @@
 mod common;
 
 use common::*;
-use glam::{DVec3, Mat4, Vec3};
+use glam::{Mat4, Vec3};
 use tileshade::{Interpolation, MeshInstance, RenderOptions, Scene, ShadingModel, NO_TRIANGLE};
 
 const MODELS: [ShadingModel; 3] = [
@@ -153,17 +153,6 @@ fn white_vertex_colours_change_nothing() {
         );
     }
     assert_no_validation_messages(&r);
-}
-
-/// Barycentric coordinates of `p` in the triangle `a b c`.
-fn barycentric(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> DVec3 {
-    let (v0, v1, v2) = (b - a, c - a, p - a);
-    let (d00, d01, d11) = (v0.dot(v0), v0.dot(v1), v1.dot(v1));
-    let (d20, d21) = (v2.dot(v0), v2.dot(v1));
-    let denom = d00 * d11 - d01 * d01;
-    let v = (d11 * d20 - d01 * d21) / denom;
-    let w = (d00 * d21 - d01 * d20) / denom;
-    DVec3::new(1.0 - v - w, v, w)
 }
 
 /// A triangle with pure red, green and blue corners, tilted away from the camera so that
