@@ -16,17 +16,6 @@ layout(local_size_x = LINEAR_GROUP_SIZE) in;
 #define EMIT_FLOAT float
 #include "setup_emit.glsl"
 
-float plane_distance(vec4 v, uint plane) {
-    switch (plane) {
-        case 0u: return v.z;
-        case 1u: return v.w - v.z;
-        case 2u: return v.x + GUARD * v.w;
-        case 3u: return GUARD * v.w - v.x;
-        case 4u: return v.y + GUARD * v.w;
-        default: return GUARD * v.w - v.y;
-    }
-}
-
 bool is_finite(vec4 v) {
     return !any(isnan(v)) && !any(isinf(v));
 }

@@ -28,17 +28,6 @@ layout(local_size_x = LINEAR_GROUP_SIZE) in;
 
 const uint MAX_POLY = 9u;
 
-CLIP_FLOAT plane_distance(CLIP_VEC v, uint plane) {
-    switch (plane) {
-        case 0u: return v.z;
-        case 1u: return v.w - v.z;
-        case 2u: return v.x + CLIP_FLOAT(GUARD) * v.w;
-        case 3u: return CLIP_FLOAT(GUARD) * v.w - v.x;
-        case 4u: return v.y + CLIP_FLOAT(GUARD) * v.w;
-        default: return CLIP_FLOAT(GUARD) * v.w - v.y;
-    }
-}
-
 void clip_and_emit(uint tri) {
     uint i0 = indices[3u * tri];
     uint i1 = indices[3u * tri + 1u];

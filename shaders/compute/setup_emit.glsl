@@ -27,6 +27,20 @@ TriRecord empty_record(uint tri_id) {
 // it was culled for).
 const uint SETUP_KEPT = COUNTER_SLOTS;
 
+// Signed distance of clip-space point v from plane `plane` of the clip volume (near, far,
+// then the guard band's left, right, bottom, top), in EMIT_FLOAT: negative outside. Setup
+// tests originals against it in float, setup_clip cuts pieces with it in CLIP_FLOAT.
+EMIT_FLOAT plane_distance(EMIT_VEC v, uint plane) {
+    switch (plane) {
+        case 0u: return v.z;
+        case 1u: return v.w - v.z;
+        case 2u: return v.x + EMIT_FLOAT(GUARD) * v.w;
+        case 3u: return EMIT_FLOAT(GUARD) * v.w - v.x;
+        case 4u: return v.y + EMIT_FLOAT(GUARD) * v.w;
+        default: return EMIT_FLOAT(GUARD) * v.w - v.y;
+    }
+}
+
 // Ceiling and floor of v / 2^SUBPIXEL_BITS for signed v.
 int64_t floor_subpixel(int64_t v) { return v >> SUBPIXEL_BITS; }
 int64_t ceil_subpixel(int64_t v) { return -((-v) >> SUBPIXEL_BITS); }
