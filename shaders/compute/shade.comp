@@ -5,8 +5,9 @@
 // the background, so empty tiles cost nothing); with FRAME_SHADE_ALL_TILES every tile of the
 // image. (llvmpipe runs the branches of a SIMD row under a mask rather than skipping them, so
 // a pixel nobody covers costs as much as a lit one when it shares a row with one: launching
-// only the active tiles is what makes empty image area free.) Perspective-correct (or affine) barycentrics of the original triangle from its
-// clip coordinates (docs/RULES.md §6), then flat / Gouraud / Phong, depth cue, clamp → RGBA8.
+// only the active tiles is what makes empty image area free.) Perspective-correct (or
+// affine) barycentrics of the original triangle from its clip coordinates (docs/RULES.md
+// §6), then flat / Gouraud / Phong, depth cue, clamp → RGBA8.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
 #extension GL_KHR_shader_subgroup_basic : require

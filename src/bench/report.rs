@@ -292,21 +292,11 @@ fn ms(v: Option<f64>) -> String {
     }
 }
 
-/// Nanoseconds with three significant digits (at least two decimals below 1).
+/// Nanoseconds: as [`ms`], with a third decimal below 0.1.
 fn ns(v: Option<f64>) -> String {
     match v {
-        Some(v) if v.is_finite() => {
-            if v >= 100.0 {
-                format!("{v:.0}")
-            } else if v >= 10.0 {
-                format!("{v:.1}")
-            } else if v >= 0.1 {
-                format!("{v:.2}")
-            } else {
-                format!("{v:.3}")
-            }
-        }
-        _ => String::from("-"),
+        Some(v) if v.is_finite() && v < 0.1 => format!("{v:.3}"),
+        _ => ms(v),
     }
 }
 
