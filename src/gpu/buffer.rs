@@ -161,6 +161,21 @@ impl Buffer {
     }
 
     /// Reads `count` values of `T` from the start of the buffer (host-visible buffers only).
+    /// The first `bytes` bytes of the mapping, to read in place (no copy). Call it only
+    /// after the GPU work writing the buffer has completed.
+    pub fn mapped_bytes(&self, bytes: usize) -> Result<&[u8]> {
+        let ptr = self
+            .mapped
+            .ok_or_else(|| Error::internal("read of a buffer the host cannot see"))?;
+        if bytes as u64 > self.size {
+            return Err(Error::internal("read past the end of a buffer"));
+        }
+        // SAFETY: the mapping covers `size` bytes and lives as long as `self`; the GPU work
+        // writing it has completed (callers read after waiting on the frame's fence) and the
+        // memory is host-coherent; nothing writes it while the slice is borrowed.
+        Ok(unsafe { std::slice::from_raw_parts(ptr, bytes) })
+    }
+
     pub fn read<T: bytemuck::Pod>(&self, count: usize) -> Result<Vec<T>> {
         let ptr = self
             .mapped

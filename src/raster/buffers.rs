@@ -226,8 +226,19 @@ impl FrameBuffers {
                 "the coverage counts",
                 bytes(pixels, 8),
             )?,
-            active_tiles: device_only("the active tile list", bytes(tiles, 4))?,
-            raster_dispatch: device_only("the raster dispatch arguments", 16)?,
+            // Read back too: the host copies only the active tiles of the image.
+            active_tiles: Buffer::checked(
+                ctx,
+                "the active tile list",
+                bytes(tiles, 4),
+                MemoryUse::Readback,
+            )?,
+            raster_dispatch: Buffer::checked(
+                ctx,
+                "the raster dispatch arguments",
+                16,
+                MemoryUse::Readback,
+            )?,
             clip_list: device_only(
                 "the list of triangles to clip",
                 bytes(u64::from(p.num_triangles), 4),

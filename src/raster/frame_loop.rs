@@ -107,7 +107,8 @@ fn record_geometry(
 /// How one submission treats the image: which tiles shade visits and what is cleared.
 #[derive(Clone, Copy)]
 struct ImagePlan {
-    /// Shade every tile (else only bin_scan's active tiles, the rest filled by the host).
+    /// Shade every tile (else only bin_scan's active tiles; `read_frame` copies those and
+    /// fills the rest of the image with the background).
     shade_all_tiles: bool,
     /// Clear the visibility buffer up front (chunked frames merge into it; a read-back
     /// visibility must hold the empty key outside the active tiles).
@@ -144,11 +145,11 @@ fn packed_background(p: &GpuFrameParams) -> u32 {
 }
 
 /// Clears the per-frame buffers; for the first chunk also the visibility (when the plan
-/// needs it), the coverage counts, and the image outside the tiles shade will visit.
+/// needs it) and the coverage counts. (The image outside the tiles shade visits is never
+/// written on the GPU: `read_frame` fills it with the background.)
 fn record_clear(
     rec: &mut Recorder<'_>,
     buffers: &FrameBuffers,
-    p: &GpuFrameParams,
     first: bool,
     plan: ImagePlan,
     options: &RenderOptions,
@@ -161,9 +162,6 @@ fn record_clear(
         }
         if options.count_coverage {
             rec.fill(&buffers.coverage, 0);
-        }
-        if !plan.shade_all_tiles {
-            rec.fill(&buffers.rgba8, packed_background(p));
         }
     }
     rec.end_pass("clear")
@@ -259,7 +257,7 @@ fn run_attempt(
         // One chunk: the whole frame is one command buffer.
         let p = chunk_params(view);
         let mut rec = begin_chunk(ctx, kernels, buffers, &p, view)?;
-        record_clear(&mut rec, buffers, &p, true, plan, options)?;
+        record_clear(&mut rec, buffers, true, plan, options)?;
         record_geometry(&mut rec, spec, &p, buffers)?;
         passes::shade::record(&mut rec, spec, plan.shade_tiles(&p, buffers))?;
         attempt.timings = rec.submit_and_wait()?;
@@ -270,7 +268,7 @@ fn run_attempt(
     for (k, view) in views.iter().enumerate() {
         let p = chunk_params(view);
         let mut rec = begin_chunk(ctx, kernels, buffers, &p, view)?;
-        record_clear(&mut rec, buffers, &p, k == 0, plan, options)?;
+        record_clear(&mut rec, buffers, k == 0, plan, options)?;
         record_geometry(&mut rec, spec, &p, buffers)?;
         add_timings(&mut attempt.timings, rec.submit_and_wait()?);
         let mut counters = buffers.counters.read::<u32>(COUNTER_SLOTS as usize)?;
@@ -378,7 +376,8 @@ pub fn run_frame(
             continue;
         }
         let readback_start = std::time::Instant::now();
-        let frame = read_frame(&buffers, &capacity, options)?;
+        let plan = ImagePlan::new(views.len() > 1, options);
+        let frame = read_frame(&buffers, &capacity, plan, options)?;
         let readback_seconds = readback_start.elapsed().as_secs_f64();
         let count = |slot: u32| attempt.counters[slot as usize];
         let p = &data.params;
@@ -410,18 +409,46 @@ pub fn run_frame(
     }
 }
 
-fn read_frame(
-    buffers: &FrameBuffers,
-    p: &GpuFrameParams,
-    options: &RenderOptions,
-) -> Result<Frame> {
-    let pixels = p.width as usize * p.height as usize;
+/// The 8-bit image: the whole buffer when shade visited every tile; otherwise the
+/// background, with the active tiles (the only ones shade wrote) copied in.
+fn read_rgba8(buffers: &FrameBuffers, p: &GpuFrameParams, plan: ImagePlan) -> Result<Vec<u8>> {
+    let (width, height) = (p.width as usize, p.height as usize);
+    let image = buffers.rgba8.mapped_bytes(4 * width * height)?;
     // The kernels pack R | G << 8 | B << 16 | A << 24: in little-endian memory that is
     // already the byte order R, G, B, A.
-    let mut rgba8: Vec<u8> = buffers.rgba8.read(4 * pixels)?;
+    let mut rgba8 = if plan.shade_all_tiles {
+        image.to_vec()
+    } else {
+        let background = packed_background(p).to_ne_bytes(); // as the kernels store it
+        let mut rgba8 = background.repeat(width * height);
+        let active = buffers.raster_dispatch.read::<u32>(4)?[3] as usize;
+        let tiles = buffers.active_tiles.read::<u32>(active)?;
+        let tile = TILE_SIZE as usize;
+        for t in tiles {
+            let x0 = (t % p.tiles_x) as usize * tile;
+            let y0 = (t / p.tiles_x) as usize * tile;
+            let row_bytes = 4 * tile.min(width.saturating_sub(x0));
+            for y in y0..(y0 + tile).min(height) {
+                let at = 4 * (y * width + x0);
+                rgba8[at..at + row_bytes].copy_from_slice(&image[at..at + row_bytes]);
+            }
+        }
+        rgba8
+    };
     if cfg!(target_endian = "big") {
         rgba8.chunks_exact_mut(4).for_each(<[u8]>::reverse);
     }
+    Ok(rgba8)
+}
+
+fn read_frame(
+    buffers: &FrameBuffers,
+    p: &GpuFrameParams,
+    plan: ImagePlan,
+    options: &RenderOptions,
+) -> Result<Frame> {
+    let pixels = p.width as usize * p.height as usize;
+    let rgba8 = read_rgba8(buffers, p, plan)?;
     let linear_rgb = if options.keep_linear {
         let v: Vec<[f32; 4]> = buffers.linear.read(pixels)?;
         Some(v.into_iter().map(|c| [c[0], c[1], c[2]]).collect())
