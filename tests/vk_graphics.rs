@@ -75,6 +75,7 @@ fn triangle_mesh(corners: [Vec3; 3]) -> Mesh {
         triangles: vec![[0, 1, 2]],
         material: 0,
         colors_object: None,
+        polygons: None,
     }
 }
 

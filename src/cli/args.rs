@@ -48,6 +48,15 @@ pub enum ShadingArg {
     Phong,
 }
 
+/// `--polygons`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum PolygonsArg {
+    /// Each polygon's fan triangles interpolate on their own (the default).
+    Triangles,
+    /// Along the polygon edges the scan line crosses, then along the scan line.
+    Scanline,
+}
+
 /// `--interpolation`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum InterpolationArg {
@@ -80,6 +89,11 @@ pub struct RenderArgs {
     /// Shading model for every mesh (overrides the scene file).
     #[arg(long, value_enum)]
     pub shading: Option<ShadingArg>,
+
+    /// How faces with more than three corners are interpolated, for every mesh
+    /// (overrides the scene file's polygon_mode).
+    #[arg(long, value_enum, value_name = "triangles|scanline")]
+    pub polygons: Option<PolygonsArg>,
 
     /// Attribute interpolation (overrides the scene file).
     #[arg(long, value_enum)]

@@ -1,12 +1,12 @@
 //! `tileshade render`: assemble the scene from the mesh / scene file / flags, render it
 //! with the chosen backend, write the PNG.
 
-use super::args::{Backend as BackendArg, InterpolationArg, RenderArgs, ShadingArg};
+use super::args::{Backend as BackendArg, InterpolationArg, PolygonsArg, RenderArgs, ShadingArg};
 use crate::backend::{self, BackendKind};
 use crate::error::Result;
 use crate::frame::RenderOptions;
 use crate::png_file::{check_png_path, write_png_atomically};
-use crate::scene::{self, Interpolation, Scene, ShadingModel};
+use crate::scene::{self, Interpolation, PolygonMode, Scene, ShadingModel};
 use glam::Vec3;
 
 /// Default size for a mesh given on the command line.
@@ -68,6 +68,19 @@ fn assemble(args: &RenderArgs) -> Result<Assembled> {
     if let Some(model) = shading {
         for instance in &mut scene.instances {
             instance.shading = model;
+        }
+    }
+    if let Some(p) = args.polygons {
+        let mode = match p {
+            PolygonsArg::Triangles => PolygonMode::Triangles,
+            PolygonsArg::Scanline => PolygonMode::Scanline,
+        };
+        for polygons in scene
+            .instances
+            .iter_mut()
+            .filter_map(|i| i.mesh.polygons.as_mut())
+        {
+            polygons.mode = mode;
         }
     }
     if let Some(i) = args.interpolation {

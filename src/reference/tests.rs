@@ -47,6 +47,7 @@ fn mesh(
         triangles: triangles.to_vec(),
         material,
         colors_object: None,
+        polygons: None,
     }
 }
 

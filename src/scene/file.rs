@@ -33,6 +33,8 @@
 //! - `plane = { size = 1 }` (size > 0): a square in the XZ plane facing +Y;
 //!
 //! and optionally `shading` (`"flat"` \| `"gouraud"` \| `"phong"`, default `"phong"`),
+//! `polygon_mode` (`"triangles"` \| `"scanline"`, default `"triangles"`: how faces with
+//! more than three corners are interpolated, docs/RULES.md §8),
 //! `scale` (a number or `[x, y, z]`, non-zero, default 1), `rotate_degrees` (`[x, y, z]`,
 //! applied about X, then Y, then Z, default 0), `translate` (`[x, y, z]`, default 0) —
 //! the object-to-world transform is `translate · rotate_z · rotate_y · rotate_x · scale`
@@ -60,7 +62,8 @@ use super::load::load_model;
 use super::mesh_scene::{default_lights, DEFAULT_AMBIENT, DEFAULT_BACKGROUND};
 use super::shapes::{plane, uv_sphere};
 use super::types::{
-    Camera, DepthCue, Interpolation, Light, LightKind, Material, MeshInstance, Scene, ShadingModel,
+    Camera, DepthCue, Interpolation, Light, LightKind, Material, MeshInstance, PolygonMode, Scene,
+    ShadingModel,
 };
 use crate::error::{Error, Result};
 use glam::{Mat4, Vec3};
@@ -125,6 +128,7 @@ struct MeshSection {
     sphere: Option<SphereSpec>,
     plane: Option<PlaneSpec>,
     shading: Option<ShadingModel>,
+    polygon_mode: Option<PolygonMode>,
     translate: Option<[f32; 3]>,
     rotate_degrees: Option<[f32; 3]>,
     scale: Option<ScaleSpec>,
@@ -475,6 +479,9 @@ fn load_mesh_section(
     materials.extend(mesh_materials);
     for (mut mesh, placement) in meshes {
         mesh.material += offset;
+        if let (Some(mode), Some(polygons)) = (section.polygon_mode, &mut mesh.polygons) {
+            polygons.mode = mode;
+        }
         instances.push(MeshInstance {
             mesh,
             object_to_world: transform * placement,

@@ -52,6 +52,37 @@ fn face_cross(positions: &[Vec3], t: [u32; 3]) -> Vec3 {
     }
 }
 
+/// Twice the vector area of a face (Newell's normal, summed as the fan
+/// `Σ (p_k − p_0) × (p_k+1 − p_0)`; exactly [`face_cross`] for a triangle), zero when
+/// degenerate or not finite.
+pub fn face_vector(positions: &[Vec3], corners: &[u32]) -> Vec3 {
+    if let [a, b, c] = *corners {
+        return face_cross(positions, [a, b, c]);
+    }
+    let Some(&first) = corners.first() else {
+        return Vec3::ZERO;
+    };
+    let p0 = positions[first as usize];
+    let n: Vec3 = corners[1..]
+        .windows(2)
+        .map(|e| (positions[e[0] as usize] - p0).cross(positions[e[1] as usize] - p0))
+        .sum();
+    if n.is_finite() {
+        n
+    } else {
+        Vec3::ZERO
+    }
+}
+
+/// The faces of a mesh that normals are averaged over: its polygons when it keeps them
+/// ([`Mesh::polygons`]), otherwise its triangles.
+fn faces_of(mesh: &Mesh) -> Vec<&[u32]> {
+    match &mesh.polygons {
+        Some(p) => (0..p.count()).map(|f| p.corners_of(f)).collect(),
+        None => mesh.triangles.iter().map(|t| &t[..]).collect(),
+    }
+}
+
 /// `sum` normalized, or the fallback chain `face`, [`FALLBACK_NORMAL`]; never NaN.
 fn normalize_or(sum: Vec3, face: Vec3) -> Vec3 {
     sum.try_normalize()
@@ -62,13 +93,20 @@ fn normalize_or(sum: Vec3, face: Vec3) -> Vec3 {
 /// Smooth, area-weighted vertex normals (welded by position), one per position.
 /// Triangle indices must be in range.
 pub fn smooth_normals(positions: &[Vec3], triangles: &[[u32; 3]]) -> Vec<Vec3> {
+    let faces: Vec<&[u32]> = triangles.iter().map(|t| &t[..]).collect();
+    smooth_face_normals(positions, &faces)
+}
+
+/// Smooth vertex normals over faces of any corner count: each face adds its
+/// [`face_vector`] (area-weighted) once to each of its corners.
+pub fn smooth_face_normals(positions: &[Vec3], faces: &[&[u32]]) -> Vec<Vec3> {
     let (weld, group_count) = weld_by_position(positions);
     let mut sums = vec![Vec3::ZERO; group_count];
     // A face normal to fall back on per group, for vertices whose faces cancel out.
     let mut some_face = vec![Vec3::ZERO; group_count];
-    for &t in triangles {
-        let n = face_cross(positions, t);
-        for &v in &t {
+    for &f in faces {
+        let n = face_vector(positions, f);
+        for &v in f {
             let g = weld[v as usize] as usize;
             sums[g] += n;
             if some_face[g] == Vec3::ZERO {
@@ -83,10 +121,11 @@ pub fn smooth_normals(positions: &[Vec3], triangles: &[[u32; 3]]) -> Vec<Vec3> {
 
 /// Replaces the mesh's normals by computed ones: smooth when `crease_angle_degrees` is
 /// `None`; otherwise split along edges whose faces meet at more than the angle (the
-/// mesh may then get more vertices; triangles keep their order).
+/// mesh may then get more vertices; triangles keep their order). Faces are the mesh's
+/// polygons when it keeps them.
 pub fn compute_normals(mesh: &mut Mesh, crease_angle_degrees: Option<f32>) {
     match crease_angle_degrees {
-        None => mesh.normals_object = smooth_normals(&mesh.positions_object, &mesh.triangles),
+        None => mesh.normals_object = smooth_face_normals(&mesh.positions_object, &faces_of(mesh)),
         Some(angle) => split_by_crease(mesh, angle),
     }
 }
@@ -94,21 +133,18 @@ pub fn compute_normals(mesh: &mut Mesh, crease_angle_degrees: Option<f32>) {
 /// Crease-aware normals: see the module documentation.
 fn split_by_crease(mesh: &mut Mesh, angle_degrees: f32) {
     let positions = &mesh.positions_object;
+    let faces = faces_of(mesh);
     let (weld, group_count) = weld_by_position(positions);
-    let cross: Vec<Vec3> = mesh
-        .triangles
-        .iter()
-        .map(|&t| face_cross(positions, t))
-        .collect();
+    let cross: Vec<Vec3> = faces.iter().map(|f| face_vector(positions, f)).collect();
     let unit: Vec<Vec3> = cross.iter().map(|n| n.normalize_or_zero()).collect();
-    // Faces around each weld group, in triangle order (a fixed order makes sums over
+    // Faces around each weld group, in face order (a fixed order makes sums over
     // the same set of faces bit-identical, so identical corner normals dedupe).
     let mut incident: Vec<Vec<u32>> = vec![Vec::new(); group_count];
-    for (f, t) in mesh.triangles.iter().enumerate() {
-        for &v in t {
-            let faces = &mut incident[weld[v as usize] as usize];
-            if faces.last() != Some(&(f as u32)) {
-                faces.push(f as u32);
+    for (f, corners) in faces.iter().enumerate() {
+        for &v in *corners {
+            let around = &mut incident[weld[v as usize] as usize];
+            if around.last() != Some(&(f as u32)) {
+                around.push(f as u32);
             }
         }
     }
@@ -119,19 +155,18 @@ fn split_by_crease(mesh: &mut Mesh, angle_degrees: f32) {
     let mut new_positions = Vec::with_capacity(positions.len());
     let mut new_normals = Vec::with_capacity(positions.len());
     let mut new_index: HashMap<(u32, [u32; 3]), u32> = HashMap::new();
-    let mut new_triangles = Vec::with_capacity(mesh.triangles.len());
+    let mut new_corners: Vec<u32> = Vec::with_capacity(faces.iter().map(|f| f.len()).sum());
     // The original vertex of each new one, to carry per-vertex attributes along.
     let mut new_sources: Vec<u32> = Vec::with_capacity(positions.len());
-    for (f, t) in mesh.triangles.iter().enumerate() {
+    for (f, corners) in faces.iter().enumerate() {
         let own = unit[f];
-        let mut out = [0u32; 3];
-        for (k, &v) in t.iter().enumerate() {
-            let faces = &incident[weld[v as usize] as usize];
+        for &v in *corners {
+            let around = &incident[weld[v as usize] as usize];
             let sum: Vec3 = if own == Vec3::ZERO {
                 // A degenerate face has no direction to compare with: take all neighbours.
-                faces.iter().map(|&g| cross[g as usize]).sum()
+                around.iter().map(|&g| cross[g as usize]).sum()
             } else {
-                faces
+                around
                     .iter()
                     .filter(|&&g| unit[g as usize].dot(own) >= cos_limit)
                     .map(|&g| cross[g as usize])
@@ -139,18 +174,43 @@ fn split_by_crease(mesh: &mut Mesh, angle_degrees: f32) {
             };
             let normal = normalize_or(sum, cross[f]);
             let key = (v, position_key(normal));
-            out[k] = *new_index.entry(key).or_insert_with(|| {
+            new_corners.push(*new_index.entry(key).or_insert_with(|| {
                 new_sources.push(v);
                 new_positions.push(positions[v as usize]);
                 new_normals.push(normal);
                 (new_positions.len() - 1) as u32
-            });
+            }));
         }
-        new_triangles.push(out);
     }
+    let new_triangles: Vec<[u32; 3]> = match &mesh.polygons {
+        None => new_corners
+            .chunks_exact(3)
+            .map(|c| [c[0], c[1], c[2]])
+            .collect(),
+        Some(polygons) => mesh
+            .triangles
+            .iter()
+            .zip(&polygons.triangle_polygon)
+            .map(|(t, &p)| {
+                // Each triangle corner is a corner of its polygon: take that corner's copy.
+                let range = polygons.offsets[p as usize] as usize
+                    ..polygons.offsets[p as usize + 1] as usize;
+                t.map(|v| {
+                    let k = polygons.corners[range.clone()]
+                        .iter()
+                        .position(|&c| c == v)
+                        .unwrap_or(0);
+                    new_corners[range.start + k]
+                })
+            })
+            .collect(),
+    };
     if let Some(colors) = &mesh.colors_object {
         let split: Vec<Vec3> = new_sources.iter().map(|&v| colors[v as usize]).collect();
         mesh.colors_object = Some(split);
+    }
+    if let Some(polygons) = &mut mesh.polygons {
+        polygons.corners = new_corners;
     }
     mesh.positions_object = new_positions;
     mesh.normals_object = new_normals;
@@ -169,7 +229,7 @@ pub fn repair_file_normals(mesh: &mut Mesh) -> usize {
         }
     }
     if !bad.is_empty() {
-        let computed = smooth_normals(&mesh.positions_object, &mesh.triangles);
+        let computed = smooth_face_normals(&mesh.positions_object, &faces_of(mesh));
         for &i in &bad {
             mesh.normals_object[i] = computed[i];
         }

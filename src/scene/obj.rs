@@ -3,7 +3,7 @@
 //! The file is read as bytes and converted to text lossily (non-UTF-8 bytes in names
 //! become U+FFFD, never a failure). A cheap pre-scan of our own finds the first bad
 //! line (numbers that do not parse, non-finite coordinates, face indices out of range),
-//! because `tobj` reports errors without a line. Polygons are triangulated as fans;
+//! because `tobj` reports errors without a line. Polygons are triangulated as fans and also kept ([`Mesh::polygons`]);
 //! `l` (line) elements and texture maps are ignored: this renderer has no textures, so
 //! map lines such as `map_Kd .\tex.jpg` are never a failure.
 //!
@@ -25,7 +25,7 @@
 //! warning says so.
 
 use super::normals;
-use super::types::{Material, Mesh};
+use super::types::{Material, Mesh, PolygonRecorder, Polygons};
 use crate::error::{Error, Result};
 use glam::Vec3;
 use std::cell::RefCell;
@@ -96,7 +96,9 @@ pub fn load_obj(path: &Path, crease_angle_degrees: Option<f32>) -> Result<Loaded
     let library_warnings = RefCell::new(Vec::new());
     let base_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
     let options = tobj::LoadOptions {
-        triangulate: true,
+        // Faces come as polygons (`face_arities`) and are fanned below, exactly as tobj's
+        // own triangulation would, so the polygons can be kept beside the triangles.
+        triangulate: false,
         single_index: true,
         ignore_points: true,
         ignore_lines: true,
@@ -153,11 +155,7 @@ pub fn load_obj(path: &Path, crease_angle_degrees: Option<f32>) -> Result<Loaded
             .chunks_exact(3)
             .map(|c| Vec3::new(c[0], c[1], c[2]))
             .collect();
-        let triangles: Vec<[u32; 3]> = mesh
-            .indices
-            .chunks_exact(3)
-            .map(|c| [c[0], c[1], c[2]])
-            .collect();
+        let (triangles, polygons) = fan_faces(&mesh.indices, &mesh.face_arities);
         if triangles.is_empty() {
             continue;
         }
@@ -185,6 +183,7 @@ pub fn load_obj(path: &Path, crease_angle_degrees: Option<f32>) -> Result<Loaded
             triangles,
             material,
             colors_object: None,
+            polygons,
         };
         if file_normals.len() == out.positions_object.len() {
             out.normals_object = file_normals;
@@ -228,6 +227,24 @@ pub fn load_obj(path: &Path, crease_angle_degrees: Option<f32>) -> Result<Loaded
         materials,
         warnings,
     })
+}
+
+/// The fan triangles `(c0, c_k, c_k+1)` of tobj's faces (`arities` empty: all triangles)
+/// and, when some face has more than three corners, the faces themselves.
+fn fan_faces(indices: &[u32], arities: &[u32]) -> (Vec<[u32; 3]>, Option<Polygons>) {
+    let mut triangles = Vec::with_capacity(indices.len() / 3);
+    if arities.is_empty() {
+        triangles.extend(indices.chunks_exact(3).map(|c| [c[0], c[1], c[2]]));
+        return (triangles, None);
+    }
+    let mut faces = PolygonRecorder::default();
+    let mut next = 0usize;
+    for &arity in arities {
+        let end = (next + arity as usize).min(indices.len());
+        faces.push(&indices[next..end], &mut triangles);
+        next = end;
+    }
+    (triangles, faces.finish())
 }
 
 /// The material loader given to `tobj`: reads `library` next to the OBJ file, lossily

@@ -86,6 +86,90 @@ pub struct Mesh {
     /// vertex colour `c` scales the material's `k_a O_d` and `k_d O_d` channel-wise at that
     /// vertex (docs/RULES.md §7); `k_s O_s` is not changed.
     pub colors_object: Option<Vec<Vec3>>,
+    /// The file's faces with more than three corners, when it has any (`None`: every
+    /// triangle is a face of its own). `triangles` is always their fan triangulation.
+    pub polygons: Option<Polygons>,
+}
+
+/// How the attributes of a polygon with more than three corners are interpolated.
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Deserialize, serde::Serialize,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum PolygonMode {
+    /// Barycentrically over each triangle of its fan (today's behaviour, the default).
+    #[default]
+    Triangles,
+    /// Along the two polygon edges the pixel's scan line crosses, then along the scan
+    /// line between them (docs/RULES.md §8).
+    Scanline,
+}
+
+/// The faces of a mesh as its file gives them, kept beside the triangle list.
+///
+/// Polygon `p` has the vertex indices `corners[offsets[p] as usize..offsets[p + 1] as usize]`
+/// (at least three); `offsets` has one entry more than there are polygons and starts at 0.
+/// Triangle `t` of [`Mesh::triangles`] is part of polygon `triangle_polygon[t]` (the fan
+/// `(c0, c_k, c_k+1)` of its corners, or the polygon itself when it has three).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Polygons {
+    pub offsets: Vec<u32>,
+    pub corners: Vec<u32>,
+    pub triangle_polygon: Vec<u32>,
+    pub mode: PolygonMode,
+}
+
+impl Polygons {
+    /// Number of polygons.
+    pub fn count(&self) -> usize {
+        self.offsets.len().saturating_sub(1)
+    }
+
+    /// The vertex indices of polygon `p`.
+    pub fn corners_of(&self, p: usize) -> &[u32] {
+        &self.corners[self.offsets[p] as usize..self.offsets[p + 1] as usize]
+    }
+
+    /// The polygon of triangle `t` when it has more than three corners.
+    pub fn polygon_of_triangle(&self, t: usize) -> Option<usize> {
+        let p = *self.triangle_polygon.get(t)? as usize;
+        (self.offsets[p + 1] - self.offsets[p] > 3).then_some(p)
+    }
+}
+
+/// Collects a mesh's faces while a loader reads them: fans every face into the triangle
+/// list and remembers the faces with more than three corners.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PolygonRecorder {
+    polygons: Polygons,
+    any_polygon: bool,
+}
+
+impl PolygonRecorder {
+    /// Appends face `corners` (at least three) and its fan triangles `(c0, c_k, c_k+1)`.
+    pub fn push(&mut self, corners: &[u32], triangles: &mut Vec<[u32; 3]>) {
+        if corners.len() < 3 {
+            return;
+        }
+        let p = &mut self.polygons;
+        if p.offsets.is_empty() {
+            p.offsets.push(0);
+        }
+        let index = (p.offsets.len() - 1) as u32;
+        p.corners.extend_from_slice(corners);
+        p.offsets.push(p.corners.len() as u32);
+        for k in 1..corners.len() - 1 {
+            triangles.push([corners[0], corners[k], corners[k + 1]]);
+            p.triangle_polygon.push(index);
+        }
+        self.any_polygon |= corners.len() > 3;
+    }
+
+    /// The polygons, or `None` when every face was a triangle (then the mesh is exactly
+    /// what a triangle list describes).
+    pub fn finish(self) -> Option<Polygons> {
+        self.any_polygon.then_some(self.polygons)
+    }
 }
 
 /// A mesh placed in the world.

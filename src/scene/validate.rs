@@ -1,6 +1,6 @@
 //! The invariants every backend relies on, checked once before rendering.
 
-use super::types::{LightKind, Scene};
+use super::types::{LightKind, Polygons, Scene};
 use crate::error::{Error, Result};
 use glam::Vec3;
 
@@ -155,6 +155,10 @@ pub fn validate(scene: &Scene) -> Result<()> {
                 mesh.triangles[t]
             ));
         }
+        if let Some(polygons) = &mesh.polygons {
+            check_polygons(polygons, &mesh.triangles, count)
+                .map_err(|m| Error::invalid(format!("{what}: polygons: {m}")))?;
+        }
     }
 
     if let Some(dc) = &scene.depth_cue {
@@ -186,6 +190,58 @@ fn check_colour(c: Vec3, what: &str) -> Result<()> {
             "{what} must be finite and >= 0 (got {c})"
         )))
     }
+}
+
+/// The invariants of [`Polygons`] (see its documentation): offsets from 0 to the corner
+/// count, at least three corners each, corners in range, one polygon per triangle, and
+/// each triangle's vertices among its polygon's corners.
+fn check_polygons(
+    polygons: &Polygons,
+    triangles: &[[u32; 3]],
+    vertex_count: u64,
+) -> std::result::Result<(), String> {
+    let offsets = &polygons.offsets;
+    if offsets.first() != Some(&0) || offsets.last() != Some(&(polygons.corners.len() as u32)) {
+        return Err(format!(
+            "offsets must run from 0 to the {} corners",
+            polygons.corners.len()
+        ));
+    }
+    if let Some(p) = offsets
+        .windows(2)
+        .position(|w| w[1] < w[0].saturating_add(3))
+    {
+        return Err(format!("polygon {p} has fewer than 3 corners"));
+    }
+    if let Some(c) = polygons
+        .corners
+        .iter()
+        .position(|&v| u64::from(v) >= vertex_count)
+    {
+        return Err(format!("corner {c} indexes past {vertex_count} vertices"));
+    }
+    if polygons.triangle_polygon.len() != triangles.len() {
+        return Err(format!(
+            "{} triangle-to-polygon entries for {} triangles",
+            polygons.triangle_polygon.len(),
+            triangles.len()
+        ));
+    }
+    for (t, (tri, &p)) in triangles.iter().zip(&polygons.triangle_polygon).enumerate() {
+        if p as usize >= polygons.count() {
+            return Err(format!(
+                "triangle {t} names polygon {p} of {}",
+                polygons.count()
+            ));
+        }
+        let corners = polygons.corners_of(p as usize);
+        if tri.iter().any(|v| !corners.contains(v)) {
+            return Err(format!(
+                "triangle {t} {tri:?} has a vertex that is not a corner of its polygon {p}"
+            ));
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]

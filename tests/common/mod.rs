@@ -200,6 +200,7 @@ pub fn mesh(positions: &[Vec3], normals: &[Vec3], triangles: &[[u32; 3]]) -> Mes
         triangles: triangles.to_vec(),
         material: 0,
         colors_object: None,
+        polygons: None,
     }
 }
 

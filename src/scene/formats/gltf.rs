@@ -509,6 +509,7 @@ fn read_primitive(
         normals,
         colors,
         triangles,
+        faces: Default::default(),
     }))
 }
 

@@ -3,12 +3,12 @@
 //! skipped, the keyword may be preceded by comments and followed by the counts.
 //!
 //! A vertex line is `x y z [w (4OFF)] [nx ny nz (N)] [r g b [a] (C)] [s t (ST)]`; a face
-//! line is `n i_1 … i_n [colour]` (polygons are fan-triangulated). Per-vertex colours
+//! line is `n i_1 … i_n [colour]` (polygons are fan-triangulated and also kept as polygons). Per-vertex colours
 //! (floats in [0, 1] or integers 0–255) are rendered as vertex colours; per-face
 //! colours are read and not rendered, with a warning. Binary OFF and `nOFF` (other
 //! dimensions) are errors.
 
-use super::raw::{fan, RawMesh};
+use super::raw::RawMesh;
 use super::text::{content_lines, finite};
 use crate::error::{Error, Result};
 use glam::Vec3;
@@ -225,7 +225,7 @@ pub fn parse_off(bytes: &[u8], shown: &str) -> Result<(RawMesh, Vec<String>)> {
         if extra > 0 {
             face_colours += 1;
         }
-        fan(&polygon, &mut mesh.triangles);
+        mesh.push_face(&polygon);
     }
     if let Some((n, _)) = lines.next() {
         return Err(err(

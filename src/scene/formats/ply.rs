@@ -4,7 +4,7 @@
 //!
 //! Read: `vertex` `x y z` (any scalar type), `nx ny nz`, colours `red green blue`
 //! (also `r g b`, `diffuse_red ...`; integers are scaled by their type's maximum);
-//! `face` with a list `vertex_indices` or `vertex_index` (polygons fan-triangulated);
+//! `face` with a list `vertex_indices` or `vertex_index` (polygons fan-triangulated and also kept as polygons);
 //! `tristrips` with a list `vertex_indices`, strips separated by −1, turned into
 //! triangles with alternating winding (degenerate joins dropped). Other elements and
 //! properties are read and skipped with a warning naming them; texture coordinates,
@@ -13,7 +13,7 @@
 //! The vertex element must come before `face` / `tristrips` (as in every exporter),
 //! so each index is checked where it is read.
 
-use super::raw::{fan, RawMesh};
+use super::raw::RawMesh;
 use super::text::Tokens;
 use crate::error::{Error, Result};
 use glam::Vec3;
@@ -383,6 +383,15 @@ fn vertex_layout(e: &Element, shown: &str) -> Result<VertexLayout> {
     })
 }
 
+/// Appends the triangles of one strip to `mesh`, each a face of its own.
+fn push_strip(strip: &[u32], mesh: &mut RawMesh) {
+    let mut triangles = Vec::new();
+    strip_triangles(strip, &mut triangles);
+    for t in triangles {
+        mesh.push_face(&t);
+    }
+}
+
 /// Appends the triangles of one strip (alternating winding, degenerate joins dropped).
 fn strip_triangles(strip: &[u32], out: &mut Vec<[u32; 3]>) {
     for k in 0..strip.len().saturating_sub(2) {
@@ -553,7 +562,7 @@ pub fn parse_ply(bytes: &[u8], shown: &str) -> Result<(RawMesh, Vec<String>)> {
                         polygon.clear();
                         for &index in &list {
                             if strips && index == -1.0 {
-                                strip_triangles(&polygon, &mut mesh.triangles);
+                                push_strip(&polygon, &mut mesh);
                                 polygon.clear();
                                 continue;
                             }
@@ -567,7 +576,7 @@ pub fn parse_ply(bytes: &[u8], shown: &str) -> Result<(RawMesh, Vec<String>)> {
                             polygon.push(index as u32);
                         }
                         if strips {
-                            strip_triangles(&polygon, &mut mesh.triangles);
+                            push_strip(&polygon, &mut mesh);
                         } else if polygon.len() < 3 {
                             return Err(body.error(
                                 shown,
@@ -575,7 +584,7 @@ pub fn parse_ply(bytes: &[u8], shown: &str) -> Result<(RawMesh, Vec<String>)> {
                                 format!("has {} vertices (at least 3 needed)", polygon.len()),
                             ));
                         } else {
-                            fan(&polygon, &mut mesh.triangles);
+                            mesh.push_face(&polygon);
                         }
                     }
                 }

@@ -1,7 +1,7 @@
 //! The common output of the hand-written readers, and its conversion into a [`Mesh`].
 
 use crate::scene::normals;
-use crate::scene::types::Mesh;
+use crate::scene::types::{Mesh, PolygonRecorder};
 use glam::Vec3;
 
 /// One mesh as a file stores it: indices are checked, coordinates are finite.
@@ -14,6 +14,16 @@ pub struct RawMesh {
     /// Per-vertex colour in [0, 1] when the file has one (rendered as the vertex colour).
     pub colors: Option<Vec<Vec3>>,
     pub triangles: Vec<[u32; 3]>,
+    /// The faces as the file gives them (polygons kept beside `triangles`).
+    pub faces: PolygonRecorder,
+}
+
+impl RawMesh {
+    /// Appends one face (at least 3 corners): its fan triangles and, for the polygon
+    /// structure, the face itself.
+    pub fn push_face(&mut self, corners: &[u32]) {
+        self.faces.push(corners, &mut self.triangles);
+    }
 }
 
 /// Appends the fan triangulation `(p0, p_k, p_k+1)` of one polygon (at least 3 corners).
@@ -40,6 +50,7 @@ pub fn into_mesh(
         positions_object: raw.positions,
         normals_object: Vec::new(),
         triangles: raw.triangles,
+        polygons: raw.faces.finish(),
         material,
         // Colours are in [0, 1] (the readers scale integer ones); anything else is clamped.
         colors_object: raw.colors.filter(|c| c.len() == vertex_count).map(|c| {

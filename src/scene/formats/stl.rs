@@ -57,6 +57,7 @@ pub fn parse_stl(bytes: &[u8], shown: &str) -> Result<(RawMesh, Vec<String>)> {
         normals: None,
         colors: None,
         triangles,
+        faces: Default::default(),
     };
     Ok((mesh, warnings))
 }
