@@ -12,17 +12,19 @@
 pub mod coverage;
 pub mod geometry;
 pub mod interpolation;
+pub mod polygon;
 pub mod shading;
 
 pub use shading::{shade_point, shade_point_coloured};
 
 use crate::frame::{Frame, RenderOptions, NO_TRIANGLE};
-use crate::scene::{Mesh, Scene, ShadingModel};
+use crate::scene::{Mesh, MeshInstance, PolygonMode, Scene, ShadingModel};
 use crate::{Error, Result};
 use coverage::Setup;
 use geometry::{Vertex, View};
 use glam::{DVec3, DVec4};
 use rayon::prelude::*;
+use std::collections::HashMap;
 
 /// Edge length of the square tiles the pieces are binned into, in pixels.
 const TILE: u32 = 16;
@@ -62,6 +64,9 @@ struct Triangle {
     /// The vertex colours, when the mesh has them (Phong interpolates them).
     colours: Option<[DVec3; 3]>,
     lighting: Lighting,
+    /// Index into [`Prepared::polygons`] when the triangle is part of a polygon of a
+    /// scanline-mode mesh (RULES.md §8).
+    scanline_polygon: Option<usize>,
 }
 
 impl Triangle {
@@ -105,6 +110,7 @@ impl Triangle {
             material,
             colours,
             lighting,
+            scanline_polygon: None,
         }
     }
 
@@ -144,6 +150,8 @@ struct Prepared {
     triangles: Vec<Triangle>,
     /// In triangle order; the pieces of one triangle are consecutive.
     pieces: Vec<Piece>,
+    /// The polygons of scanline-mode meshes that some triangle refers to.
+    polygons: Vec<polygon::ScanlinePolygon>,
 }
 
 fn validate_options(options: &RenderOptions) -> Result<()> {
@@ -186,6 +194,10 @@ fn validate_mesh(mesh: &Mesh, material_count: usize) -> Result<()> {
             mesh.name
         )));
     }
+    if let Some(polygons) = &mesh.polygons {
+        crate::scene::validate::check_polygons(polygons, &mesh.triangles, vertex_count as u64)
+            .map_err(|m| Error::invalid(format!("mesh '{}': polygons: {m}", mesh.name)))?;
+    }
     Ok(())
 }
 
@@ -199,13 +211,15 @@ fn prepare(scene: &Scene, width: u32, height: u32) -> Result<Prepared> {
     let mut prepared = Prepared {
         triangles: Vec::new(),
         pieces: Vec::new(),
+        polygons: Vec::new(),
     };
     let mut id = 0u32;
     for instance in &scene.instances {
         let mesh = &instance.mesh;
         validate_mesh(mesh, scene.materials.len())?;
         let vertices = geometry::transform_vertices(instance, &view);
-        for indices in &mesh.triangles {
+        let mut faces = PolygonFaces::new(scene, instance, &vertices);
+        for (t, indices) in mesh.triangles.iter().enumerate() {
             let v = indices.map(|i| vertices[i as usize]);
             let setups: Vec<Setup> = geometry::clip_triangle(&v.map(|v| v.clip))
                 .into_iter()
@@ -224,13 +238,15 @@ fn prepare(scene: &Scene, width: u32, height: u32) -> Result<Prepared> {
                     .colors_object
                     .as_ref()
                     .map(|c| indices.map(|i| c[i as usize].as_dvec3()));
-                prepared.triangles.push(Triangle::new(
+                let mut tri = Triangle::new(
                     scene,
                     id,
                     (mesh.material as usize, instance.shading),
                     v,
                     colours,
-                ));
+                );
+                faces.apply(t, &mut tri, &mut prepared.polygons);
+                prepared.triangles.push(tri);
                 prepared
                     .pieces
                     .extend(setups.into_iter().map(|setup| Piece { triangle, setup }));
@@ -239,6 +255,87 @@ fn prepare(scene: &Scene, width: u32, height: u32) -> Result<Prepared> {
         }
     }
     Ok(prepared)
+}
+
+/// The polygons (more than three corners) of one mesh instance while its triangles are
+/// prepared: each polygon's flat colour and scanline data, made once when a first
+/// triangle of it is kept.
+struct PolygonFaces<'a> {
+    scene: &'a Scene,
+    instance: &'a MeshInstance,
+    vertices: &'a [Vertex],
+    /// Per polygon: its flat colour (flat meshes) or its index in
+    /// [`Prepared::polygons`] (scanline meshes), once made.
+    made: HashMap<usize, PolygonUse>,
+}
+
+#[derive(Clone, Copy)]
+enum PolygonUse {
+    Flat(DVec3),
+    Scanline(usize),
+    Neither,
+}
+
+impl<'a> PolygonFaces<'a> {
+    fn new(scene: &'a Scene, instance: &'a MeshInstance, vertices: &'a [Vertex]) -> Self {
+        PolygonFaces {
+            scene,
+            instance,
+            vertices,
+            made: HashMap::new(),
+        }
+    }
+
+    /// Gives triangle `t`, when it is part of a polygon, the polygon's flat colour (flat
+    /// shading) or its scanline polygon (scanline mode, Gouraud and Phong).
+    fn apply(
+        &mut self,
+        t: usize,
+        tri: &mut Triangle,
+        polygons: &mut Vec<polygon::ScanlinePolygon>,
+    ) {
+        let mesh = &self.instance.mesh;
+        let Some(faces) = &mesh.polygons else {
+            return;
+        };
+        let Some(p) = faces.polygon_of_triangle(t) else {
+            return;
+        };
+        let (scene, vertices, shading) = (self.scene, self.vertices, self.instance.shading);
+        let made = *self.made.entry(p).or_insert_with(|| {
+            let corners = faces.corners_of(p);
+            let v: Vec<Vertex> = corners.iter().map(|&i| vertices[i as usize]).collect();
+            let colours: Option<Vec<DVec3>> = mesh
+                .colors_object
+                .as_ref()
+                .map(|c| corners.iter().map(|&i| c[i as usize].as_dvec3()).collect());
+            let material = mesh.material as usize;
+            match (shading, faces.mode) {
+                (ShadingModel::Flat, _) => PolygonUse::Flat(polygon::flat_colour(
+                    scene,
+                    &scene.materials[material],
+                    &v,
+                    colours.as_deref(),
+                )),
+                (_, PolygonMode::Scanline) => {
+                    polygons.push(polygon::ScanlinePolygon::new(
+                        scene,
+                        material,
+                        &v,
+                        colours,
+                        shading == ShadingModel::Gouraud,
+                    ));
+                    PolygonUse::Scanline(polygons.len() - 1)
+                }
+                (_, PolygonMode::Triangles) => PolygonUse::Neither,
+            }
+        });
+        match made {
+            PolygonUse::Flat(colour) => tri.lighting = Lighting::Flat(colour),
+            PolygonUse::Scanline(index) => tri.scanline_polygon = Some(index),
+            PolygonUse::Neither => {}
+        }
+    }
 }
 
 /// Piece indices per `tile × tile` tile (row-major), each list in piece order.
@@ -329,8 +426,16 @@ fn resolve_pixel(
     };
     let triangle = &prepared.triangles[prepared.pieces[nearest.piece].triangle];
     let ndc = interpolation::pixel_ndc(px, py, width, height);
-    let b = interpolation::barycentrics(&triangle.clip, ndc, scene.interpolation);
-    let colour = shading::final_colour(triangle.shade(scene, b));
+    let scanline = triangle.scanline_polygon.and_then(|p| {
+        let polygon = &prepared.polygons[p];
+        polygon::scanline_weights(&polygon.clip, ndc, scene.interpolation)
+            .map(|w| polygon.shade(scene, &w, triangle.face_normal))
+    });
+    let shaded = scanline.unwrap_or_else(|| {
+        let b = interpolation::barycentrics(&triangle.clip, ndc, scene.interpolation);
+        triangle.shade(scene, b)
+    });
+    let colour = shading::final_colour(shaded);
     Pixel {
         colour: colour.as_vec3().to_array(),
         rgb8: colour.to_array().map(shading::quantize),

@@ -195,7 +195,7 @@ fn check_colour(c: Vec3, what: &str) -> Result<()> {
 /// The invariants of [`Polygons`] (see its documentation): offsets from 0 to the corner
 /// count, at least three corners each, corners in range, one polygon per triangle, and
 /// each triangle's vertices among its polygon's corners.
-fn check_polygons(
+pub(crate) fn check_polygons(
     polygons: &Polygons,
     triangles: &[[u32; 3]],
     vertex_count: u64,
