@@ -50,6 +50,13 @@ layout(binding = TEXEL_MATERIALS) uniform samplerBuffer material_texels;      //
 layout(binding = TEXEL_INSTANCES) uniform samplerBuffer instance_texels;      // 9 texels an instance
 layout(binding = TEXEL_FLAT_COLORS) uniform samplerBuffer flat_colour_texels;
 layout(binding = TEXEL_VERTEX_COLORS) uniform samplerBuffer vertex_colour_texels;   // 1 texel a vertex
+layout(binding = TEXEL_POLYGONS) uniform usamplerBuffer polygon_texels;   // see load_polygon
+
+// Polygons of more than three corners (docs/RULES.md §7, §8): some flat mesh has them (setup
+// lights each once), some Gouraud / Phong mesh in scanline mode has them (shade).
+layout(constant_id = SPEC_POLYGON_FLAT) const bool POLYGON_FLAT = false;
+layout(constant_id = SPEC_SCANLINE) const bool SCANLINE = false;
+
 
 VertexOut load_vertex_out(uint i) {
     int t = int(4u * i);
@@ -169,4 +176,17 @@ uint linear_invocation_index() {
 // Number of triangle records the binning passes look at: originals plus clipped pieces.
 uint record_count() {
     return params.num_triangles + min(counters[COUNTER_PIECES], params.piece_capacity);
+}
+
+// The polygon of chunk triangle `tri`: (first corner's texel, corner count); count 0 when
+// the triangle is no part of such a polygon. Corner k is the vertex
+// texelFetch(polygon_texels, first + k).x.
+uvec2 load_polygon(uint tri) {
+    uint first = texelFetch(polygon_texels, int(2u * tri)).x;
+    uint count = texelFetch(polygon_texels, int(2u * tri + 1u)).x;
+    return uvec2(2u * params.num_triangles + first, count);
+}
+
+uint polygon_corner(uvec2 polygon, uint k) {
+    return texelFetch(polygon_texels, int(polygon.x + k)).x;
 }

@@ -15,12 +15,20 @@ layout(local_size_x = LINEAR_GROUP_SIZE) in;
 #define EMIT_VEC vec4
 #define EMIT_FLOAT float
 #include "setup_emit.glsl"
+#include "polygon_flat.glsl"
 
 bool is_finite(vec4 v) {
     return !any(isnan(v)) && !any(isinf(v));
 }
 
 void flat_colour(uint tri, uint i0, uint i1, uint i2) {
+    if (POLYGON_FLAT) {
+        uvec2 polygon = load_polygon(tri);
+        if (polygon.y != 0u) {
+            flat_colors[tri] = vec4(polygon_flat_colour(polygon), 1.0);   // one per polygon
+            return;
+        }
+    }
     VertexOut v0 = load_vertex_out(i0);
     VertexOut v1 = load_vertex_out(i1);
     VertexOut v2 = load_vertex_out(i2);

@@ -41,6 +41,8 @@ float view_depth_of(float z) {
     return n * f / (f - z * (f - n));
 }
 
+#include "scanline.glsl"
+
 void main() {
     uint tile;
     if ((params.frame_flags & FRAME_SHADE_ALL_TILES) != 0u) {
@@ -123,6 +125,10 @@ void main() {
             intensity = illuminate(p_world_rel, n, floatBitsToUint(v0.normal_world.w), vcolour);
         }
         float view_depth = bary.x * v0.world_rel.w + bary.y * v1.world_rel.w + bary.z * v2.world_rel.w;
+        if (SCANLINE) {
+            // A pixel of a scanline polygon: its own interpolation (docs/RULES.md §8).
+            scanline_shade(tri, p_ndc, model, uintBitsToFloat(key_words.y), intensity, view_depth);
+        }
         colour = apply_depth_cue(intensity, view_depth);
     }
     colour = clamp(colour, 0.0, 1.0);

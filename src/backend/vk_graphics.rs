@@ -10,7 +10,7 @@
 //! the cleared depth, where the compute path keeps it.
 
 use super::{Backend, BackendConfig, BackendStats, RenderStats};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::frame::{Frame, RenderOptions};
 use crate::gpu::{Buffer, GpuContext, GraphicsDraw, GraphicsEngine, GraphicsShaders};
 use crate::raster::constants::SCENE_INPUT_BINDING_COUNT;
@@ -86,6 +86,14 @@ impl VkGraphicsBackend {
             ..options.clone()
         };
         let data = SceneData::new(scene, &producible)?;
+        if data.features.polygons() {
+            // Its shaders light and interpolate triangle by triangle only.
+            return Err(Error::invalid(
+                "the vk-graphics backend does not render polygons of more than three corners \
+                 with flat shading or in the scanline polygon mode (docs/RULES.md §7, §8); \
+                 use the compute or reference backend, or smooth shading in triangles mode",
+            ));
+        }
         let ctx = &self.ctx;
         let params = Buffer::checked_with_data(ctx, "the frame parameters", &[data.params])?;
         let vertices = Buffer::checked_with_data(ctx, "the vertices", &data.vertices)?;

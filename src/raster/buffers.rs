@@ -31,6 +31,8 @@ pub(super) struct BufferKey {
     keep_visibility: bool,
     count_coverage: bool,
     vertex_colors: bool,
+    /// `TEXEL_POLYGONS` words (0: the placeholder).
+    polygon_words: u32,
 }
 
 impl BufferKey {
@@ -72,6 +74,7 @@ impl BufferKey {
             keep_visibility: options.keep_visibility,
             count_coverage: options.count_coverage,
             vertex_colors: data.features.vertex_colors,
+            polygon_words: u32::try_from(data.polygons.len()).unwrap_or(u32::MAX),
         }
     }
 }
@@ -123,6 +126,8 @@ pub(super) struct FrameBuffers {
     pub indices: Buffer,
     /// One vec4 a vertex with vertex colours, else a placeholder.
     pub vertex_colors: Buffer,
+    /// The polygons of the chunk's triangles (`TEXEL_POLYGONS`), or a placeholder.
+    pub polygons: Buffer,
     pub vertices_out: Buffer,
     pub records: Buffer,
     pub flat_colors: Buffer,
@@ -192,6 +197,17 @@ impl FrameBuffers {
                 )?
             } else {
                 device_only("the vertex colours (none)", 16)?
+            },
+            // A chunk's words are never more than the scene's (each of its polygons once).
+            polygons: if !data.polygons.is_empty() {
+                Buffer::checked(
+                    ctx,
+                    "the polygons",
+                    bytes(data.polygons.len() as u64, 4),
+                    MemoryUse::Upload,
+                )?
+            } else {
+                device_only("the polygons (none)", 16)?
             },
             vertices_out: device_only(
                 "the vertex outputs",
@@ -300,6 +316,7 @@ impl FrameBuffers {
                 &self.vertex_colors,
                 TexelFormat::Rgba32Float,
             ),
+            view(TEXEL_POLYGONS, &self.polygons, TexelFormat::R32Uint),
         ];
         debug_assert!(views
             .iter()
@@ -310,6 +327,6 @@ impl FrameBuffers {
 
     /// Bytes of all the frame's buffers.
     pub fn total_bytes(&self) -> u64 {
-        self.bindings().iter().map(|b| b.size()).sum()
+        self.bindings().iter().map(|b| b.size()).sum::<u64>() + self.polygons.size()
     }
 }

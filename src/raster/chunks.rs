@@ -14,58 +14,134 @@ pub struct Chunk {
     pub indices: Vec<u32>,
     /// The colours of `vertices` when the scene has vertex colours, otherwise empty.
     pub vertex_colors: Vec<[f32; 4]>,
+    /// The chunk's `TEXEL_POLYGONS` words (indices into `vertices`) when the scene has
+    /// them, otherwise empty.
+    pub polygons: Vec<u32>,
+}
+
+/// One chunk while it fills, with the map from scene vertices to its own.
+struct Filling {
+    chunk: Chunk,
+    local: HashMap<u32, u32>,
+    /// The polygon pairs and corner lists (local indices) so far.
+    pairs: Vec<u32>,
+    corners: Vec<u32>,
+    /// Scene corner-list start → this chunk's.
+    polygon_start: HashMap<u32, u32>,
+}
+
+impl Filling {
+    fn new(triangle_base: u32) -> Self {
+        Filling {
+            chunk: Chunk {
+                triangle_base,
+                vertices: Vec::new(),
+                indices: Vec::new(),
+                vertex_colors: Vec::new(),
+                polygons: Vec::new(),
+            },
+            local: HashMap::new(),
+            pairs: Vec::new(),
+            corners: Vec::new(),
+            polygon_start: HashMap::new(),
+        }
+    }
+
+    fn local_vertex(
+        &mut self,
+        v: u32,
+        vertices: &[GpuVertexIn],
+        vertex_colors: &[[f32; 4]],
+    ) -> u32 {
+        let chunk = &mut self.chunk;
+        *self.local.entry(v).or_insert_with(|| {
+            chunk.vertices.push(vertices[v as usize]);
+            if let Some(c) = vertex_colors.get(v as usize) {
+                chunk.vertex_colors.push(*c);
+            }
+            (chunk.vertices.len() - 1) as u32
+        })
+    }
+
+    fn finish(mut self, with_polygons: bool) -> Chunk {
+        if with_polygons {
+            self.pairs.append(&mut self.corners);
+            self.chunk.polygons = self.pairs;
+        }
+        self.chunk
+    }
 }
 
 /// Splits `indices` (three per triangle into `vertices`) into chunks of at most
 /// `max_triangles` triangles and `max_vertices` distinct vertices, in triangle order.
 /// `vertex_colors` is empty or one per vertex; each chunk gets the colours of its vertices.
+/// `polygons` is empty or the scene's `TEXEL_POLYGONS` words; a chunk then holds every
+/// corner of its triangles' polygons and its own words.
 pub fn split(
     vertices: &[GpuVertexIn],
     vertex_colors: &[[f32; 4]],
     indices: &[u32],
+    polygons: &[u32],
     max_triangles: u32,
     max_vertices: u32,
 ) -> Vec<Chunk> {
     let max_triangles = max_triangles.max(1) as usize;
     let max_vertices = max_vertices.max(3) as usize;
-    let mut chunks = Vec::new();
-    let mut current = Chunk {
-        triangle_base: 0,
-        vertices: Vec::new(),
-        indices: Vec::new(),
-        vertex_colors: Vec::new(),
+    let with_polygons = !polygons.is_empty();
+    let corner_base = indices.len() / 3 * 2;
+    // The polygon of triangle `tri`: (its corner-list start, its corners).
+    let polygon_of = |tri: usize| -> (u32, &[u32]) {
+        if !with_polygons || polygons[2 * tri + 1] == 0 {
+            return (0, &[]);
+        }
+        let (start, count) = (polygons[2 * tri], polygons[2 * tri + 1]);
+        let from = corner_base + start as usize;
+        (start, &polygons[from..from + count as usize])
     };
-    let mut local: HashMap<u32, u32> = HashMap::new();
+    let mut chunks = Vec::new();
+    let mut current = Filling::new(0);
     for (tri, corners) in indices.chunks_exact(3).enumerate() {
-        let new_vertices = corners.iter().filter(|v| !local.contains_key(v)).count();
-        let full = current.indices.len() / 3 >= max_triangles
-            || current.vertices.len() + new_vertices > max_vertices;
-        if full && !current.indices.is_empty() {
-            let next_base = tri as u32;
-            chunks.push(std::mem::replace(
-                &mut current,
-                Chunk {
-                    triangle_base: next_base,
-                    vertices: Vec::new(),
-                    indices: Vec::new(),
-                    vertex_colors: Vec::new(),
-                },
-            ));
-            local.clear();
+        let (start, polygon) = polygon_of(tri);
+        let mut wanted: Vec<u32> = corners.iter().chain(polygon).copied().collect();
+        wanted.sort_unstable();
+        wanted.dedup();
+        let new_vertices = wanted
+            .iter()
+            .filter(|v| !current.local.contains_key(v))
+            .count();
+        let full = current.chunk.indices.len() / 3 >= max_triangles
+            || current.chunk.vertices.len() + new_vertices > max_vertices;
+        if full && !current.chunk.indices.is_empty() {
+            let next = std::mem::replace(&mut current, Filling::new(tri as u32));
+            chunks.push(next.finish(with_polygons));
         }
         for &v in corners {
-            let index = *local.entry(v).or_insert_with(|| {
-                current.vertices.push(vertices[v as usize]);
-                if let Some(c) = vertex_colors.get(v as usize) {
-                    current.vertex_colors.push(*c);
-                }
-                (current.vertices.len() - 1) as u32
-            });
-            current.indices.push(index);
+            let index = current.local_vertex(v, vertices, vertex_colors);
+            current.chunk.indices.push(index);
         }
+        if !with_polygons {
+            continue;
+        }
+        if polygon.is_empty() {
+            current.pairs.extend([0, 0]);
+            continue;
+        }
+        let local_start = match current.polygon_start.get(&start) {
+            Some(&s) => s,
+            None => {
+                let s = current.corners.len() as u32;
+                for &v in polygon {
+                    let index = current.local_vertex(v, vertices, vertex_colors);
+                    current.corners.push(index);
+                }
+                current.polygon_start.insert(start, s);
+                s
+            }
+        };
+        current.pairs.extend([local_start, polygon.len() as u32]);
     }
-    if !current.indices.is_empty() || chunks.is_empty() {
-        chunks.push(current);
+    if !current.chunk.indices.is_empty() || chunks.is_empty() {
+        chunks.push(current.finish(with_polygons));
     }
     chunks
 }
@@ -90,7 +166,7 @@ mod tests {
         let indices: Vec<u32> = (0..48u32).flat_map(|t| [t, t + 1, t + 2]).collect();
         let colours: Vec<[f32; 4]> = (0..50).map(|i| [i as f32, 0.5, 0.25, 1.0]).collect();
         for (max_t, max_v) in [(7, 1000), (1000, 10), (5, 6), (1, 3), (1000, 1000)] {
-            let chunks = split(&vertices, &colours, &indices, max_t, max_v);
+            let chunks = split(&vertices, &colours, &indices, &[], max_t, max_v);
             let mut next = 0u32;
             for c in &chunks {
                 assert_eq!(c.triangle_base, next);
@@ -113,15 +189,15 @@ mod tests {
             }
             assert_eq!(next, 48);
         }
-        assert_eq!(split(&vertices, &[], &indices, 1000, 1000).len(), 1);
-        let uncoloured = split(&vertices, &[], &indices, 7, 1000);
+        assert_eq!(split(&vertices, &[], &indices, &[], 1000, 1000).len(), 1);
+        let uncoloured = split(&vertices, &[], &indices, &[], 7, 1000);
         assert_eq!(uncoloured.len(), 7);
         assert!(uncoloured.iter().all(|c| c.vertex_colors.is_empty()));
     }
 
     #[test]
     fn an_empty_scene_is_one_empty_chunk() {
-        let chunks = split(&[], &[], &[], 10, 10);
+        let chunks = split(&[], &[], &[], &[], 10, 10);
         assert_eq!(chunks.len(), 1);
         assert!(chunks[0].indices.is_empty());
     }

@@ -83,8 +83,14 @@ pub const TEXEL_MATERIALS: u32 = 28;
 pub const TEXEL_INSTANCES: u32 = 29;
 pub const TEXEL_FLAT_COLORS: u32 = 30;
 pub const TEXEL_VERTEX_COLORS: u32 = 31;
+/// The polygons of the chunk's triangles (`shaders/compute/common.glsl`, `load_polygon`):
+/// two words per triangle — the start of its polygon's corners after those pairs and its
+/// corner count, 0 for a triangle that is no part of a flat or scanline polygon of more
+/// than three corners — then the corner lists (vertex indices), when
+/// `SPEC_POLYGON_FLAT` or `SPEC_SCANLINE`; otherwise a 16-byte placeholder.
+pub const TEXEL_POLYGONS: u32 = 32;
 /// Number of texel-view bindings (numbered from `BINDING_COUNT`).
-pub const TEXEL_BINDING_COUNT: u32 = 10;
+pub const TEXEL_BINDING_COUNT: u32 = 11;
 /// Bindings of the graphics shaders: the scene inputs only.
 pub const SCENE_INPUT_BINDING_COUNT: u32 = 7;
 
@@ -101,8 +107,14 @@ pub const SPEC_CULL_BACK: u32 = 8;
 pub const SPEC_ONE_MATERIAL: u32 = 9;
 /// Some mesh has per-vertex colours (`BINDING_VERTEX_COLORS` holds them).
 pub const SPEC_VERTEX_COLORS: u32 = 10;
+/// Some flat-shaded mesh has polygons of more than three corners: setup lights each once
+/// (`TEXEL_POLYGONS`).
+pub const SPEC_POLYGON_FLAT: u32 = 11;
+/// Some Gouraud or Phong mesh in scanline polygon mode has polygons of more than three
+/// corners: shade interpolates them along the scan line (`shaders/compute/scanline.glsl`).
+pub const SPEC_SCANLINE: u32 = 12;
 /// Number of specialization constants.
-pub const SPEC_COUNT: u32 = 11;
+pub const SPEC_COUNT: u32 = 13;
 
 /// Every constant above, as handed to GLSL.
 pub const GLSL_DEFINES: &[(&str, u32)] = &[
@@ -161,6 +173,7 @@ pub const GLSL_LAYOUT_IDS: &[(&str, u32)] = &[
     ("TEXEL_INSTANCES", TEXEL_INSTANCES),
     ("TEXEL_FLAT_COLORS", TEXEL_FLAT_COLORS),
     ("TEXEL_VERTEX_COLORS", TEXEL_VERTEX_COLORS),
+    ("TEXEL_POLYGONS", TEXEL_POLYGONS),
     ("SPEC_SHADING_MASK", SPEC_SHADING_MASK),
     ("SPEC_NUM_LIGHTS", SPEC_NUM_LIGHTS),
     ("SPEC_HAS_ATTENUATION", SPEC_HAS_ATTENUATION),
@@ -172,4 +185,6 @@ pub const GLSL_LAYOUT_IDS: &[(&str, u32)] = &[
     ("SPEC_CULL_BACK", SPEC_CULL_BACK),
     ("SPEC_ONE_MATERIAL", SPEC_ONE_MATERIAL),
     ("SPEC_VERTEX_COLORS", SPEC_VERTEX_COLORS),
+    ("SPEC_POLYGON_FLAT", SPEC_POLYGON_FLAT),
+    ("SPEC_SCANLINE", SPEC_SCANLINE),
 ];

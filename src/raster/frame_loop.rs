@@ -54,6 +54,8 @@ struct ChunkView<'a> {
     /// Empty when the scene has no vertex colours.
     vertex_colors: &'a [[f32; 4]],
     indices: &'a [u32],
+    /// Empty when no kernel reads polygons.
+    polygons: &'a [u32],
 }
 
 impl ChunkView<'_> {
@@ -75,6 +77,9 @@ impl FrameBuffers {
         if !chunk.vertex_colors.is_empty() {
             self.vertex_colors
                 .write(bytemuck::cast_slice(chunk.vertex_colors))?;
+        }
+        if !chunk.polygons.is_empty() {
+            self.polygons.write(bytemuck::cast_slice(chunk.polygons))?;
         }
         self.indices.write(bytemuck::cast_slice(chunk.indices))
     }
@@ -324,12 +329,14 @@ pub fn run_frame(
                 vertices: &data.vertices,
                 vertex_colors: &data.vertex_colors,
                 indices: &data.indices,
+                polygons: &data.polygons,
             }]
         } else {
             owned = chunks::split(
                 &data.vertices,
                 &data.vertex_colors,
                 &data.indices,
+                &data.polygons,
                 max_triangles,
                 max_vertices,
             );
@@ -340,6 +347,7 @@ pub fn run_frame(
                     vertices: &c.vertices,
                     vertex_colors: &c.vertex_colors,
                     indices: &c.indices,
+                    polygons: &c.polygons,
                 })
                 .collect()
         };

@@ -52,12 +52,16 @@ impl KernelId {
         );
         match self {
             KernelId::Vertex => lighting,
-            KernelId::Setup => lighting || id == SPEC_CULL_BACK,
+            KernelId::Setup => lighting || matches!(id, SPEC_CULL_BACK | SPEC_POLYGON_FLAT),
             KernelId::SetupClip => id == SPEC_CULL_BACK,
             KernelId::BinCount | KernelId::BinScan | KernelId::BinScatter => false,
             KernelId::Raster => id == SPEC_COUNT_COVERAGE,
             KernelId::Shade => {
-                lighting || matches!(id, SPEC_HAS_DEPTH_CUE | SPEC_AFFINE | SPEC_KEEP_LINEAR)
+                lighting
+                    || matches!(
+                        id,
+                        SPEC_HAS_DEPTH_CUE | SPEC_AFFINE | SPEC_KEEP_LINEAR | SPEC_SCANLINE
+                    )
             }
         }
     }

@@ -6,8 +6,9 @@ use super::kernels::SpecValues;
 use super::layout::{GpuFrameParams, GpuInstance, GpuLight, GpuMaterial, GpuVertexIn};
 use crate::error::{Error, Result};
 use crate::frame::RenderOptions;
-use crate::scene::{Interpolation, LightKind, Scene};
+use crate::scene::{Interpolation, LightKind, MeshInstance, PolygonMode, Scene, ShadingModel};
 use glam::{DMat4, DVec3, Mat4};
+use std::collections::HashMap;
 
 /// Which terms and modes a scene uses: everything else is compiled out of the kernels.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -26,6 +27,10 @@ pub struct SceneFeatures {
     pub one_material: bool,
     /// Some mesh has per-vertex colours ([`SceneData::vertex_colors`] holds them).
     pub vertex_colors: bool,
+    /// Some flat mesh has polygons of more than three corners ([`SceneData::polygons`]).
+    pub polygon_flat: bool,
+    /// Some Gouraud or Phong mesh in scanline mode has such polygons.
+    pub scanline: bool,
 }
 
 impl SceneFeatures {
@@ -43,6 +48,13 @@ impl SceneFeatures {
             .with(SPEC_CULL_BACK, u32::from(self.cull_back))
             .with(SPEC_ONE_MATERIAL, u32::from(self.one_material))
             .with(SPEC_VERTEX_COLORS, u32::from(self.vertex_colors))
+            .with(SPEC_POLYGON_FLAT, u32::from(self.polygon_flat))
+            .with(SPEC_SCANLINE, u32::from(self.scanline))
+    }
+
+    /// True when the kernels read [`SceneData::polygons`].
+    pub fn polygons(&self) -> bool {
+        self.polygon_flat || self.scanline
     }
 }
 
@@ -58,6 +70,9 @@ pub struct SceneData {
     /// One colour (rgb, 1) per vertex of `vertices` when some mesh has vertex colours
     /// (white for the vertices of meshes without), otherwise empty.
     pub vertex_colors: Vec<[f32; 4]>,
+    /// The `TEXEL_POLYGONS` words (see `constants.rs`) with global vertex indices when
+    /// [`SceneFeatures::polygons`], otherwise empty.
+    pub polygons: Vec<u32>,
     pub features: SceneFeatures,
 }
 
@@ -125,6 +140,7 @@ impl SceneData {
         let mut indices = Vec::new();
         let mut instances = Vec::with_capacity(scene.instances.len());
         let mut shading_mask = 0u32;
+        let mut polygons = PolygonWords::new(scene);
         for (instance_index, inst) in scene.instances.iter().enumerate() {
             // Camera-relative in f64 first, so meshes far from the origin keep their precision.
             let object_to_world_rel =
@@ -163,7 +179,10 @@ impl SceneData {
                     indices.push(base + i);
                 }
             }
+            polygons.add_instance(inst, base);
         }
+        let (polygon_flat, scanline) = (polygons.flat, polygons.scanline);
+        let polygons = polygons.finish();
         let num_vertices = count_u32(vertices.len(), "vertices")?;
         let num_triangles = count_u32(indices.len() / 3, "triangles")?;
 
@@ -215,6 +234,8 @@ impl SceneData {
             cull_back: scene.cull_back_faces,
             one_material: scene.materials.len() == 1,
             vertex_colors: has_vertex_colors,
+            polygon_flat,
+            scanline,
         };
 
         // The pixel ray, consistent with Camera::view_to_clip (y points down the image).
@@ -258,7 +279,84 @@ impl SceneData {
             lights,
             indices,
             vertex_colors,
+            polygons,
             features,
         })
+    }
+}
+
+/// Builds the `TEXEL_POLYGONS` words: a (start, count) pair per triangle, then the corner
+/// lists of the polygons (more than three corners) that flat shading or the scanline mode
+/// uses, each once, starts counted from the end of the pairs.
+struct PolygonWords {
+    /// Whether any mesh needs polygons at all (otherwise nothing is collected).
+    wanted: bool,
+    pairs: Vec<u32>,
+    corners: Vec<u32>,
+    flat: bool,
+    scanline: bool,
+}
+
+impl PolygonWords {
+    fn new(scene: &Scene) -> Self {
+        PolygonWords {
+            wanted: scene
+                .instances
+                .iter()
+                .any(|i| Self::uses_polygons(i).is_some()),
+            pairs: Vec::new(),
+            corners: Vec::new(),
+            flat: false,
+            scanline: false,
+        }
+    }
+
+    /// Whether the kernels interpolate `inst`'s polygons themselves: `Some(true)` for flat
+    /// shading, `Some(false)` for the scanline mode.
+    fn uses_polygons(inst: &MeshInstance) -> Option<bool> {
+        let polygons = inst.mesh.polygons.as_ref()?;
+        match (inst.shading, polygons.mode) {
+            (ShadingModel::Flat, _) => Some(true),
+            (_, PolygonMode::Scanline) => Some(false),
+            (_, PolygonMode::Triangles) => None,
+        }
+    }
+
+    fn add_instance(&mut self, inst: &MeshInstance, vertex_base: u32) {
+        if !self.wanted {
+            return;
+        }
+        let mesh = &inst.mesh;
+        let (Some(flat), Some(polygons)) = (Self::uses_polygons(inst), &mesh.polygons) else {
+            self.pairs
+                .extend(std::iter::repeat_n(0, 2 * mesh.triangles.len()));
+            return;
+        };
+        let mut start_of: HashMap<usize, u32> = HashMap::new();
+        for t in 0..mesh.triangles.len() {
+            match polygons.polygon_of_triangle(t) {
+                Some(p) => {
+                    let corners = polygons.corners_of(p);
+                    let start = *start_of.entry(p).or_insert_with(|| {
+                        let start = self.corners.len() as u32;
+                        self.corners
+                            .extend(corners.iter().map(|&v| vertex_base + v));
+                        start
+                    });
+                    self.pairs.extend([start, corners.len() as u32]);
+                    self.flat |= flat;
+                    self.scanline |= !flat;
+                }
+                None => self.pairs.extend([0, 0]),
+            }
+        }
+    }
+
+    fn finish(mut self) -> Vec<u32> {
+        if !(self.flat || self.scanline) {
+            return Vec::new();
+        }
+        self.pairs.append(&mut self.corners);
+        self.pairs
     }
 }
