@@ -7,17 +7,11 @@ mod common;
 use common::*;
 use glam::{DVec3, Mat4, Vec3};
 use tileshade::scene::{
-    self, Interpolation, Light, LightKind, Mesh, PolygonMode, PolygonRecorder, Scene,
-    ShadingModel,
+    self, Interpolation, Light, LightKind, Mesh, PolygonMode, PolygonRecorder, Scene, ShadingModel,
 };
 
 /// A mesh of the faces `faces` (each at least three corners) with its polygons kept.
-fn polygon_mesh(
-    positions: &[Vec3],
-    normals: &[Vec3],
-    faces: &[&[u32]],
-    mode: PolygonMode,
-) -> Mesh {
+fn polygon_mesh(positions: &[Vec3], normals: &[Vec3], faces: &[&[u32]], mode: PolygonMode) -> Mesh {
     let mut recorder = PolygonRecorder::default();
     let mut triangles = Vec::new();
     for f in faces {
@@ -86,7 +80,12 @@ fn scanline_gouraud_square_is_bilinear_in_the_screen() {
     let options = all_outputs(w, h);
     let reference = reference(&s, &options);
     let mut triangles_scene = s.clone();
-    triangles_scene.instances[0].mesh.polygons.as_mut().expect("kept").mode = PolygonMode::Triangles;
+    triangles_scene.instances[0]
+        .mesh
+        .polygons
+        .as_mut()
+        .expect("kept")
+        .mode = PolygonMode::Triangles;
     let triangles = common::reference(&triangles_scene, &options);
     let mut gpu = gpu();
     let gpu_frame = gpu.as_mut().map(|g| render(g, &s, &options));
@@ -95,9 +94,15 @@ fn scanline_gouraud_square_is_bilinear_in_the_screen() {
     for (px, py) in [(24, 20), (18, 14), (30, 25), (19, 26), (29, 15)] {
         let (x, y) = pixel_ndc(px, py, w, h);
         let (u, v) = ((x - x0) / (x2 - x0), (y - y0) / (y2 - y0));
-        assert!((0.0..=1.0).contains(&u) && (0.0..=1.0).contains(&v), "({px}, {py}) inside");
+        assert!(
+            (0.0..=1.0).contains(&u) && (0.0..=1.0).contains(&v),
+            "({px}, {py}) inside"
+        );
         let g = GREYS.map(f64::from);
-        let bilinear = (1.0 - u) * (1.0 - v) * g[0] + u * (1.0 - v) * g[1] + u * v * g[2] + (1.0 - u) * v * g[3];
+        let bilinear = (1.0 - u) * (1.0 - v) * g[0]
+            + u * (1.0 - v) * g[1]
+            + u * v * g[2]
+            + (1.0 - u) * v * g[3];
         let expected = DVec3::splat(bilinear);
         assert_pixel(&reference, (px, py), expected, "reference, scanline");
         if let Some(f) = &gpu_frame {
@@ -144,7 +149,10 @@ fn rotating_a_polygon_changes_scanline_shading_but_not_triangles_shading() {
             .iter()
             .map(|c| {
                 let (s, c_) = (f64::from(angle).sin(), f64::from(angle).cos());
-                (c_ * f64::from(c.x) - s * f64::from(c.y), s * f64::from(c.x) + c_ * f64::from(c.y))
+                (
+                    c_ * f64::from(c.x) - s * f64::from(c.y),
+                    s * f64::from(c.x) + c_ * f64::from(c.y),
+                )
             })
             .collect();
         let g = GREYS.map(f64::from);
@@ -162,16 +170,36 @@ fn rotating_a_polygon_changes_scanline_shading_but_not_triangles_shading() {
         assert_eq!(crossings.len(), 2, "{degrees}°");
         let scan_expected = 0.5 * (crossings[0].1 + crossings[1].1);
         let tri_expected = 0.5 * (g[0] + g[2]);
-        assert_pixel(&scan_ref, (n / 2, n / 2), DVec3::splat(scan_expected), "reference scanline");
-        assert_pixel(&tri_ref, (n / 2, n / 2), DVec3::splat(tri_expected), "reference triangles");
+        assert_pixel(
+            &scan_ref,
+            (n / 2, n / 2),
+            DVec3::splat(scan_expected),
+            "reference scanline",
+        );
+        assert_pixel(
+            &tri_ref,
+            (n / 2, n / 2),
+            DVec3::splat(tri_expected),
+            "reference triangles",
+        );
         if let Some(r) = gpu.as_mut() {
             let scan_gpu = render(r, &scan, &options);
             let tri_gpu = render(r, &tri, &options);
             assert_matches_reference(&scan, &scan_gpu, &scan_ref, &format!("scanline {degrees}°"));
             assert_matches_reference(&tri, &tri_gpu, &tri_ref, &format!("triangles {degrees}°"));
-            assert_pixel(&scan_gpu, (n / 2, n / 2), DVec3::splat(scan_expected), "compute scanline");
+            assert_pixel(
+                &scan_gpu,
+                (n / 2, n / 2),
+                DVec3::splat(scan_expected),
+                "compute scanline",
+            );
         }
-        values.push((degrees, centre_value(&scan_ref), centre_value(&tri_ref), tri_ref));
+        values.push((
+            degrees,
+            centre_value(&scan_ref),
+            centre_value(&tri_ref),
+            tri_ref,
+        ));
     }
     eprintln!(
         "centre value by rotation (scanline, triangles): {:?}",
@@ -180,7 +208,10 @@ fn rotating_a_polygon_changes_scanline_shading_but_not_triangles_shading() {
     // Scanline: the centre's value depends on the orientation (a square's 30° and 60°
     // are mirror images, as are 0° and 90°, so those pairs agree).
     let (s0, s30, s60, s90) = (values[0].1, values[1].1, values[2].1, values[3].1);
-    assert!((s0 - s30).abs() > 0.1 && (s90 - s60).abs() > 0.1, "{s0} {s30} {s60} {s90}");
+    assert!(
+        (s0 - s30).abs() > 0.1 && (s90 - s60).abs() > 0.1,
+        "{s0} {s30} {s60} {s90}"
+    );
     // Triangles: the same at every angle ...
     for v in &values {
         assert!((v.2 - values[0].2).abs() < 1e-6, "{}° {}", v.0, v.2);
@@ -245,7 +276,12 @@ fn lit_polygons(shading: ShadingModel, mode: PolygonMode, interpolation: Interpo
     inst.object_to_world = Mat4::from_rotation_x(-0.5) * Mat4::from_rotation_y(0.4);
     let mut s = scene(
         vec![inst],
-        vec![material(Vec3::splat(0.1), Vec3::new(0.8, 0.6, 0.4), Vec3::splat(0.5), 12.0)],
+        vec![material(
+            Vec3::splat(0.1),
+            Vec3::new(0.8, 0.6, 0.4),
+            Vec3::splat(0.5),
+            12.0,
+        )],
         vec![Light {
             kind: LightKind::Point {
                 position_world: Vec3::new(1.0, 2.0, 3.0),
@@ -280,8 +316,12 @@ fn scanline_and_flat_polygons_match_the_reference() {
             assert!(c.covered > 1500, "{what}: {} pixels covered", c.covered);
             // Coverage is the triangles': identical to triangles mode.
             let mut as_triangles = s.clone();
-            as_triangles.instances[0].mesh.polygons.as_mut().expect("kept").mode =
-                PolygonMode::Triangles;
+            as_triangles.instances[0]
+                .mesh
+                .polygons
+                .as_mut()
+                .expect("kept")
+                .mode = PolygonMode::Triangles;
             let tri = common::reference(&as_triangles, &options);
             assert_eq!(tri.visibility, reference.visibility, "{what}: coverage");
             // Chunked (the polygons' corners travel with every chunk that needs them).
@@ -299,16 +339,28 @@ fn scanline_differs_from_triangles_on_a_lit_quad() {
     // Guards against the scanline path silently falling back to the triangles.
     let options = all_outputs(96, 80);
     let scan = reference(
-        &lit_polygons(ShadingModel::Gouraud, PolygonMode::Scanline, Interpolation::Perspective),
+        &lit_polygons(
+            ShadingModel::Gouraud,
+            PolygonMode::Scanline,
+            Interpolation::Perspective,
+        ),
         &options,
     );
     let tri = reference(
-        &lit_polygons(ShadingModel::Gouraud, PolygonMode::Triangles, Interpolation::Perspective),
+        &lit_polygons(
+            ShadingModel::Gouraud,
+            PolygonMode::Triangles,
+            Interpolation::Perspective,
+        ),
         &options,
     );
     let c = compare(&scan, &tri);
     assert!(c.visibility_mismatches.is_empty());
-    assert!(c.max_channel_diff >= 3, "max difference {}", c.max_channel_diff);
+    assert!(
+        c.max_channel_diff >= 3,
+        "max difference {}",
+        c.max_channel_diff
+    );
 }
 
 #[test]
@@ -322,13 +374,25 @@ fn a_flat_polygon_has_one_colour() {
         Vec3::new(1.5, 1.0, 0.0),
         Vec3::new(-1.0, 1.3, 0.0),
     ];
-    let m = polygon_mesh(&corners, &[Vec3::Z; 4], &[&[0, 1, 2, 3]], PolygonMode::Triangles);
+    let m = polygon_mesh(
+        &corners,
+        &[Vec3::Z; 4],
+        &[&[0, 1, 2, 3]],
+        PolygonMode::Triangles,
+    );
     let light = Vec3::new(-0.5, 0.4, 1.0);
     let mut s = scene(
         vec![instance(m, ShadingModel::Flat)],
-        vec![material(Vec3::splat(0.1), Vec3::new(0.9, 0.7, 0.5), Vec3::ZERO, 1.0)],
+        vec![material(
+            Vec3::splat(0.1),
+            Vec3::new(0.9, 0.7, 0.5),
+            Vec3::ZERO,
+            1.0,
+        )],
         vec![Light {
-            kind: LightKind::Point { position_world: light },
+            kind: LightKind::Point {
+                position_world: light,
+            },
             intensity: Vec3::ONE,
             attenuation: [1.0, 0.0, 0.0],
         }],
@@ -344,14 +408,19 @@ fn a_flat_polygon_has_one_colour() {
         let mut colours = Vec::new();
         for y in 0..64 {
             for x in 0..64 {
-                if frame.visibility.as_ref().expect("kept")[idx(frame, x, y)] != tileshade::NO_TRIANGLE {
+                if frame.visibility.as_ref().expect("kept")[idx(frame, x, y)]
+                    != tileshade::NO_TRIANGLE
+                {
                     colours.push(frame.rgb8(x, y));
                 }
             }
         }
         assert!(colours.len() > 1000, "{what}: {} pixels", colours.len());
         let one = colours[0];
-        assert!(colours.iter().all(|&c| c == one), "{what}: more than one colour");
+        assert!(
+            colours.iter().all(|&c| c == one),
+            "{what}: more than one colour"
+        );
         assert!(
             (0..3).all(|c| (one[c] as i32 - expected8[c] as i32).abs() <= 1),
             "{what}: {one:?}, expected {expected8:?}"
@@ -367,7 +436,9 @@ fn a_flat_polygon_has_one_colour() {
     let two = reference(&split, &options);
     let mut colours: Vec<[u8; 3]> = (0..64)
         .flat_map(|y| (0..64).map(move |x| (x, y)))
-        .filter(|&(x, y)| two.visibility.as_ref().expect("kept")[idx(&two, x, y)] != tileshade::NO_TRIANGLE)
+        .filter(|&(x, y)| {
+            two.visibility.as_ref().expect("kept")[idx(&two, x, y)] != tileshade::NO_TRIANGLE
+        })
         .map(|(x, y)| two.rgb8(x, y))
         .collect();
     colours.sort();
@@ -398,18 +469,34 @@ fn vertex_normals_are_averaged_over_polygons() {
         let path = temp_file(name, text);
         let loaded = scene::load_model(&path, None).unwrap_or_else(|e| panic!("{name}: {e}"));
         let mesh = &loaded.parts[0].mesh;
-        let polygons = mesh.polygons.as_ref().unwrap_or_else(|| panic!("{name}: polygons kept"));
+        let polygons = mesh
+            .polygons
+            .as_ref()
+            .unwrap_or_else(|| panic!("{name}: polygons kept"));
         assert_eq!(polygons.count(), 2, "{name}");
         assert_eq!(mesh.triangles.len(), 3, "{name}");
         assert_eq!(polygons.triangle_polygon, [0, 0, 1], "{name}");
         let at = |p: Vec3| {
-            let v = mesh.positions_object.iter().position(|&q| q == p).expect("vertex");
+            let v = mesh
+                .positions_object
+                .iter()
+                .position(|&q| q == p)
+                .expect("vertex");
             mesh.normals_object[v]
         };
         let shared = at(Vec3::X);
-        assert!((shared - Vec3::new(1.0, 0.0, 2.0).normalize()).length() < 1e-6, "{name}: {shared}");
-        assert!((at(Vec3::new(1.0, 1.0, 0.0)) - Vec3::Z).length() < 1e-6, "{name}");
-        assert!((at(Vec3::new(1.0, -1.0, 0.0)) - Vec3::X).length() < 1e-6, "{name}");
+        assert!(
+            (shared - Vec3::new(1.0, 0.0, 2.0).normalize()).length() < 1e-6,
+            "{name}: {shared}"
+        );
+        assert!(
+            (at(Vec3::new(1.0, 1.0, 0.0)) - Vec3::Z).length() < 1e-6,
+            "{name}"
+        );
+        assert!(
+            (at(Vec3::new(1.0, -1.0, 0.0)) - Vec3::X).length() < 1e-6,
+            "{name}"
+        );
         // The crease angle splits per polygon: the square's four corners keep +Z.
         let creased = scene::load_model(&path, Some(30.0)).expect("creased");
         let mesh = &creased.parts[0].mesh;
@@ -434,7 +521,10 @@ fn triangle_only_files_keep_no_polygons() {
 
 #[test]
 fn polygon_mode_from_the_scene_file() {
-    let obj = temp_file("quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n");
+    let obj = temp_file(
+        "quad.obj",
+        "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n",
+    );
     let dir = obj.parent().expect("dir");
     let toml = "[[mesh]]\npath = \"quad.obj\"\npolygon_mode = \"scanline\"\n\n[[mesh]]\npath = \"quad.obj\"\n";
     let path = dir.join("quad.toml");
@@ -447,7 +537,16 @@ fn polygon_mode_from_the_scene_file() {
         .map(|i| i.mesh.polygons.as_ref().expect("kept").mode)
         .collect();
     assert_eq!(modes, [PolygonMode::Scanline, PolygonMode::Triangles]);
-    std::fs::write(&path, "[[mesh]]\npath = \"quad.obj\"\npolygon_mode = \"bilinear\"\n").expect("write");
-    let err = scene::load_scene_file(&path).expect_err("bad mode").to_string();
-    assert!(err.contains("quad.toml") && err.contains("bilinear"), "{err}");
+    std::fs::write(
+        &path,
+        "[[mesh]]\npath = \"quad.obj\"\npolygon_mode = \"bilinear\"\n",
+    )
+    .expect("write");
+    let err = scene::load_scene_file(&path)
+        .expect_err("bad mode")
+        .to_string();
+    assert!(
+        err.contains("quad.toml") && err.contains("bilinear"),
+        "{err}"
+    );
 }

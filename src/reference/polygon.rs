@@ -74,7 +74,7 @@ pub fn scanline_weights(
     p: DVec3,
     mode: Interpolation,
 ) -> Option<[(usize, f64); 4]> {
-    if clip.iter().any(|c| !(c.w > 0.0) || !c.is_finite()) {
+    if clip.iter().any(|c| c.w <= 0.0 || !c.is_finite()) {
         return None;
     }
     let ndc: Vec<(f64, f64)> = clip.iter().map(|c| (c.x / c.w, c.y / c.w)).collect();
@@ -104,7 +104,7 @@ pub fn scanline_weights(
         }
     }
     let (l, r) = (left?, right?);
-    if on_left % 2 == 0 {
+    if on_left.is_multiple_of(2) {
         return None;
     }
     let s = (p.x - l.x) / (r.x - l.x);
