@@ -196,6 +196,39 @@ mod tests {
     }
 
     #[test]
+    fn polygon_corners_travel_with_every_chunk_that_needs_them() {
+        let vertices: Vec<GpuVertexIn> = (0..7).map(vertex).collect();
+        // A pentagon 0..5 (fan triangles 0–2) and a plain triangle (4, 5, 6).
+        let indices = vec![0, 1, 2, 0, 2, 3, 0, 3, 4, 4, 5, 6];
+        let mut polygons = vec![0, 5, 0, 5, 0, 5, 0, 0];
+        polygons.extend([0, 1, 2, 3, 4]);
+        for max_t in [1, 2, 3, 4] {
+            let chunks = split(&vertices, &[], &indices, &polygons, max_t, 100);
+            for c in &chunks {
+                let n = c.indices.len() / 3;
+                // The pentagon's corners once per chunk that has one of its triangles.
+                let with_pentagon = c.triangle_base < 3;
+                assert_eq!(c.polygons.len(), 2 * n + if with_pentagon { 5 } else { 0 });
+                for k in 0..n {
+                    let global = c.triangle_base as usize + k;
+                    let (start, count) = (c.polygons[2 * k] as usize, c.polygons[2 * k + 1]);
+                    if global < 3 {
+                        assert_eq!(count, 5);
+                        let corners: Vec<GpuVertexIn> = c.polygons
+                            [2 * n + start..2 * n + start + 5]
+                            .iter()
+                            .map(|&v| c.vertices[v as usize])
+                            .collect();
+                        assert_eq!(corners, vertices[0..5].to_vec(), "max {max_t}");
+                    } else {
+                        assert_eq!(count, 0);
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
     fn an_empty_scene_is_one_empty_chunk() {
         let chunks = split(&[], &[], &[], &[], 10, 10);
         assert_eq!(chunks.len(), 1);
