@@ -61,9 +61,9 @@ use super::framing::{auto_camera, world_bounds, AUTO_FOV_Y_DEGREES};
 use super::load::load_model;
 use super::mesh_scene::{default_lights, DEFAULT_AMBIENT, DEFAULT_BACKGROUND};
 use super::shapes::{plane, uv_sphere};
+use super::types::PolygonMode;
 use super::types::{
-    Camera, DepthCue, Interpolation, Light, LightKind, Material, MeshInstance, PolygonMode, Scene,
-    ShadingModel,
+    Camera, DepthCue, Interpolation, Light, LightKind, Material, MeshInstance, Scene, ShadingModel,
 };
 use crate::error::{Error, Result};
 use glam::{Mat4, Vec3};
