@@ -7,7 +7,7 @@ use crate::frame::{Frame, RenderOptions};
 use crate::gpu::{GpuContext, KernelCache};
 use crate::raster::constants::{BINDING_COUNT, TEXEL_BINDING_COUNT};
 use crate::raster::{run_frame, BufferCache, FrameStats, SceneData};
-use crate::scene::Scene;
+use crate::scene::{Camera, Scene};
 
 /// The compute-kernel rasterizer; render many frames with one.
 pub struct ComputeBackend {
@@ -49,6 +49,49 @@ impl ComputeBackend {
         )
     }
 
+    /// [`Backend::render_views`] with this backend's own statistics: the scene's arrays
+    /// are built once and its geometry uploaded once for all the views (only the
+    /// camera-relative transforms, lights and frame parameters change).
+    pub fn render_views_with(
+        &mut self,
+        scene: &Scene,
+        cameras: &[Camera],
+        options: &RenderOptions,
+        sink: &mut dyn FnMut(usize, Result<(Frame, FrameStats)>) -> Result<()>,
+    ) -> Result<()> {
+        if cameras.is_empty() {
+            return Ok(());
+        }
+        let prepared = options
+            .check_size(self.ctx.info.max_image_dimension)
+            .and_then(|()| SceneData::new(scene, options));
+        let mut data = match prepared {
+            Ok(data) => data,
+            Err(e) => {
+                // Every view fails the same way; report it once per view.
+                let message = e.to_string();
+                sink(0, Err(e))?;
+                for i in 1..cameras.len() {
+                    sink(i, Err(crate::Error::invalid(message.clone())))?;
+                }
+                return Ok(());
+            }
+        };
+        for (i, camera) in cameras.iter().enumerate() {
+            data.set_camera(scene, camera, options);
+            let result = run_frame(
+                &self.ctx,
+                &mut self.kernels,
+                &data,
+                options,
+                self.max_chunk_triangles,
+                &mut self.buffers,
+            );
+            sink(i, result)?;
+        }
+        Ok(())
+    }
+
     /// Splits frames into chunks of at most `n` triangles even when the device's buffers
     /// could hold more (`None`: only as the device's `maxStorageBufferRange` demands).
     /// Chunked frames render the same image; tests use this to exercise the chunked path.
@@ -64,21 +107,37 @@ impl Backend for ComputeBackend {
 
     fn render(&mut self, scene: &Scene, options: &RenderOptions) -> Result<(Frame, RenderStats)> {
         let (frame, stats) = ComputeBackend::render(self, scene, options)?;
-        let common = RenderStats {
-            passes: stats
-                .passes
-                .iter()
-                .map(|p| (p.name.to_string(), p.nanoseconds))
-                .collect(),
-            wall_seconds: stats.wall_seconds,
-            gpu_buffer_bytes: Some(stats.gpu_buffer_bytes).filter(|&b| b > 0),
-            pixels_shaded: Some(stats.pixels_shaded),
-            detail: BackendStats::Compute(stats),
-        };
-        Ok((frame, common))
+        Ok((frame, common_stats(stats)))
+    }
+
+    fn render_views(
+        &mut self,
+        scene: &Scene,
+        cameras: &[Camera],
+        options: &RenderOptions,
+        sink: &mut dyn FnMut(usize, Result<(Frame, RenderStats)>) -> Result<()>,
+    ) -> Result<()> {
+        self.render_views_with(scene, cameras, options, &mut |i, result| {
+            sink(i, result.map(|(frame, stats)| (frame, common_stats(stats))))
+        })
     }
 
     fn gpu(&self) -> Option<&GpuContext> {
         Some(&self.ctx)
+    }
+}
+
+/// The statistics every backend reports, from the compute backend's own.
+fn common_stats(stats: FrameStats) -> RenderStats {
+    RenderStats {
+        passes: stats
+            .passes
+            .iter()
+            .map(|p| (p.name.to_string(), p.nanoseconds))
+            .collect(),
+        wall_seconds: stats.wall_seconds,
+        gpu_buffer_bytes: Some(stats.gpu_buffer_bytes).filter(|&b| b > 0),
+        pixels_shaded: Some(stats.pixels_shaded),
+        detail: BackendStats::Compute(stats),
     }
 }

@@ -22,7 +22,7 @@ pub use vk_graphics::{GraphicsStats, VkGraphicsBackend};
 use crate::error::Result;
 use crate::frame::{Frame, RenderOptions};
 use crate::gpu::{DeviceSelector, GpuContext};
-use crate::scene::Scene;
+use crate::scene::{Camera, Scene};
 
 /// How to open the Vulkan device of a GPU backend.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -56,6 +56,27 @@ pub trait Backend {
 
     /// Renders one image of `scene`.
     fn render(&mut self, scene: &Scene, options: &RenderOptions) -> Result<(Frame, RenderStats)>;
+
+    /// Renders `scene` once from each of `cameras` (the scene's own camera is not used),
+    /// handing each result in order to `sink` with its index in `cameras`; an error of
+    /// one view goes to `sink` and the others are still rendered. Only the camera
+    /// changes between the views, so a backend may prepare and upload the geometry once
+    /// (the compute backend does). The frames are the ones [`Backend::render`] gives for
+    /// `scene` with each camera. Returns the first error `sink` returns.
+    fn render_views(
+        &mut self,
+        scene: &Scene,
+        cameras: &[Camera],
+        options: &RenderOptions,
+        sink: &mut dyn FnMut(usize, Result<(Frame, RenderStats)>) -> Result<()>,
+    ) -> Result<()> {
+        let mut view = scene.clone();
+        for (i, camera) in cameras.iter().enumerate() {
+            view.camera = *camera;
+            sink(i, self.render(&view, options))?;
+        }
+        Ok(())
+    }
 
     /// The Vulkan device it runs on; `None` for a CPU renderer.
     fn gpu(&self) -> Option<&GpuContext>;

@@ -138,6 +138,9 @@ pub(super) struct FrameBuffers {
     pub active_tiles: Buffer,
     pub raster_dispatch: Buffer,
     pub clip_list: Buffer,
+    /// The [`SceneData::geometry_id`] whose vertices, indices and vertex colours the
+    /// upload buffers hold in full (a one-chunk frame wrote them); `None` when unknown.
+    pub resident_geometry: Option<u64>,
 }
 
 impl FrameBuffers {
@@ -232,6 +235,7 @@ impl FrameBuffers {
                 "the list of triangles to clip",
                 bytes(u64::from(p.num_triangles), 4),
             )?,
+            resident_geometry: None,
         })
     }
 

@@ -67,9 +67,18 @@ impl ChunkView<'_> {
 }
 
 impl FrameBuffers {
-    /// Writes one chunk's frame parameters, vertices and indices.
-    fn upload(&self, params: &GpuFrameParams, chunk: &ChunkView<'_>) -> Result<()> {
+    /// Writes one chunk's frame parameters and, unless `geometry_resident` says the
+    /// buffers already hold them, its vertices, vertex colours and indices.
+    fn upload(
+        &self,
+        params: &GpuFrameParams,
+        chunk: &ChunkView<'_>,
+        geometry_resident: bool,
+    ) -> Result<()> {
         self.params.write(bytemuck::bytes_of(params))?;
+        if geometry_resident {
+            return Ok(());
+        }
         self.vertices_in
             .write(bytemuck::cast_slice(chunk.vertices))?;
         if !chunk.vertex_colors.is_empty() {
@@ -211,8 +220,9 @@ fn begin_chunk<'a>(
     buffers: &FrameBuffers,
     p: &GpuFrameParams,
     view: &ChunkView<'_>,
+    geometry_resident: bool,
 ) -> Result<Recorder<'a>> {
-    buffers.upload(p, view)?;
+    buffers.upload(p, view, geometry_resident)?;
     Recorder::begin(
         ctx,
         kernels,
@@ -226,12 +236,13 @@ fn begin_chunk<'a>(
 fn run_attempt(
     ctx: &GpuContext,
     kernels: &mut KernelCache,
-    spec: SpecValues,
+    data: &SceneData,
     base: &GpuFrameParams,
     views: &[ChunkView<'_>],
     buffers: &FrameBuffers,
     options: &RenderOptions,
 ) -> Result<Attempt> {
+    let spec = data.features.spec_values();
     let mut attempt = Attempt::new();
     let plan = ImagePlan::new(views.len() > 1, options);
     let chunk_params = |view: &ChunkView<'_>| {
@@ -258,7 +269,8 @@ fn run_attempt(
     if let [view] = views {
         // One chunk: the whole frame is one command buffer.
         let p = chunk_params(view);
-        let mut rec = begin_chunk(ctx, kernels, buffers, &p, view)?;
+        let resident = buffers.resident_geometry == Some(data.geometry_id());
+        let mut rec = begin_chunk(ctx, kernels, buffers, &p, view, resident)?;
         record_clear(&mut rec, buffers, &p, true, plan, options)?;
         record_geometry(&mut rec, spec, &p, buffers)?;
         passes::shade::record(&mut rec, spec, plan.shade_tiles(&p, buffers))?;
@@ -269,7 +281,7 @@ fn run_attempt(
     // Several chunks: rasterize them all into the visibility buffer ...
     for (k, view) in views.iter().enumerate() {
         let p = chunk_params(view);
-        let mut rec = begin_chunk(ctx, kernels, buffers, &p, view)?;
+        let mut rec = begin_chunk(ctx, kernels, buffers, &p, view, false)?;
         record_clear(&mut rec, buffers, &p, k == 0, plan, options)?;
         record_geometry(&mut rec, spec, &p, buffers)?;
         add_timings(&mut attempt.timings, rec.submit_and_wait()?);
@@ -285,7 +297,7 @@ fn run_attempt(
     let flat = spec.get(SPEC_SHADING_MASK) & (1 << crate::scene::ShadingModel::Flat.index()) != 0;
     for view in views {
         let p = chunk_params(view);
-        let mut rec = begin_chunk(ctx, kernels, buffers, &p, view)?;
+        let mut rec = begin_chunk(ctx, kernels, buffers, &p, view, false)?;
         rec.fill(&buffers.counters, 0);
         rec.end_pass("clear")?;
         passes::vertex::record(&mut rec, spec, p.num_vertices)?;
@@ -312,7 +324,6 @@ pub fn run_frame(
     cache: &mut BufferCache,
 ) -> Result<(Frame, FrameStats)> {
     let start = std::time::Instant::now();
-    let spec = data.features.spec_values();
     let limit = ctx.info.max_storage_buffer_range;
     let max_triangles = chunk_triangle_limit(limit).min(max_chunk_triangles.unwrap_or(u32::MAX));
     let max_vertices = u32::try_from(limit / VERTEX_OUT_SIZE).unwrap_or(u32::MAX);
@@ -353,11 +364,14 @@ pub fn run_frame(
     loop {
         let upload_start = std::time::Instant::now();
         let wanted = BufferKey::new(data, &capacity, options);
-        let (key, buffers) = cache.take(ctx, wanted, data, &capacity, options)?;
+        let (key, mut buffers) = cache.take(ctx, wanted, data, &capacity, options)?;
         capacity.piece_capacity = key.piece_capacity();
         capacity.list_capacity = key.list_capacity();
         let upload_seconds = upload_start.elapsed().as_secs_f64();
-        let attempt = run_attempt(ctx, kernels, spec, &capacity, &views, &buffers, options)?;
+        let attempt = run_attempt(ctx, kernels, data, &capacity, &views, &buffers, options)?;
+        // A one-chunk frame left the whole geometry in the upload buffers; chunks
+        // overwrite each other.
+        buffers.resident_geometry = (views.len() == 1).then_some(data.geometry_id());
         if attempt.overflowed(&capacity) {
             retries += 1;
             if retries > MAX_RETRIES {

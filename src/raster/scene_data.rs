@@ -6,7 +6,7 @@ use super::kernels::SpecValues;
 use super::layout::{GpuFrameParams, GpuInstance, GpuLight, GpuMaterial, GpuVertexIn};
 use crate::error::{Error, Result};
 use crate::frame::RenderOptions;
-use crate::scene::{Interpolation, LightKind, Scene};
+use crate::scene::{Camera, Interpolation, LightKind, Scene};
 use glam::{DMat4, DVec3, Mat4};
 
 /// Which terms and modes a scene uses: everything else is compiled out of the kernels.
@@ -59,7 +59,14 @@ pub struct SceneData {
     /// (white for the vertices of meshes without), otherwise empty.
     pub vertex_colors: Vec<[f32; 4]>,
     pub features: SceneFeatures,
+    /// Identifies `vertices`, `indices` and `vertex_colors`: unique to each
+    /// [`SceneData::new`] and kept by [`SceneData::set_camera`], so buffers that hold the
+    /// geometry of one id need not be written again for another view of it.
+    geometry_id: u64,
 }
+
+/// The source of [`SceneData`] geometry ids.
+static NEXT_GEOMETRY_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
 
 fn mat4_cols(m: Mat4) -> [[f32; 4]; 4] {
     m.to_cols_array_2d()
@@ -83,7 +90,6 @@ impl SceneData {
     /// outputs `options` asks for. Errors when a mesh names a material the scene lacks
     /// (the kernels index the material buffer with it).
     pub fn new(scene: &Scene, options: &RenderOptions) -> Result<Self> {
-        let (width, height) = (options.width, options.height);
         if let Some(bad) = scene
             .instances
             .iter()
@@ -116,29 +122,10 @@ impl SceneData {
             .iter()
             .any(|i| i.mesh.colors_object.is_some());
         let mut vertex_colors = Vec::new();
-        let camera = &scene.camera;
-        let eye = camera.eye_world.as_dvec3();
-        let aspect = width as f32 / height as f32;
-        let translate_to_eye = DMat4::from_translation(-eye);
-
         let mut vertices = Vec::new();
         let mut indices = Vec::new();
-        let mut instances = Vec::with_capacity(scene.instances.len());
         let mut shading_mask = 0u32;
         for (instance_index, inst) in scene.instances.iter().enumerate() {
-            // Camera-relative in f64 first, so meshes far from the origin keep their precision.
-            let object_to_world_rel =
-                (translate_to_eye * inst.object_to_world.as_dmat4()).as_mat4();
-            let normal_to_world = Mat4::from_mat3(
-                glam::Mat3::from_mat4(inst.object_to_world)
-                    .inverse()
-                    .transpose(),
-            );
-            instances.push(GpuInstance {
-                object_to_world_rel: mat4_cols(object_to_world_rel),
-                normal_to_world: mat4_cols(normal_to_world),
-                info: [inst.shading.index(), 0, 0, 0],
-            });
             shading_mask |= 1 << inst.shading.index();
             let base = count_u32(vertices.len(), "vertices")?;
             let instance_id = count_u32(instance_index, "instances")?;
@@ -164,8 +151,8 @@ impl SceneData {
                 }
             }
         }
-        let num_vertices = count_u32(vertices.len(), "vertices")?;
-        let num_triangles = count_u32(indices.len() / 3, "triangles")?;
+        count_u32(vertices.len(), "vertices")?;
+        count_u32(indices.len() / 3, "triangles")?;
 
         let materials: Vec<GpuMaterial> = scene
             .materials
@@ -176,33 +163,9 @@ impl SceneData {
                 specular: vec4(m.specular, m.shininess),
             })
             .collect();
-        let lights: Vec<GpuLight> = scene
-            .lights
-            .iter()
-            .map(|l| {
-                let position = match l.kind {
-                    LightKind::Point { position_world } => {
-                        let rel = (position_world.as_dvec3() - eye).as_vec3();
-                        vec4(rel, 1.0)
-                    }
-                    LightKind::Directional { direction_world } => {
-                        let towards_light = (-direction_world.as_dvec3())
-                            .normalize_or(DVec3::Z)
-                            .as_vec3();
-                        vec4(towards_light, 0.0)
-                    }
-                };
-                GpuLight {
-                    position,
-                    intensity: vec4(l.intensity, 0.0),
-                    attenuation: [l.attenuation[0], l.attenuation[1], l.attenuation[2], 0.0],
-                }
-            })
-            .collect();
-
         let features = SceneFeatures {
             shading_mask,
-            num_lights: count_u32(lights.len(), "lights")?,
+            num_lights: count_u32(scene.lights.len(), "lights")?,
             attenuation: scene.lights.iter().any(|l| l.is_attenuated()),
             specular: scene
                 .materials
@@ -217,48 +180,133 @@ impl SceneData {
             vertex_colors: has_vertex_colors,
         };
 
-        // The pixel ray, consistent with Camera::view_to_clip (y points down the image).
-        let forward = camera.forward_world();
-        let right = forward.cross(camera.up_world).normalize_or_zero();
-        let up = right.cross(forward);
-        let tan_half = (camera.fov_y_degrees.to_radians() * 0.5).tan();
-        let ray_right = right * (tan_half * aspect);
-        let ray_down = -up * tan_half;
-        let cue = scene.depth_cue;
-        let params = GpuFrameParams {
-            world_rel_to_clip: mat4_cols(camera.world_rel_to_clip(aspect)),
-            forward_world: vec4(camera.forward_world(), 0.0),
-            ambient: vec4(scene.ambient, 0.0),
-            background: vec4(scene.background, 1.0),
-            depth_cue_planes: cue
-                .map(|c| [c.front, c.back, c.scale_front, c.scale_back])
-                .unwrap_or([0.0; 4]),
-            depth_cue_color: cue.map(|c| vec4(c.color, 0.0)).unwrap_or([0.0; 4]),
-            width,
-            height,
-            tiles_x: width.div_ceil(TILE_SIZE),
-            tiles_y: height.div_ceil(TILE_SIZE),
-            num_vertices,
-            num_triangles,
-            piece_capacity: 0,
-            list_capacity: 0,
-            triangle_base: 0,
-            shade_begin: 0,
-            shade_end: num_triangles,
-            frame_flags: FRAME_WRITE_BACKGROUND,
-            ray_right: vec4(ray_right, 0.0),
-            ray_down: vec4(ray_down, 0.0),
-            clip_range: [camera.near, camera.far, 0.0, 0.0],
-        };
-        Ok(SceneData {
-            params,
+        let mut data = SceneData {
+            params: bytemuck::Zeroable::zeroed(),
             vertices,
-            instances,
+            instances: Vec::new(),
             materials,
-            lights,
+            lights: Vec::new(),
             indices,
             vertex_colors,
             features,
+            geometry_id: NEXT_GEOMETRY_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
+        };
+        data.set_camera(scene, &scene.camera, options);
+        Ok(data)
+    }
+
+    /// Replaces the view of this data with `camera` looking at `scene`, keeping the
+    /// geometry (and its id): the instance transforms, the lights and the frame
+    /// parameters are camera-relative, the vertices and indices are not. `scene` must be
+    /// the scene this data was made from, with any camera.
+    pub fn set_camera(&mut self, scene: &Scene, camera: &Camera, options: &RenderOptions) {
+        let eye = camera.eye_world.as_dvec3();
+        self.instances = camera_relative_instances(scene, eye);
+        self.lights = camera_relative_lights(scene, eye);
+        // Both counts were checked against u32 by `new`.
+        let vertices = self.vertices.len() as u32;
+        let triangles = (self.indices.len() / 3) as u32;
+        self.params = frame_params(scene, camera, options, vertices, triangles);
+    }
+
+    /// The id of this data's geometry (see the field's documentation).
+    pub fn geometry_id(&self) -> u64 {
+        self.geometry_id
+    }
+}
+
+/// The instances' transforms relative to the eye at `eye` (f64 first, so meshes far from
+/// the origin keep their precision).
+fn camera_relative_instances(scene: &Scene, eye: DVec3) -> Vec<GpuInstance> {
+    let translate_to_eye = DMat4::from_translation(-eye);
+    scene
+        .instances
+        .iter()
+        .map(|inst| {
+            let object_to_world_rel =
+                (translate_to_eye * inst.object_to_world.as_dmat4()).as_mat4();
+            let normal_to_world = Mat4::from_mat3(
+                glam::Mat3::from_mat4(inst.object_to_world)
+                    .inverse()
+                    .transpose(),
+            );
+            GpuInstance {
+                object_to_world_rel: mat4_cols(object_to_world_rel),
+                normal_to_world: mat4_cols(normal_to_world),
+                info: [inst.shading.index(), 0, 0, 0],
+            }
         })
+        .collect()
+}
+
+/// The lights, point positions relative to the eye at `eye`.
+fn camera_relative_lights(scene: &Scene, eye: DVec3) -> Vec<GpuLight> {
+    scene
+        .lights
+        .iter()
+        .map(|l| {
+            let position = match l.kind {
+                LightKind::Point { position_world } => {
+                    let rel = (position_world.as_dvec3() - eye).as_vec3();
+                    vec4(rel, 1.0)
+                }
+                LightKind::Directional { direction_world } => {
+                    let towards_light = (-direction_world.as_dvec3())
+                        .normalize_or(DVec3::Z)
+                        .as_vec3();
+                    vec4(towards_light, 0.0)
+                }
+            };
+            GpuLight {
+                position,
+                intensity: vec4(l.intensity, 0.0),
+                attenuation: [l.attenuation[0], l.attenuation[1], l.attenuation[2], 0.0],
+            }
+        })
+        .collect()
+}
+
+/// The frame parameters of `camera` looking at `scene` for an image of `options`' size.
+fn frame_params(
+    scene: &Scene,
+    camera: &Camera,
+    options: &RenderOptions,
+    num_vertices: u32,
+    num_triangles: u32,
+) -> GpuFrameParams {
+    let (width, height) = (options.width, options.height);
+    let aspect = width as f32 / height as f32;
+    // The pixel ray, consistent with Camera::view_to_clip (y points down the image).
+    let forward = camera.forward_world();
+    let right = forward.cross(camera.up_world).normalize_or_zero();
+    let up = right.cross(forward);
+    let tan_half = (camera.fov_y_degrees.to_radians() * 0.5).tan();
+    let ray_right = right * (tan_half * aspect);
+    let ray_down = -up * tan_half;
+    let cue = scene.depth_cue;
+    GpuFrameParams {
+        world_rel_to_clip: mat4_cols(camera.world_rel_to_clip(aspect)),
+        forward_world: vec4(camera.forward_world(), 0.0),
+        ambient: vec4(scene.ambient, 0.0),
+        background: vec4(scene.background, 1.0),
+        depth_cue_planes: cue
+            .map(|c| [c.front, c.back, c.scale_front, c.scale_back])
+            .unwrap_or([0.0; 4]),
+        depth_cue_color: cue.map(|c| vec4(c.color, 0.0)).unwrap_or([0.0; 4]),
+        width,
+        height,
+        tiles_x: width.div_ceil(TILE_SIZE),
+        tiles_y: height.div_ceil(TILE_SIZE),
+        num_vertices,
+        num_triangles,
+        piece_capacity: 0,
+        list_capacity: 0,
+        triangle_base: 0,
+        shade_begin: 0,
+        shade_end: num_triangles,
+        frame_flags: FRAME_WRITE_BACKGROUND,
+        ray_right: vec4(ray_right, 0.0),
+        ray_down: vec4(ray_down, 0.0),
+        clip_range: [camera.near, camera.far, 0.0, 0.0],
     }
 }
