@@ -22,7 +22,7 @@ pub mod shaders;
 
 pub use backend::{
     Backend, BackendConfig, BackendKind, BackendStats, ComputeBackend, GraphicsStats,
-    ReferenceBackend, RenderStats, VkGraphicsBackend,
+    ReferenceBackend, RenderStats, ViewOutcome, VkGraphicsBackend,
 };
 pub use error::{Error, Result};
 pub use frame::{Frame, RenderOptions, NO_TRIANGLE};

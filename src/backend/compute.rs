@@ -1,7 +1,7 @@
 //! The `compute` backend: the product. A Vulkan device with its compiled kernels; each
 //! frame runs the chain of compute passes of `src/raster/`.
 
-use super::{Backend, BackendConfig, BackendStats, RenderStats};
+use super::{Backend, BackendConfig, BackendStats, RenderStats, ViewOutcome};
 use crate::error::Result;
 use crate::frame::{Frame, RenderOptions};
 use crate::gpu::{GpuContext, KernelCache};
@@ -49,49 +49,6 @@ impl ComputeBackend {
         )
     }
 
-    /// [`Backend::render_views`] with this backend's own statistics: the scene's arrays
-    /// are built once and its geometry uploaded once for all the views (only the
-    /// camera-relative transforms, lights and frame parameters change).
-    pub fn render_views_with(
-        &mut self,
-        scene: &Scene,
-        cameras: &[Camera],
-        options: &RenderOptions,
-        sink: &mut dyn FnMut(usize, Result<(Frame, FrameStats)>) -> Result<()>,
-    ) -> Result<()> {
-        if cameras.is_empty() {
-            return Ok(());
-        }
-        let prepared = options
-            .check_size(self.ctx.info.max_image_dimension)
-            .and_then(|()| SceneData::new(scene, options));
-        let mut data = match prepared {
-            Ok(data) => data,
-            Err(e) => {
-                // Every view fails the same way; report it once per view.
-                let message = e.to_string();
-                sink(0, Err(e))?;
-                for i in 1..cameras.len() {
-                    sink(i, Err(crate::Error::invalid(message.clone())))?;
-                }
-                return Ok(());
-            }
-        };
-        for (i, camera) in cameras.iter().enumerate() {
-            data.set_camera(scene, camera, options);
-            let result = run_frame(
-                &self.ctx,
-                &mut self.kernels,
-                &data,
-                options,
-                self.max_chunk_triangles,
-                &mut self.buffers,
-            );
-            sink(i, result)?;
-        }
-        Ok(())
-    }
-
     /// Splits frames into chunks of at most `n` triangles even when the device's buffers
     /// could hold more (`None`: only as the device's `maxStorageBufferRange` demands).
     /// Chunked frames render the same image; tests use this to exercise the chunked path.
@@ -110,16 +67,60 @@ impl Backend for ComputeBackend {
         Ok((frame, common_stats(stats)))
     }
 
+    /// The scene's arrays are built once and its geometry uploaded once for all the
+    /// views: only the camera-relative transforms, lights and frame parameters change.
     fn render_views(
         &mut self,
         scene: &Scene,
         cameras: &[Camera],
         options: &RenderOptions,
-        sink: &mut dyn FnMut(usize, Result<(Frame, RenderStats)>) -> Result<()>,
+        sink: &mut dyn FnMut(ViewOutcome) -> Result<()>,
     ) -> Result<()> {
-        self.render_views_with(scene, cameras, options, &mut |i, result| {
-            sink(i, result.map(|(frame, stats)| (frame, common_stats(stats))))
-        })
+        if cameras.is_empty() {
+            return Ok(());
+        }
+        let prepared = options
+            .check_size(self.ctx.info.max_image_dimension)
+            .and_then(|()| SceneData::new(scene, options));
+        let mut data = match prepared {
+            Ok(data) => data,
+            Err(e) => {
+                // Every view fails the same way.
+                let message = e.to_string();
+                let mut first = Some(e);
+                for index in 0..cameras.len() {
+                    let error = first
+                        .take()
+                        .unwrap_or_else(|| crate::Error::invalid(message.clone()));
+                    sink(ViewOutcome {
+                        index,
+                        result: Err(error),
+                        validation: Vec::new(),
+                    })?;
+                }
+                return Ok(());
+            }
+        };
+        for (index, camera) in cameras.iter().enumerate() {
+            data.set_camera(scene, camera, options);
+            let seen = self.ctx.validation_messages().len();
+            let result = run_frame(
+                &self.ctx,
+                &mut self.kernels,
+                &data,
+                options,
+                self.max_chunk_triangles,
+                &mut self.buffers,
+            )
+            .map(|(frame, stats)| (frame, common_stats(stats)));
+            let validation = self.ctx.validation_messages().split_off(seen);
+            sink(ViewOutcome {
+                index,
+                result,
+                validation,
+            })?;
+        }
+        Ok(())
     }
 
     fn gpu(&self) -> Option<&GpuContext> {

@@ -49,6 +49,17 @@ pub fn open(kind: BackendKind, config: &BackendConfig) -> Result<Box<dyn Backend
     })
 }
 
+/// One view of [`Backend::render_views`].
+#[derive(Debug)]
+pub struct ViewOutcome {
+    /// Index of the view's camera.
+    pub index: usize,
+    pub result: Result<(Frame, RenderStats)>,
+    /// What the validation layer reported while the view rendered (empty when it is off
+    /// or silent).
+    pub validation: Vec<String>,
+}
+
 /// A renderer: render many frames with one.
 pub trait Backend {
     /// Short name used in reports: `compute`, `graphics`, `reference`.
@@ -58,22 +69,29 @@ pub trait Backend {
     fn render(&mut self, scene: &Scene, options: &RenderOptions) -> Result<(Frame, RenderStats)>;
 
     /// Renders `scene` once from each of `cameras` (the scene's own camera is not used),
-    /// handing each result in order to `sink` with its index in `cameras`; an error of
-    /// one view goes to `sink` and the others are still rendered. Only the camera
-    /// changes between the views, so a backend may prepare and upload the geometry once
-    /// (the compute backend does). The frames are the ones [`Backend::render`] gives for
-    /// `scene` with each camera. Returns the first error `sink` returns.
+    /// handing each [`ViewOutcome`] in order to `sink`; a view that fails goes to `sink`
+    /// and the others are still rendered. Only the camera changes between the views, so
+    /// a backend may prepare and upload the geometry once (the compute backend does);
+    /// the frames are the ones [`Backend::render`] gives for `scene` with each camera.
+    /// Returns the first error `sink` returns.
     fn render_views(
         &mut self,
         scene: &Scene,
         cameras: &[Camera],
         options: &RenderOptions,
-        sink: &mut dyn FnMut(usize, Result<(Frame, RenderStats)>) -> Result<()>,
+        sink: &mut dyn FnMut(ViewOutcome) -> Result<()>,
     ) -> Result<()> {
         let mut view = scene.clone();
-        for (i, camera) in cameras.iter().enumerate() {
+        for (index, camera) in cameras.iter().enumerate() {
             view.camera = *camera;
-            sink(i, self.render(&view, options))?;
+            let seen = self.validation_messages().len();
+            let result = self.render(&view, options);
+            let validation = self.validation_messages().split_off(seen);
+            sink(ViewOutcome {
+                index,
+                result,
+                validation,
+            })?;
         }
         Ok(())
     }

@@ -59,18 +59,33 @@ pub enum InterpolationArg {
 
 #[derive(Debug, clap::Args)]
 pub struct RenderArgs {
-    /// Mesh file to render: .obj (with its MTL), .ply, .stl, .off, .gltf or .glb. Lit by two default
-    /// lights, camera framed automatically. Conflicts with --scene.
+    /// Mesh files to render: .obj (with its MTL), .ply, .stl, .off, .gltf or .glb; a
+    /// folder stands for the mesh files directly in it, a quoted glob ('models/*.stl',
+    /// '**' for subfolders) for the mesh files it matches; the list is sorted and
+    /// deduplicated. Lit by two default lights, camera framed automatically. Conflicts
+    /// with --scene.
     #[arg(value_name = "MESH", conflicts_with = "scene")]
-    pub mesh: Option<PathBuf>,
+    pub mesh: Vec<PathBuf>,
 
     /// TOML scene file (see scenes/example.toml for every key).
     #[arg(long, value_name = "FILE")]
     pub scene: Option<PathBuf>,
 
-    /// Output PNG path. Written only when the render succeeds (no partial files).
+    /// Output PNG path, or a template for many images: {name} (the mesh file's stem),
+    /// {ext} (its extension), {view} (the view's name), {n} (the view's index), {output}
+    /// (color), {{ and }} for braces. Written only when the render succeeds (no partial
+    /// files); two images with one path are an error before anything renders.
     #[arg(short, long, value_name = "OUT.png", default_value = "tileshade.png")]
     pub output: PathBuf,
+
+    /// Leave out the images whose output files exist already (resume a batch).
+    #[arg(long)]
+    pub skip_existing: bool,
+
+    /// Render only the K-th (1-based) of N slices of the sorted (mesh, view) list, e.g.
+    /// --shard 2/4; the N shards together render every image once.
+    #[arg(long, value_name = "K/N", value_parser = super::batch_args::parse_shard)]
+    pub shard: Option<super::batch_args::Shard>,
 
     /// Image size in pixels, e.g. 1920x1080 [default: the scene file's [image] size,
     /// 960x400 for the demo, 800x600 otherwise].
@@ -135,6 +150,15 @@ pub struct RenderArgs {
     /// Camera elevation above the horizon, degrees in [-90, 90] (replaces the --view's).
     #[arg(long, value_name = "DEG", value_parser = parse_elevation, requires = "mesh", conflicts_with = "eye", allow_hyphen_values = true)]
     pub elevation: Option<f32>,
+
+    /// Several named views of each mesh, e.g. iso,front,top ({view} is the name).
+    #[arg(long, value_name = "VIEW,…", value_parser = super::batch_args::parse_views, requires = "mesh", conflicts_with_all = ["eye", "view", "azimuth", "elevation", "turntable"])]
+    pub views: Option<super::batch_args::ViewList>,
+
+    /// N views of each mesh at azimuths evenly around it, starting at --azimuth
+    /// [default: 0, the front], at --elevation [default: 18.5]; {view} is az<DEG>.
+    #[arg(long, value_name = "N", value_parser = super::batch_args::parse_turntable, requires = "mesh", conflicts_with_all = ["eye", "view"])]
+    pub turntable: Option<u32>,
 
     /// Surface colour k_d O_d (and k_a O_d) of every material, e.g. 0.8,0.3,0.2.
     #[arg(long, value_name = "R,G,B", value_parser = parse_colour, allow_hyphen_values = true)]

@@ -1,8 +1,14 @@
 //! The command-line interface: argument definitions, scene assembly, output writing.
 
 pub mod args;
+mod batch;
+pub mod batch_args;
 pub mod bench;
+mod inputs;
+mod plan;
+mod progress;
 pub mod render;
+mod template;
 
 pub use args::{Cli, Command};
 

@@ -1,13 +1,14 @@
-//! `tileshade render`: assemble the scene from the mesh / scene file / flags, render it
-//! with the chosen backend, write the PNG.
+//! `tileshade render`: assemble the scene from the mesh / scene file / flags and write
+//! an image's outputs; the batch of inputs × views around them is `batch.rs`.
 
 use super::args::{Backend as BackendArg, InterpolationArg, RenderArgs, ShadingArg};
-use crate::backend::{self, BackendKind};
+use crate::backend::BackendKind;
 use crate::error::Result;
-use crate::frame::RenderOptions;
-use crate::png_file::{check_png_path, write_png_atomically};
+use crate::frame::Frame;
+use crate::png_file::write_png_atomically;
 use crate::scene::{self, Interpolation, Scene, ShadingModel};
 use glam::Vec3;
+use std::path::{Path, PathBuf};
 
 /// Default size for a mesh given on the command line.
 const MESH_DEFAULT_SIZE: (u32, u32) = scene::DEFAULT_IMAGE_SIZE;
@@ -21,13 +22,15 @@ fn shading_model(arg: ShadingArg) -> ShadingModel {
 }
 
 /// The scene, its image size and the warnings produced while loading it.
-struct Assembled {
-    scene: Scene,
-    size: (u32, u32),
-    warnings: Vec<String>,
+pub(super) struct Assembled {
+    pub scene: Scene,
+    pub size: (u32, u32),
+    pub warnings: Vec<String>,
 }
 
-fn assemble(args: &RenderArgs) -> Result<Assembled> {
+/// The scene of `mesh` (or of the scene file or the demo when `None`) with every flag of
+/// `args` applied.
+pub(super) fn assemble(args: &RenderArgs, mesh: Option<&Path>) -> Result<Assembled> {
     let shading = args.shading.map(shading_model);
     let mut camera_is_auto;
     let (mut scene, size, warnings) = if let Some(path) = &args.scene {
@@ -38,7 +41,7 @@ fn assemble(args: &RenderArgs) -> Result<Assembled> {
             .or(loaded.image_size)
             .unwrap_or(scene::DEFAULT_IMAGE_SIZE);
         (loaded.scene, size, loaded.warnings)
-    } else if let Some(path) = &args.mesh {
+    } else if let Some(path) = mesh {
         let size = args.size.unwrap_or(MESH_DEFAULT_SIZE);
         let aspect = size.0 as f32 / size.1 as f32;
         let options = scene::MeshSceneOptions {
@@ -120,40 +123,40 @@ fn assemble(args: &RenderArgs) -> Result<Assembled> {
     })
 }
 
-/// With `--validation`, any message of the layer fails the run.
-fn check_validation(messages: &[String]) -> Result<()> {
-    if messages.is_empty() {
-        return Ok(());
+/// The name `{output}` stands for in the `-o` template for the colour image.
+pub(super) const COLOR_OUTPUT: &str = "color";
+
+/// The outputs every image writes, by name.
+pub(super) fn requested_outputs(_args: &RenderArgs) -> Vec<&'static str> {
+    vec![COLOR_OUTPUT]
+}
+
+/// Writes the outputs of one image to their paths (atomically, each through a temporary
+/// file): the one place where a frame becomes files.
+pub(super) fn write_image(outputs: &[(&'static str, PathBuf)], frame: &Frame) -> Result<()> {
+    for (output, path) in outputs {
+        match *output {
+            COLOR_OUTPUT => write_png_atomically(path, frame.width, frame.height, &frame.rgba8)?,
+            other => {
+                return Err(crate::Error::internal(format!(
+                    "no writer for the output '{other}'"
+                )))
+            }
+        }
     }
-    Err(crate::Error::invalid(format!(
-        "the validation layer reported {} problem(s):\n{}",
-        messages.len(),
-        messages.join("\n")
-    )))
+    Ok(())
+}
+
+/// The backend `--backend` names.
+pub(super) fn backend_kind(arg: BackendArg) -> BackendKind {
+    match arg {
+        BackendArg::Compute => BackendKind::Compute,
+        BackendArg::VkGraphics => BackendKind::VkGraphics,
+        BackendArg::Reference => BackendKind::Reference,
+    }
 }
 
 /// Runs `tileshade render`.
 pub fn run(args: &RenderArgs) -> Result<()> {
-    check_png_path(&args.output)?;
-    let assembled = assemble(args)?;
-    for w in &assembled.warnings {
-        eprintln!("warning: {w}");
-    }
-    let (width, height) = assembled.size;
-    let options = RenderOptions::new(width, height);
-    let kind = match args.backend {
-        BackendArg::Compute => BackendKind::Compute,
-        BackendArg::VkGraphics => BackendKind::VkGraphics,
-        BackendArg::Reference => BackendKind::Reference,
-    };
-    let config = super::backend_config(args.device.as_deref(), args.validation);
-    let mut renderer = backend::open(kind, &config)?;
-    let (frame, stats) = renderer.render(&assembled.scene, &options)?;
-    check_validation(&renderer.validation_messages())?;
-    if args.stats {
-        println!("{}", stats.detail);
-    }
-    write_png_atomically(&args.output, frame.width, frame.height, &frame.rgba8)?;
-    eprintln!("wrote {} ({}x{})", args.output.display(), width, height);
-    Ok(())
+    super::batch::run(args)
 }

@@ -41,6 +41,15 @@ impl Format {
     }
 }
 
+/// True when the extension of `path` names a supported mesh format (what a folder or a
+/// glob given to `tileshade render` contributes).
+pub fn has_mesh_extension(path: &Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .and_then(Format::from_extension)
+        .is_some()
+}
+
 /// What the first bytes say the file is, when they say it clearly.
 fn sniff(bytes: &[u8]) -> Option<Format> {
     if bytes.starts_with(b"glTF") {

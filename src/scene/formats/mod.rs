@@ -20,5 +20,5 @@ pub mod raw;
 pub mod stl;
 mod text;
 
-pub use detect::{detect, Format, SUPPORTED};
+pub use detect::{detect, has_mesh_extension, Format, SUPPORTED};
 pub use raw::RawMesh;

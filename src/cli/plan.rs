@@ -1,0 +1,283 @@
+//! What one `tileshade render` run will write, decided before anything renders: the
+//! inputs, the views of each, every image's output paths from the `-o` template (two
+//! images with one path are an error), the `--shard` slice and what `--skip-existing`
+//! leaves out.
+
+use super::args::RenderArgs;
+use super::batch_args::Shard;
+use super::inputs::expand_inputs;
+use super::template::{Fields, Template};
+use crate::error::{Error, Result};
+use crate::png_file::check_png_path;
+use crate::scene::framing::DEFAULT_ELEVATION_DEGREES;
+use crate::scene::Framing;
+use std::collections::BTreeMap;
+use std::path::{Component, Path, PathBuf};
+
+/// One thing to render views of.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Input {
+    /// The mesh file; `None` for the scene file or the demo of the flags.
+    pub mesh: Option<PathBuf>,
+    /// `{name}`: the file's stem (`demo` for the demo).
+    pub name: String,
+    /// `{ext}`: the file's extension without the dot.
+    pub ext: String,
+}
+
+impl Input {
+    /// How messages name it.
+    pub fn shown(&self) -> String {
+        self.mesh
+            .as_ref()
+            .map_or_else(|| self.name.clone(), |p| p.display().to_string())
+    }
+}
+
+/// One view of every input.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ViewSpec {
+    /// `{view}`.
+    pub label: String,
+    /// The framing of the automatic camera; `None`: the camera the other flags give
+    /// (the single view of a run without --views / --turntable).
+    pub framing: Option<Framing>,
+}
+
+/// One image: an input seen from one view, and where each of its outputs goes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Job {
+    pub input: usize,
+    pub view: usize,
+    /// `(output name, path)`, one per output asked for.
+    pub outputs: Vec<(&'static str, PathBuf)>,
+}
+
+/// Everything a run renders, in order: jobs of one input are consecutive.
+#[derive(Debug)]
+pub struct Plan {
+    pub inputs: Vec<Input>,
+    pub views: Vec<ViewSpec>,
+    /// The jobs to render: this shard's, without the skipped ones.
+    pub jobs: Vec<Job>,
+    /// Jobs of every shard.
+    pub total: usize,
+    /// This shard's jobs left out by --skip-existing.
+    pub skipped: usize,
+}
+
+/// The views the flags ask for.
+fn view_specs(args: &RenderArgs) -> Vec<ViewSpec> {
+    let framing = |view, azimuth, elevation| {
+        Framing::from_flags(args.fill, view, azimuth, elevation, args.fov)
+    };
+    if let Some(list) = &args.views {
+        return list
+            .0
+            .iter()
+            .map(|(name, view)| ViewSpec {
+                label: name.clone(),
+                framing: Some(framing(Some(*view), None, None)),
+            })
+            .collect();
+    }
+    if let Some(n) = args.turntable {
+        let start = args.azimuth.unwrap_or(0.0);
+        let elevation = args.elevation.unwrap_or(DEFAULT_ELEVATION_DEGREES);
+        return (0..n)
+            .map(|i| {
+                let azimuth = turntable_azimuth(start, i, n);
+                ViewSpec {
+                    label: format!("az{azimuth}"),
+                    framing: Some(framing(None, Some(azimuth), Some(elevation))),
+                }
+            })
+            .collect();
+    }
+    let label = args.view.map_or_else(
+        || String::from("default"),
+        |v| format!("{v:?}").to_ascii_lowercase(),
+    );
+    vec![ViewSpec {
+        label,
+        framing: None,
+    }]
+}
+
+/// Azimuth in degrees of view `i` of an `n`-view turntable starting at `start`: the
+/// value `--azimuth` takes to render the same view alone.
+pub fn turntable_azimuth(start: f32, i: u32, n: u32) -> f32 {
+    start + 360.0 * i as f32 / n as f32
+}
+
+/// The inputs the arguments name.
+fn inputs(args: &RenderArgs) -> Result<Vec<Input>> {
+    let text = |s: Option<&std::ffi::OsStr>| s.map(|s| s.to_string_lossy().into_owned());
+    if !args.mesh.is_empty() {
+        return Ok(expand_inputs(&args.mesh)?
+            .into_iter()
+            .map(|path| Input {
+                name: text(path.file_stem()).unwrap_or_else(|| String::from("mesh")),
+                ext: text(path.extension()).unwrap_or_default(),
+                mesh: Some(path),
+            })
+            .collect());
+    }
+    Ok(vec![match &args.scene {
+        Some(path) => Input {
+            mesh: None,
+            name: text(path.file_stem()).unwrap_or_else(|| String::from("scene")),
+            ext: text(path.extension()).unwrap_or_default(),
+        },
+        None => Input {
+            mesh: None,
+            name: String::from("demo"),
+            ext: String::new(),
+        },
+    }])
+}
+
+/// `path` without `.` components and repeated separators, so that spellings of one
+/// path compare equal.
+fn normalized(path: &Path) -> PathBuf {
+    path.components()
+        .filter(|c| !matches!(c, Component::CurDir))
+        .collect()
+}
+
+/// The jobs of the K-th of N contiguous slices of `total` jobs: `[⌊(K−1)M/N⌋, ⌊KM/N⌋)`.
+pub fn shard_range(shard: Shard, total: usize) -> std::ops::Range<usize> {
+    let m = total as u64;
+    let (k, n) = (u64::from(shard.index), u64::from(shard.count));
+    ((k - 1) * m / n) as usize..(k * m / n) as usize
+}
+
+impl Plan {
+    /// The plan of `args` writing the outputs named in `outputs` of every image. Errors
+    /// (before anything renders) on a bad template, two images with one path, a path
+    /// that is not a .png in an existing folder, or inputs that expand to nothing.
+    pub fn new(args: &RenderArgs, outputs: &[&'static str]) -> Result<Plan> {
+        let template = Template::parse(&args.output)?;
+        let inputs = inputs(args)?;
+        let views = view_specs(args);
+        let mut jobs = Vec::with_capacity(inputs.len() * views.len());
+        let mut owners: BTreeMap<PathBuf, (usize, usize)> = BTreeMap::new();
+        for (i, input) in inputs.iter().enumerate() {
+            for (v, view) in views.iter().enumerate() {
+                let mut paths = Vec::with_capacity(outputs.len());
+                for &output in outputs {
+                    let path = template.expand(&Fields {
+                        name: &input.name,
+                        ext: &input.ext,
+                        view: &view.label,
+                        index: v,
+                        output,
+                    });
+                    if let Some(&(oi, ov)) = owners.get(&normalized(&path)) {
+                        return Err(collision(
+                            &template,
+                            &path,
+                            &inputs,
+                            &views,
+                            (oi, ov),
+                            (i, v),
+                        ));
+                    }
+                    owners.insert(normalized(&path), (i, v));
+                    paths.push((output, path));
+                }
+                jobs.push(Job {
+                    input: i,
+                    view: v,
+                    outputs: paths,
+                });
+            }
+        }
+        for job in &jobs {
+            for (_, path) in &job.outputs {
+                check_png_path(path)?;
+            }
+        }
+        let total = jobs.len();
+        if let Some(shard) = args.shard {
+            let range = shard_range(shard, total);
+            jobs = jobs.drain(range).collect();
+        }
+        let before = jobs.len();
+        if args.skip_existing {
+            jobs.retain(|job| !job.outputs.iter().all(|(_, p)| p.exists()));
+        }
+        let skipped = before - jobs.len();
+        Ok(Plan {
+            inputs,
+            views,
+            jobs,
+            total,
+            skipped,
+        })
+    }
+
+    /// Jobs of this shard (rendered or skipped).
+    pub fn in_shard(&self) -> usize {
+        self.jobs.len() + self.skipped
+    }
+}
+
+/// The error of two images written to `path`.
+fn collision(
+    template: &Template,
+    path: &Path,
+    inputs: &[Input],
+    views: &[ViewSpec],
+    first: (usize, usize),
+    second: (usize, usize),
+) -> Error {
+    let image = |(i, v): (usize, usize)| format!("{} (view {})", inputs[i].shown(), views[v].label);
+    let hint = if template.has_placeholders() {
+        "tell them apart with more of {name}, {ext}, {view}, {n}"
+    } else {
+        "use a template such as 'out/{name}-{view}.png'"
+    };
+    Error::invalid(format!(
+        "--output {}: two images would be written to {}: {} and {}; {hint}",
+        template.given().display(),
+        path.display(),
+        image(first),
+        image(second),
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shards_partition_the_jobs() {
+        for total in [0usize, 1, 5, 24, 101] {
+            for count in 1..=7u32 {
+                let mut covered = Vec::new();
+                for index in 1..=count {
+                    let r = shard_range(Shard { index, count }, total);
+                    assert!(r.len() <= total.div_ceil(count as usize));
+                    covered.extend(r);
+                }
+                assert_eq!(covered, (0..total).collect::<Vec<_>>(), "{total}/{count}");
+            }
+        }
+    }
+
+    #[test]
+    fn turntable_azimuths_are_even() {
+        assert_eq!(turntable_azimuth(0.0, 0, 8), 0.0);
+        assert_eq!(turntable_azimuth(0.0, 3, 8), 135.0);
+        assert_eq!(turntable_azimuth(10.0, 1, 4), 100.0);
+    }
+
+    #[test]
+    fn spellings_of_one_path_are_one() {
+        assert_eq!(
+            normalized(Path::new("./out//a.png")),
+            normalized(Path::new("out/a.png"))
+        );
+    }
+}
