@@ -8,8 +8,10 @@
 //! - [`peers`]: PyVista, f3d and tileshade's own process on scene files (`--peers`);
 //! - [`results`]: what was measured, as plain data;
 //! - [`report`]: the stdout table, CSV and JSON;
-//! - [`charts`]: PNG charts.
+//! - [`charts`]: PNG charts;
+//! - [`batch`]: `--batch`, thumbnails per process vs one process per image.
 
+pub mod batch;
 pub mod charts;
 pub mod machine;
 pub mod peers;

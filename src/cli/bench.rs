@@ -2,7 +2,7 @@
 
 use super::args::{parse_size, ShadingArg};
 use crate::bench::plan::{parse_count, parse_scene_arg, Design, Preset, SceneArg, Sweep, Terms};
-use crate::bench::{charts, report, run, RunConfig};
+use crate::bench::{batch, charts, report, run, RunConfig};
 use crate::error::{Error, Result};
 use crate::scene::ShadingModel;
 use clap::ValueEnum;
@@ -102,6 +102,13 @@ pub struct BenchArgs {
     #[arg(long)]
     pub list: bool,
 
+    /// Run only the batch case: 100 thumbnails (256x256 turntables of five shared
+    /// meshes) by one `tileshade render` process, two in parallel and one process per
+    /// image, and 20 views of the bunny from one upload vs one render each; a table and
+    /// OUT/batch.json.
+    #[arg(long, conflicts_with_all = ["scene", "peers", "list"])]
+    pub batch: bool,
+
     /// Vulkan device: an index or part of a name from `tileshade devices`.
     #[arg(long, value_name = "NAME|INDEX", env = "TILESHADE_DEVICE")]
     pub device: Option<String>,
@@ -196,7 +203,50 @@ fn default_meshes_dir() -> PathBuf {
     }
 }
 
+/// `--batch`: the batch case alone.
+fn run_batch_case(args: &BenchArgs) -> Result<()> {
+    let dir = args.meshes.clone().unwrap_or_else(default_meshes_dir);
+    let meshes = batch::DEFAULT_MESHES
+        .iter()
+        .map(|m| dir.join(format!("{m}.obj")))
+        .collect::<Vec<_>>();
+    if let Some(missing) = meshes.iter().find(|m| !m.is_file()) {
+        return Err(Error::invalid(format!(
+            "--batch: no {} (set the folder with --meshes)",
+            missing.display()
+        )));
+    }
+    let exe = std::env::current_exe()
+        .map_err(|e| Error::internal(format!("no path to this executable: {e}")))?;
+    std::fs::create_dir_all(&args.out).map_err(|source| Error::Io {
+        path: args.out.display().to_string(),
+        source,
+    })?;
+    let views_mesh = dir.join(format!("{}.obj", batch::VIEWS_MESH));
+    let config = batch::BatchConfig {
+        meshes,
+        exe,
+        out: args.out.clone(),
+        renderer: super::backend_config(args.device.as_deref(), args.validation),
+        device: args.device.clone(),
+        views_mesh: views_mesh.is_file().then_some(views_mesh),
+    };
+    let report = batch::run_batch(&config)?;
+    print!("{}", batch::table(&report));
+    println!("wrote {}", args.out.join("batch.json").display());
+    if report.mismatched_images > 0 {
+        return Err(Error::invalid(format!(
+            "--batch: {} thumbnails differ between the runs",
+            report.mismatched_images
+        )));
+    }
+    Ok(())
+}
+
 pub fn run_bench(args: &BenchArgs) -> Result<()> {
+    if args.batch {
+        return run_batch_case(args);
+    }
     let sweep = sweep(args)?;
     let config = RunConfig {
         meshes_dir: args.meshes.clone().unwrap_or_else(default_meshes_dir),

@@ -10,7 +10,7 @@ use super::template::{Fields, Template};
 use crate::error::{Error, Result};
 use crate::png_file::check_png_path;
 use crate::scene::framing::DEFAULT_ELEVATION_DEGREES;
-use crate::scene::Framing;
+use crate::scene::{turntable_azimuth, Framing};
 use std::collections::BTreeMap;
 use std::path::{Component, Path, PathBuf};
 
@@ -102,12 +102,6 @@ fn view_specs(args: &RenderArgs) -> Vec<ViewSpec> {
         label,
         framing: None,
     }]
-}
-
-/// Azimuth in degrees of view `i` of an `n`-view turntable starting at `start`: the
-/// value `--azimuth` takes to render the same view alone.
-pub fn turntable_azimuth(start: f32, i: u32, n: u32) -> f32 {
-    start + 360.0 * i as f32 / n as f32
 }
 
 /// The inputs the arguments name.

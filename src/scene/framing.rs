@@ -227,6 +227,12 @@ impl Framing {
     }
 }
 
+/// Azimuth in degrees of view `i` of an `n`-view turntable starting at `start_degrees`
+/// (`tileshade render --turntable`): the `--azimuth` that renders the same view alone.
+pub fn turntable_azimuth(start_degrees: f32, i: u32, n: u32) -> f32 {
+    start_degrees + 360.0 * i as f32 / n.max(1) as f32
+}
+
 /// Unit direction from the model towards the eye, and the screen's up vector.
 fn view_basis(azimuth_degrees: f32, elevation_degrees: f32) -> (Vec3, Vec3) {
     let (az, el) = (

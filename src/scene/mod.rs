@@ -29,7 +29,9 @@ pub mod validate;
 
 pub use demo::{demo_scene, DEMO_SIZE};
 pub use file::{load_scene_file, parse_scene, LoadedScene, DEFAULT_IMAGE_SIZE};
-pub use framing::{auto_camera, frame_camera, world_bounds, Framing, UpAxis, View};
+pub use framing::{
+    auto_camera, frame_camera, turntable_azimuth, world_bounds, Framing, UpAxis, View,
+};
 pub use load::{load_model, LoadedModel, LoadedPart};
 pub use mesh_scene::{default_lights, load_mesh_scene, load_mesh_scene_with, MeshSceneOptions};
 pub use obj::{load_obj, LoadedObj};
