@@ -152,12 +152,12 @@ pub struct RenderArgs {
     pub elevation: Option<f32>,
 
     /// Several named views of each mesh, e.g. iso,front,top ({view} is the name).
-    #[arg(long, value_name = "VIEW,…", value_parser = super::batch_args::parse_views, requires = "mesh", conflicts_with_all = ["eye", "view", "azimuth", "elevation", "turntable"])]
+    #[arg(long, value_name = "VIEW,…", value_parser = super::batch_args::parse_views, requires = "mesh", conflicts_with_all = ["scene", "eye", "view", "azimuth", "elevation", "turntable"])]
     pub views: Option<super::batch_args::ViewList>,
 
     /// N views of each mesh at azimuths evenly around it, starting at --azimuth
     /// [default: 0, the front], at --elevation [default: 18.5]; {view} is az<DEG>.
-    #[arg(long, value_name = "N", value_parser = super::batch_args::parse_turntable, requires = "mesh", conflicts_with_all = ["eye", "view"])]
+    #[arg(long, value_name = "N", value_parser = super::batch_args::parse_turntable, requires = "mesh", conflicts_with_all = ["scene", "eye", "view"])]
     pub turntable: Option<u32>,
 
     /// Surface colour k_d O_d (and k_a O_d) of every material, e.g. 0.8,0.3,0.2.

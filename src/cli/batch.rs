@@ -7,10 +7,11 @@
 use super::args::RenderArgs;
 use super::plan::{Job, Plan};
 use super::progress::Progress;
-use super::render::{assemble, backend_kind, requested_outputs, write_image, Assembled};
+use super::render::{
+    assemble, backend_kind, render_options, requested_outputs, write_image, Assembled,
+};
 use crate::backend::{self, ViewOutcome};
 use crate::error::{Error, Result};
-use crate::frame::RenderOptions;
 use crate::scene::{frame_camera, Camera};
 use std::sync::mpsc::{sync_channel, SyncSender};
 
@@ -147,7 +148,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             for w in &assembled.warnings {
                 progress.warning(w);
             }
-            let options = RenderOptions::new(assembled.size.0, assembled.size.1);
+            let options = render_options(args, assembled.size);
             renderer.render_views(&assembled.scene, &cameras, &options, &mut |outcome| {
                 let job = &group.jobs[outcome.index];
                 match finish_view(args, single, job, outcome) {

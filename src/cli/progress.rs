@@ -35,7 +35,7 @@ impl Progress {
             let bar =
                 ProgressBar::with_draw_target(Some(planned as u64), ProgressDrawTarget::stderr());
             if let Ok(style) = ProgressStyle::with_template(
-                "{bar:30} {pos}/{len} images, {per_sec}, {eta} left  {wide_msg}",
+                "{bar:30} {pos}/{len} images, {elapsed} elapsed, {eta} left  {wide_msg}",
             ) {
                 bar.set_style(style);
             }

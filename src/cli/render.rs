@@ -4,7 +4,7 @@
 use super::args::{Backend as BackendArg, InterpolationArg, RenderArgs, ShadingArg};
 use crate::backend::BackendKind;
 use crate::error::Result;
-use crate::frame::Frame;
+use crate::frame::{Frame, RenderOptions};
 use crate::png_file::write_png_atomically;
 use crate::scene::{self, Interpolation, Scene, ShadingModel};
 use glam::Vec3;
@@ -129,6 +129,11 @@ pub(super) const COLOR_OUTPUT: &str = "color";
 /// The outputs every image writes, by name.
 pub(super) fn requested_outputs(_args: &RenderArgs) -> Vec<&'static str> {
     vec![COLOR_OUTPUT]
+}
+
+/// The options every image of `args` renders with, for an image of `size`.
+pub(super) fn render_options(_args: &RenderArgs, size: (u32, u32)) -> RenderOptions {
+    RenderOptions::new(size.0, size.1)
 }
 
 /// Writes the outputs of one image to their paths (atomically, each through a temporary
