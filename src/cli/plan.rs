@@ -155,7 +155,7 @@ impl Plan {
         let inputs = inputs(args)?;
         let views = view_specs(args);
         let mut jobs = Vec::with_capacity(inputs.len() * views.len());
-        let mut owners: BTreeMap<PathBuf, (usize, usize)> = BTreeMap::new();
+        let mut owners: BTreeMap<PathBuf, Owner> = BTreeMap::new();
         for (i, input) in inputs.iter().enumerate() {
             for (v, view) in views.iter().enumerate() {
                 let mut paths = Vec::with_capacity(outputs.len());
@@ -167,17 +167,19 @@ impl Plan {
                         index: v,
                         output,
                     });
-                    if let Some(&(oi, ov)) = owners.get(&normalized(&path)) {
-                        return Err(collision(
-                            &template,
-                            &path,
-                            &inputs,
-                            &views,
-                            (oi, ov),
-                            (i, v),
-                        ));
+                    let owner = Owner {
+                        input: i,
+                        view: v,
+                        output,
+                    };
+                    if let Some(first) = owners.insert(normalized(&path), owner) {
+                        let names = Names {
+                            inputs: &inputs,
+                            views: &views,
+                            outputs: outputs.len(),
+                        };
+                        return Err(collision(&template, &path, &names, first, owner));
                     }
-                    owners.insert(normalized(&path), (i, v));
                     paths.push((output, path));
                 }
                 jobs.push(Job {
@@ -217,18 +219,43 @@ impl Plan {
     }
 }
 
-/// The error of two images written to `path`.
+/// Which output of which image a path belongs to.
+#[derive(Clone, Copy, Debug)]
+struct Owner {
+    input: usize,
+    view: usize,
+    output: &'static str,
+}
+
+/// What a collision message names owners with.
+struct Names<'a> {
+    inputs: &'a [Input],
+    views: &'a [ViewSpec],
+    /// Outputs per image (their names are shown when there are several).
+    outputs: usize,
+}
+
+impl Names<'_> {
+    fn of(&self, o: Owner) -> String {
+        let (input, view) = (self.inputs[o.input].shown(), &self.views[o.view].label);
+        if self.outputs > 1 {
+            format!("{input} (view {view}, output {})", o.output)
+        } else {
+            format!("{input} (view {view})")
+        }
+    }
+}
+
+/// The error of two outputs written to `path`.
 fn collision(
     template: &Template,
     path: &Path,
-    inputs: &[Input],
-    views: &[ViewSpec],
-    first: (usize, usize),
-    second: (usize, usize),
+    names: &Names<'_>,
+    first: Owner,
+    second: Owner,
 ) -> Error {
-    let image = |(i, v): (usize, usize)| format!("{} (view {})", inputs[i].shown(), views[v].label);
     let hint = if template.has_placeholders() {
-        "tell them apart with more of {name}, {ext}, {view}, {n}"
+        "tell them apart with more of {name}, {ext}, {view}, {n}, {output}"
     } else {
         "use a template such as 'out/{name}-{view}.png'"
     };
@@ -236,8 +263,8 @@ fn collision(
         "--output {}: two images would be written to {}: {} and {}; {hint}",
         template.given().display(),
         path.display(),
-        image(first),
-        image(second),
+        names.of(first),
+        names.of(second),
     ))
 }
 
@@ -265,6 +292,80 @@ mod tests {
         assert_eq!(turntable_azimuth(0.0, 0, 8), 0.0);
         assert_eq!(turntable_azimuth(0.0, 3, 8), 135.0);
         assert_eq!(turntable_azimuth(10.0, 1, 4), 100.0);
+    }
+
+    fn args(argv: &[&str]) -> RenderArgs {
+        use crate::cli::args::{Cli, Command};
+        use clap::Parser;
+        let mut all = vec!["tileshade", "render"];
+        all.extend_from_slice(argv);
+        match Cli::try_parse_from(all) {
+            Ok(Cli {
+                command: Command::Render(r),
+            }) => r,
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn jobs_are_inputs_times_views_in_order_and_outputs_must_differ() {
+        let teapot = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/teapot.obj");
+        let ship = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/ship.obj");
+        let dir = std::env::temp_dir();
+        let template = dir.join("{name}-{view}-{output}.png");
+        let a = args(&[
+            ship,
+            teapot,
+            "--views",
+            "top,iso",
+            "-o",
+            template.to_str().unwrap(),
+        ]);
+        let plan = Plan::new(&a, &["color", "depth"]).expect("plan");
+        let got: Vec<String> = plan
+            .jobs
+            .iter()
+            .map(|j| {
+                let names: Vec<String> = j
+                    .outputs
+                    .iter()
+                    .map(|(_, p)| p.file_name().unwrap().to_string_lossy().into_owned())
+                    .collect();
+                names.join(",")
+            })
+            .collect();
+        assert_eq!(
+            got,
+            [
+                "ship-top-color.png,ship-top-depth.png",
+                "ship-iso-color.png,ship-iso-depth.png",
+                "teapot-top-color.png,teapot-top-depth.png",
+                "teapot-iso-color.png,teapot-iso-depth.png",
+            ]
+        );
+        assert_eq!((plan.total, plan.skipped, plan.in_shard()), (4, 0, 4));
+        let shard = args(&[
+            ship,
+            teapot,
+            "--views",
+            "top,iso",
+            "--shard",
+            "2/3",
+            "-o",
+            template.to_str().unwrap(),
+        ]);
+        let plan = Plan::new(&shard, &["color"]).expect("plan");
+        assert_eq!(plan.jobs.len(), 1);
+        assert_eq!((plan.jobs[0].input, plan.jobs[0].view), (0, 1));
+        // Without {output}, two outputs of one image collide.
+        let plain = dir.join("{name}-{view}.png");
+        let a = args(&[teapot, "-o", plain.to_str().unwrap()]);
+        let e = Plan::new(&a, &["color", "depth"]).unwrap_err().to_string();
+        assert!(
+            e.contains("output color") && e.contains("output depth"),
+            "{e}"
+        );
+        assert!(e.contains("{output}"), "{e}");
     }
 
     #[test]
