@@ -72,8 +72,8 @@ pub struct RenderArgs {
     pub scene: Option<PathBuf>,
 
     /// Output PNG path, or a template for many images: {name} (the mesh file's stem),
-    /// {ext} (its extension), {view} (the view's name), {n} (the view's index), {output}
-    /// (color), {{ and }} for braces. Written only when the render succeeds (no partial
+    /// {ext} (its extension), {view} (the view's name), {index} (the view's index from 0,
+    /// also written as n in braces), {output} (color), {{ and }} for braces. Written only when the render succeeds (no partial
     /// files); two images with one path are an error before anything renders.
     #[arg(short, long, value_name = "OUT.png", default_value = "tileshade.png")]
     pub output: PathBuf,

@@ -1,5 +1,5 @@
-//! The `-o` template: a path with `{name}`, `{ext}`, `{view}`, `{n}` and `{output}`
-//! placeholders (`{{` and `}}` for literal braces), expanded once per image.
+//! The `-o` template: a path with `{name}`, `{ext}`, `{view}`, `{n}` (or `{index}`) and
+//! `{output}` placeholders (`{{` and `}}` for literal braces), expanded once per image.
 
 use crate::error::{Error, Result};
 use std::path::{Path, PathBuf};
@@ -79,12 +79,13 @@ impl Template {
                         "name" => Part::Name,
                         "ext" => Part::Ext,
                         "view" => Part::View,
-                        "n" => Part::Index,
+                        // `{index}` for the help text, where clap turns `{n}` into a line break.
+                        "n" | "index" => Part::Index,
                         "output" => Part::Output,
                         _ => {
                             return Err(bad(format!(
                                 "unknown placeholder '{{{key}}}' (known: {{name}}, {{ext}}, \
-                                 {{view}}, {{n}}, {{output}})"
+                                 {{view}}, {{n}} or {{index}}, {{output}})"
                             )))
                         }
                     };
@@ -167,6 +168,7 @@ mod tests {
             "bunny.obj/3_color.png"
         );
         assert_eq!(expand("{{name}}-{n}.png"), "{name}-3.png");
+        assert_eq!(expand("{index}.png"), "3.png");
         assert_eq!(expand("plain.png"), "plain.png");
         assert!(!Template::parse(Path::new("a{{b}}.png"))
             .unwrap()
