@@ -1,13 +1,13 @@
 //! The `compute` backend: the product. A Vulkan device with its compiled kernels; each
 //! frame runs the chain of compute passes of `src/raster/`.
 
-use super::{Backend, BackendConfig, BackendStats, RenderStats};
+use super::{Backend, BackendConfig, BackendStats, RenderStats, ViewOutcome};
 use crate::error::Result;
 use crate::frame::{Frame, RenderOptions};
 use crate::gpu::{GpuContext, KernelCache};
 use crate::raster::constants::{BINDING_COUNT, TEXEL_BINDING_COUNT};
 use crate::raster::{run_frame, BufferCache, FrameStats, SceneData};
-use crate::scene::Scene;
+use crate::scene::{Camera, Scene};
 
 /// The compute-kernel rasterizer; render many frames with one.
 pub struct ComputeBackend {
@@ -64,21 +64,81 @@ impl Backend for ComputeBackend {
 
     fn render(&mut self, scene: &Scene, options: &RenderOptions) -> Result<(Frame, RenderStats)> {
         let (frame, stats) = ComputeBackend::render(self, scene, options)?;
-        let common = RenderStats {
-            passes: stats
-                .passes
-                .iter()
-                .map(|p| (p.name.to_string(), p.nanoseconds))
-                .collect(),
-            wall_seconds: stats.wall_seconds,
-            gpu_buffer_bytes: Some(stats.gpu_buffer_bytes).filter(|&b| b > 0),
-            pixels_shaded: Some(stats.pixels_shaded),
-            detail: BackendStats::Compute(stats),
+        Ok((frame, common_stats(stats)))
+    }
+
+    /// The scene's arrays are built once and its geometry uploaded once for all the
+    /// views: only the camera-relative transforms, lights and frame parameters change.
+    fn render_views(
+        &mut self,
+        scene: &Scene,
+        cameras: &[Camera],
+        options: &RenderOptions,
+        sink: &mut dyn FnMut(ViewOutcome) -> Result<()>,
+    ) -> Result<()> {
+        if cameras.is_empty() {
+            return Ok(());
+        }
+        let prepared = options
+            .check_size(self.ctx.info.max_image_dimension)
+            .and_then(|()| SceneData::new(scene, options));
+        let mut data = match prepared {
+            Ok(data) => data,
+            Err(e) => {
+                // Every view fails the same way.
+                let message = e.to_string();
+                let mut first = Some(e);
+                for index in 0..cameras.len() {
+                    let error = first
+                        .take()
+                        .unwrap_or_else(|| crate::Error::invalid(message.clone()));
+                    sink(ViewOutcome {
+                        index,
+                        result: Err(error),
+                        validation: Vec::new(),
+                    })?;
+                }
+                return Ok(());
+            }
         };
-        Ok((frame, common))
+        for (index, camera) in cameras.iter().enumerate() {
+            data.set_camera(scene, camera, options);
+            let seen = self.ctx.validation_messages().len();
+            let result = run_frame(
+                &self.ctx,
+                &mut self.kernels,
+                &data,
+                options,
+                self.max_chunk_triangles,
+                &mut self.buffers,
+            )
+            .map(|(frame, stats)| (frame, common_stats(stats)));
+            let validation = self.ctx.validation_messages().split_off(seen);
+            sink(ViewOutcome {
+                index,
+                result,
+                validation,
+            })?;
+        }
+        Ok(())
     }
 
     fn gpu(&self) -> Option<&GpuContext> {
         Some(&self.ctx)
+    }
+}
+
+/// The statistics every backend reports, from the compute backend's own.
+fn common_stats(stats: FrameStats) -> RenderStats {
+    RenderStats {
+        passes: stats
+            .passes
+            .iter()
+            .map(|p| (p.name.to_string(), p.nanoseconds))
+            .collect(),
+        wall_seconds: stats.wall_seconds,
+        gpu_buffer_bytes: Some(stats.gpu_buffer_bytes).filter(|&b| b > 0),
+        pixels_shaded: Some(stats.pixels_shaded),
+        detail: BackendStats::Compute(stats),
     }
 }

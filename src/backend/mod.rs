@@ -22,7 +22,7 @@ pub use vk_graphics::{GraphicsStats, VkGraphicsBackend};
 use crate::error::Result;
 use crate::frame::{Frame, RenderOptions};
 use crate::gpu::{DeviceSelector, GpuContext};
-use crate::scene::Scene;
+use crate::scene::{Camera, Scene};
 
 /// How to open the Vulkan device of a GPU backend.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -49,6 +49,17 @@ pub fn open(kind: BackendKind, config: &BackendConfig) -> Result<Box<dyn Backend
     })
 }
 
+/// One view of [`Backend::render_views`].
+#[derive(Debug)]
+pub struct ViewOutcome {
+    /// Index of the view's camera.
+    pub index: usize,
+    pub result: Result<(Frame, RenderStats)>,
+    /// What the validation layer reported while the view rendered (empty when it is off
+    /// or silent).
+    pub validation: Vec<String>,
+}
+
 /// A renderer: render many frames with one.
 pub trait Backend {
     /// Short name used in reports: `compute`, `graphics`, `reference`.
@@ -56,6 +67,34 @@ pub trait Backend {
 
     /// Renders one image of `scene`.
     fn render(&mut self, scene: &Scene, options: &RenderOptions) -> Result<(Frame, RenderStats)>;
+
+    /// Renders `scene` once from each of `cameras` (the scene's own camera is not used),
+    /// handing each [`ViewOutcome`] in order to `sink`; a view that fails goes to `sink`
+    /// and the others are still rendered. Only the camera changes between the views, so
+    /// a backend may prepare and upload the geometry once (the compute backend does);
+    /// the frames are the ones [`Backend::render`] gives for `scene` with each camera.
+    /// Returns the first error `sink` returns.
+    fn render_views(
+        &mut self,
+        scene: &Scene,
+        cameras: &[Camera],
+        options: &RenderOptions,
+        sink: &mut dyn FnMut(ViewOutcome) -> Result<()>,
+    ) -> Result<()> {
+        let mut view = scene.clone();
+        for (index, camera) in cameras.iter().enumerate() {
+            view.camera = *camera;
+            let seen = self.validation_messages().len();
+            let result = self.render(&view, options);
+            let validation = self.validation_messages().split_off(seen);
+            sink(ViewOutcome {
+                index,
+                result,
+                validation,
+            })?;
+        }
+        Ok(())
+    }
 
     /// The Vulkan device it runs on; `None` for a CPU renderer.
     fn gpu(&self) -> Option<&GpuContext>;
