@@ -161,6 +161,7 @@ fn build_scene(case: &Case) -> Scene {
         triangles: (0..n).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect(),
         material: 0,
         colors_object: None,
+        uvs_object: None,
     };
     let mut s = scene(
         vec![instance(mesh, ShadingModel::Flat)],

@@ -56,6 +56,7 @@ fn grid_mesh(quads: u32, lo: f32, hi: f32) -> tileshade::Mesh {
         triangles,
         material: 0,
         colors_object: None,
+        uvs_object: None,
     }
 }
 

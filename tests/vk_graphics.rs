@@ -19,6 +19,7 @@ fn material() -> Material {
         diffuse: Vec3::new(0.8, 0.3, 0.2),
         specular: Vec3::splat(0.5),
         shininess: 20.0,
+        maps: Default::default(),
     }
 }
 
@@ -75,6 +76,7 @@ fn triangle_mesh(corners: [Vec3; 3]) -> Mesh {
         triangles: vec![[0, 1, 2]],
         material: 0,
         colors_object: None,
+        uvs_object: None,
     }
 }
 

@@ -97,6 +97,7 @@ fn torus(centre: DVec3, major: f64, minor: f64, nu: u32, nv: u32) -> Mesh {
         triangles,
         material: 0,
         colors_object: None,
+        uvs_object: None,
     }
 }
 
@@ -122,5 +123,6 @@ fn plane_grid(point: DVec3, normal: Vec3, h: f64, n: u32) -> Mesh {
         triangles: grid_triangles(n, n, |i, j| j * columns + i),
         material: 0,
         colors_object: None,
+        uvs_object: None,
     }
 }

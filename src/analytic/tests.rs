@@ -13,6 +13,7 @@ fn material(specular: f32, shininess: f32) -> Material {
         diffuse: Vec3::new(0.5, 0.55, 0.7),
         specular: Vec3::splat(specular),
         shininess,
+        maps: Default::default(),
     }
 }
 

@@ -186,6 +186,7 @@ fn analytic_material(specular: bool) -> Material {
             Vec3::ZERO
         },
         shininess: 40.0,
+        maps: Default::default(),
     }
 }
 

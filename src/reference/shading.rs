@@ -166,6 +166,7 @@ mod tests {
             diffuse: Vec3::splat(diffuse),
             specular: Vec3::splat(specular),
             shininess,
+            maps: Default::default(),
         }
     }
 

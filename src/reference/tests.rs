@@ -31,6 +31,7 @@ fn material(ambient: Vec3, diffuse: Vec3, specular: Vec3, shininess: f32) -> Mat
         diffuse,
         specular,
         shininess,
+        maps: Default::default(),
     }
 }
 
@@ -47,6 +48,7 @@ fn mesh(
         triangles: triangles.to_vec(),
         material,
         colors_object: None,
+        uvs_object: None,
     }
 }
 

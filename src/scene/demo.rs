@@ -43,6 +43,7 @@ pub fn demo_scene() -> Scene {
         diffuse,
         specular: Vec3::splat(0.6),
         shininess: 40.0,
+        maps: Default::default(),
     };
     let lights = vec![
         Light {

@@ -24,6 +24,7 @@ pub mod normals;
 pub mod obj;
 pub mod overrides;
 pub mod shapes;
+pub mod texture;
 pub mod types;
 pub mod validate;
 

@@ -152,6 +152,9 @@ fn split_by_crease(mesh: &mut Mesh, angle_degrees: f32) {
         let split: Vec<Vec3> = new_sources.iter().map(|&v| colors[v as usize]).collect();
         mesh.colors_object = Some(split);
     }
+    if let Some(uvs) = &mesh.uvs_object {
+        mesh.uvs_object = Some(new_sources.iter().map(|&v| uvs[v as usize]).collect());
+    }
     mesh.positions_object = new_positions;
     mesh.normals_object = new_normals;
     mesh.triangles = new_triangles;

@@ -4,8 +4,9 @@
 //! become U+FFFD, never a failure). A cheap pre-scan of our own finds the first bad
 //! line (numbers that do not parse, non-finite coordinates, face indices out of range),
 //! because `tobj` reports errors without a line. Polygons are triangulated as fans;
-//! `l` (line) elements and texture maps are ignored: this renderer has no textures, so
-//! map lines such as `map_Kd .\tex.jpg` are never a failure.
+//! `l` (line) elements are ignored. `vt` texture coordinates and the `map_Kd` / `map_Ka`
+//! textures (PNG or JPEG) are rendered (docs/RULES.md §7a); a texture that is missing or
+//! cannot be decoded is a warning and the material's colour is used.
 //!
 //! # Materials
 //! Each `tobj` model (models are split by object, group and material) becomes one
@@ -25,11 +26,12 @@
 //! warning says so.
 
 use super::normals;
-use super::types::{Material, Mesh};
+use super::types::{Material, MaterialMaps, Mesh, Texture};
 use crate::error::{Error, Result};
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 use std::cell::RefCell;
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
+use std::sync::Arc;
 use std::path::{Path, PathBuf};
 
 /// `diffuse` of an MTL material without `Kd`.
@@ -136,11 +138,13 @@ pub fn load_obj(path: &Path, crease_angle_degrees: Option<f32>) -> Result<Loaded
         }
     }
 
+    let mut textures = TextureCache::default();
     let mut materials: Vec<Material> = tobj_materials
         .iter()
         .map(|m| {
-            texture_warnings(m, &shown, &base_dir, &mut warnings);
-            convert_material(m, &shown, &mut warnings)
+            let mut material = convert_material(m, &shown, &mut warnings);
+            material.maps = load_maps(m, &shown, &base_dir, &mut textures, &mut warnings);
+            material
         })
         .collect();
     let mut default_index: Option<u32> = None;
@@ -178,6 +182,23 @@ pub fn load_obj(path: &Path, crease_angle_degrees: Option<f32>) -> Result<Loaded
             .chunks_exact(3)
             .map(|c| Vec3::new(c[0], c[1], c[2]))
             .collect();
+        // With `single_index` tobj gives one (u, v) per position when the faces have them.
+        let uvs: Vec<Vec2> = mesh
+            .texcoords
+            .chunks_exact(2)
+            .map(|c| Vec2::new(c[0], c[1]))
+            .collect();
+        let has_uvs = uvs.len() == positions.len() && uvs.iter().all(|t| t.is_finite());
+        if !has_uvs
+            && materials
+                .get(material as usize)
+                .is_some_and(|m| m.maps.has_texture())
+        {
+            warnings.push(format!(
+                "{shown}: mesh '{name}' has no texture coordinates (vt) on every face; its \
+                 material's texture is not used"
+            ));
+        }
         let mut out = Mesh {
             name,
             positions_object: positions,
@@ -185,6 +206,7 @@ pub fn load_obj(path: &Path, crease_angle_degrees: Option<f32>) -> Result<Loaded
             triangles,
             material,
             colors_object: None,
+            uvs_object: has_uvs.then_some(uvs),
         };
         if file_normals.len() == out.positions_object.len() {
             out.normals_object = file_normals;
@@ -304,32 +326,54 @@ fn convert_material(m: &tobj::Material, obj: &str, warnings: &mut Vec<String>) -
         diffuse,
         specular,
         shininess,
+        maps: Default::default(),
     }
 }
 
-/// Warns about `map_Kd` / `map_Ka` textures: read, not yet rendered (the material's
-/// colour is used), or missing (resolved relative to the OBJ file's folder).
-fn texture_warnings(m: &tobj::Material, obj: &str, base_dir: &Path, warnings: &mut Vec<String>) {
-    for (key, texture) in [
-        ("map_Kd", &m.diffuse_texture),
-        ("map_Ka", &m.ambient_texture),
-    ] {
-        let Some(name) = texture.as_deref().map(str::trim).filter(|t| !t.is_empty()) else {
-            continue;
-        };
+/// Textures already read, by file, so a map named twice is decoded and uploaded once.
+type TextureCache = HashMap<PathBuf, Option<Arc<Texture>>>;
+
+/// Reads the `map_Kd` / `map_Ka` textures of an MTL material (PNG or JPEG, resolved
+/// relative to the OBJ file's folder). A texture that is missing or cannot be decoded is a
+/// warning naming the file, and the material's colour is used. Without `map_Ka` and `Ka`
+/// the ambient term follows the diffuse texture (as `Ka` follows `Kd`).
+fn load_maps(
+    m: &tobj::Material,
+    obj: &str,
+    base_dir: &Path,
+    cache: &mut TextureCache,
+    warnings: &mut Vec<String>,
+) -> MaterialMaps {
+    let mut load = |key: &str, texture: &Option<String>| -> Option<Arc<Texture>> {
+        let name = texture.as_deref().map(str::trim).filter(|t| !t.is_empty())?;
         let mut file = base_dir.join(name);
         if !file.exists() && name.contains('\\') {
             file = base_dir.join(name.replace('\\', "/"));
         }
-        let state = if file.exists() {
-            "is read but textures are not yet rendered"
-        } else {
-            "is missing"
-        };
-        warnings.push(format!(
-            "{obj}: material '{}': {key} texture '{name}' {state}; the material's colour is used",
-            m.name
-        ));
+        cache
+            .entry(file.clone())
+            .or_insert_with(|| match Texture::load(&file) {
+                Ok(t) => Some(Arc::new(t)),
+                Err(e) => {
+                    warnings.push(format!(
+                        "{obj}: material '{}': {key} texture '{name}' cannot be used ({e}); \
+                         the material's colour is used",
+                        m.name
+                    ));
+                    None
+                }
+            })
+            .clone()
+    };
+    let diffuse = load("map_Kd", &m.diffuse_texture);
+    let mut ambient = load("map_Ka", &m.ambient_texture);
+    if ambient.is_none() && m.ambient_texture.is_none() && m.ambient.is_none() {
+        ambient.clone_from(&diffuse);
+    }
+    MaterialMaps {
+        diffuse,
+        ambient,
+        checker: None,
     }
 }
 

@@ -63,6 +63,7 @@ pub fn uv_sphere(radius: f32, segments: u32, rings: u32) -> Mesh {
         triangles,
         material: 0,
         colors_object: None,
+        uvs_object: None,
     }
 }
 
@@ -105,6 +106,7 @@ pub fn quad(corners: [Vec3; 4], normal: Vec3) -> Mesh {
         triangles,
         material: 0,
         colors_object: None,
+        uvs_object: None,
     }
 }
 

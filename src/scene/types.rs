@@ -3,7 +3,9 @@
 //! Spaces: `object` (mesh file coordinates), `world` (after the instance transform),
 //! `view` (camera at the origin looking down -Z), `clip` (after the projection).
 
-use glam::{Mat4, Vec3};
+use glam::{Mat4, Vec2, Vec3};
+
+pub use super::texture::{Checker, MaterialMaps, Texture};
 
 /// Which shading model a mesh instance uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Deserialize, serde::Serialize)]
@@ -53,6 +55,9 @@ pub struct Material {
     pub specular: Vec3,
     /// Phong exponent `n` (MTL `Ns`).
     pub shininess: f32,
+    /// Textures or a checker that scale `k_a O_d` / `k_d O_d` over the surface
+    /// (docs/RULES.md §7a); empty for a uniform material.
+    pub maps: MaterialMaps,
 }
 
 impl Material {
@@ -64,6 +69,7 @@ impl Material {
             diffuse: Vec3::splat(0.8),
             specular: Vec3::splat(0.3),
             shininess: 32.0,
+            maps: MaterialMaps::default(),
         }
     }
 }
@@ -86,6 +92,9 @@ pub struct Mesh {
     /// vertex colour `c` scales the material's `k_a O_d` and `k_d O_d` channel-wise at that
     /// vertex (docs/RULES.md §7); `k_s O_s` is not changed.
     pub colors_object: Option<Vec<Vec3>>,
+    /// Texture coordinates `(u, v)` (aligned with `positions_object`, `v` up), when the
+    /// mesh has them; textures and a UV checker need them (docs/RULES.md §7a).
+    pub uvs_object: Option<Vec<Vec2>>,
 }
 
 /// A mesh placed in the world.

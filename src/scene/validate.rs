@@ -131,6 +131,21 @@ pub fn validate(scene: &Scene) -> Result<()> {
                 ));
             }
         }
+        if let Some(uvs) = &mesh.uvs_object {
+            if uvs.len() != mesh.positions_object.len() {
+                return bad(format!(
+                    "{what}: {} texture coordinates for {} positions",
+                    uvs.len(),
+                    mesh.positions_object.len()
+                ));
+            }
+            if let Some(v) = uvs.iter().position(|t| !t.is_finite()) {
+                return bad(format!(
+                    "{what}: texture coordinate {v} ({}) is not finite",
+                    uvs[v]
+                ));
+            }
+        }
         if let Some(v) = mesh.positions_object.iter().position(|p| !p.is_finite()) {
             return bad(format!("{what}: position {v} is not finite"));
         }

@@ -128,6 +128,7 @@ pub fn material(ambient: Vec3, diffuse: Vec3, specular: Vec3, shininess: f32) ->
         diffuse,
         specular,
         shininess,
+        maps: Default::default(),
     }
 }
 
@@ -200,6 +201,7 @@ pub fn mesh(positions: &[Vec3], normals: &[Vec3], triangles: &[[u32; 3]]) -> Mes
         triangles: triangles.to_vec(),
         material: 0,
         colors_object: None,
+        uvs_object: None,
     }
 }
 

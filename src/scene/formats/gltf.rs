@@ -1,18 +1,21 @@
 //! glTF 2.0 (`.gltf` with its buffers, data URIs, and `.glb`) through the `gltf` crate
 //! (JSON, GLB container, validation, accessors). Buffers are resolved here (GLB blob,
-//! base64 `data:` URIs, files next to the `.gltf`), so no image decoder is pulled in.
+//! base64 `data:` URIs, files next to the `.gltf`); images are decoded by `image`.
 //!
 //! Every mesh primitive reachable from the default scene (else the first scene) is one
 //! part, placed by the product of its node's and ancestors' transforms; an instanced
 //! mesh gives one part per node. Triangle strips and fans become triangles; points and
 //! lines are skipped with a warning. Indices, positions, normals are used; `COLOR_0`
-//! (its rgb) is rendered as the vertex colour; UVs, textures, morph targets, skins, animations and
-//! cameras are reported as not used (warnings naming them).
+//! (its rgb) is rendered as the vertex colour; `TEXCOORD_0` (with `v` flipped to point up)
+//! and the `baseColorTexture` (PNG or JPEG from a file, a data URI or a buffer view) are
+//! rendered (docs/RULES.md §7a); morph targets, skins, animations and cameras are reported
+//! as not used (warnings naming them).
 //!
 //! # Materials
 //! | glTF | [`Material`] |
 //! |---|---|
 //! | `baseColorFactor` rgb | `diffuse` and `ambient` (k_d O_d = k_a O_d) |
+//! | `baseColorTexture` | `maps.diffuse` and `maps.ambient`: its texel scales k_d O_d and k_a O_d |
 //! | metallic m, base colour c | `specular` = 0.04 (1 − m) + c m (the Fresnel reflectance at normal incidence, F0) |
 //! | roughness r | `shininess` n = 2 / r⁴ − 2 (the Blinn–Phong exponent whose lobe matches a GGX lobe of α = r²), clamped to [1, 1000] |
 //!
@@ -20,11 +23,12 @@
 
 use super::raw::RawMesh;
 use crate::error::{Error, Result};
-use crate::scene::types::Material;
+use crate::scene::types::{Material, Texture};
 use base64::Engine;
-use glam::{Mat4, Vec3};
+use glam::{Mat4, Vec2, Vec3};
 use gltf::mesh::Mode;
 use std::path::Path;
+use std::sync::Arc;
 
 /// One placed primitive.
 pub struct GltfPart {
@@ -60,6 +64,7 @@ pub fn material_from_pbr(name: &str, base: [f32; 4], metallic: f32, roughness: f
         diffuse: c,
         specular: Vec3::splat(0.04 * (1.0 - m)) + c * m,
         shininess: n,
+        maps: Default::default(),
     }
 }
 
@@ -207,14 +212,19 @@ pub fn load_gltf(path: &Path, bytes: &[u8]) -> Result<GltfModel> {
             pbr.roughness_factor(),
         ));
         if let Some(info) = pbr.base_color_texture() {
-            texture_warning(
+            let texture = base_colour_texture(
                 &shown,
                 dir,
                 &name,
                 gltf.document.as_json(),
-                &info.texture(),
+                &info,
+                &buffers,
                 &mut model.warnings,
             );
+            if let Some(m) = model.materials.last_mut() {
+                m.maps.ambient.clone_from(&texture);
+                m.maps.diffuse = texture;
+            }
         }
     }
     let Some(scene) = gltf.default_scene().or_else(|| gltf.scenes().next()) else {
@@ -239,39 +249,80 @@ pub fn load_gltf(path: &Path, bytes: &[u8]) -> Result<GltfModel> {
     Ok(model)
 }
 
-/// Warns about a base-colour texture: embedded, found or missing. Reads the image's
-/// JSON directly: the crate's `Image::source` unwraps a missing `uri` / `mimeType`
-/// (a panic found by fuzzing).
-fn texture_warning(
+/// The bytes of an image: its file next to the `.gltf`, a base64 `data:` URI or a buffer
+/// view. Reads the image's JSON directly: the crate's `Image::source` unwraps a missing
+/// `uri` / `mimeType` (a panic found by fuzzing). `Err` is the reason, for a warning.
+fn image_bytes(
+    root: &gltf::json::Root,
+    index: usize,
+    buffers: &[Vec<u8>],
+    dir: &Path,
+) -> std::result::Result<(String, Vec<u8>), String> {
+    let image = root
+        .images
+        .get(index)
+        .ok_or_else(|| format!("image {index} does not exist"))?;
+    if let Some(uri) = image.uri.as_deref() {
+        if uri.starts_with("data:") {
+            let (head, payload) = uri.split_once(',').unwrap_or((uri, ""));
+            if !head.ends_with(";base64") {
+                return Err(format!("image {index}: only base64 data: URIs are supported"));
+            }
+            let bytes = base64::engine::general_purpose::STANDARD
+                .decode(payload)
+                .map_err(|e| format!("image {index}: bad base64 data URI: {e}"))?;
+            return Ok((format!("embedded image {index}"), bytes));
+        }
+        let file = dir.join(percent_decode(uri));
+        let bytes = std::fs::read(&file)
+            .map_err(|e| format!("'{uri}' is missing or unreadable ({}: {e})", file.display()))?;
+        return Ok((uri.to_string(), bytes));
+    }
+    let view = image
+        .buffer_view
+        .and_then(|v| root.buffer_views.get(v.value()))
+        .ok_or_else(|| format!("image {index} has neither a uri nor a valid bufferView"))?;
+    let data = buffers
+        .get(view.buffer.value())
+        .ok_or_else(|| format!("image {index}: its bufferView names a missing buffer"))?;
+    let start = view.byte_offset.map_or(0, |o| o.0) as usize;
+    let end = start.saturating_add(view.byte_length.0 as usize);
+    let bytes = data
+        .get(start..end)
+        .ok_or_else(|| format!("image {index}: its bufferView lies outside its buffer"))?;
+    Ok((format!("embedded image {index}"), bytes.to_vec()))
+}
+
+/// The base-colour texture of a material, decoded; `None` with a warning naming the
+/// image when it cannot be read or decoded (the material's `baseColorFactor` is used).
+fn base_colour_texture(
     shown: &str,
     dir: &Path,
     material: &str,
     root: &gltf::json::Root,
-    texture: &gltf::Texture,
+    info: &gltf::texture::Info,
+    buffers: &[Vec<u8>],
     warnings: &mut Vec<String>,
-) {
-    let index = texture.source().index();
-    let uri = root.images.get(index).and_then(|i| i.uri.as_deref());
-    match uri {
-        Some(uri) if !uri.starts_with("data:") => {
-            let file = dir.join(percent_decode(uri));
-            if file.exists() {
-                warnings.push(format!(
-                    "{shown}: material '{material}': baseColorTexture '{uri}' is read but textures \
-                     are not yet rendered; baseColorFactor is used"
-                ));
-            } else {
-                warnings.push(format!(
-                    "{shown}: material '{material}': baseColorTexture '{uri}' is missing ({}); \
-                     baseColorFactor is used",
-                    file.display()
-                ));
-            }
+) -> Option<Arc<Texture>> {
+    if info.tex_coord() != 0 {
+        warnings.push(format!(
+            "{shown}: material '{material}': baseColorTexture uses TEXCOORD_{}; only              TEXCOORD_0 is read, so the texture is not used",
+            info.tex_coord()
+        ));
+        return None;
+    }
+    let index = info.texture().source().index();
+    let decoded = image_bytes(root, index, buffers, dir).and_then(|(name, bytes)| {
+        Texture::decode(&format!("{shown}: {name}"), &bytes).map_err(|e| e.to_string())
+    });
+    match decoded {
+        Ok(texture) => Some(Arc::new(texture)),
+        Err(why) => {
+            warnings.push(format!(
+                "{shown}: material '{material}': baseColorTexture: {why}; baseColorFactor is used"
+            ));
+            None
         }
-        _ => warnings.push(format!(
-            "{shown}: material '{material}': embedded baseColorTexture (image {index}) is read but \
-             textures are not yet rendered; baseColorFactor is used"
-        )),
     }
 }
 
@@ -428,6 +479,7 @@ fn check_accessors(primitive: &gltf::Primitive) -> std::result::Result<(), Strin
         match semantic {
             Semantic::Positions => check(a, "POSITION", &[T::F32], &[D::Vec3])?,
             Semantic::Normals => check(a, "NORMAL", &[T::F32], &[D::Vec3])?,
+            Semantic::TexCoords(0) => check(a, "TEXCOORD_0", &[T::F32, T::U8, T::U16], &[D::Vec2])?,
             Semantic::Colors(0) => {
                 check(a, "COLOR_0", &[T::F32, T::U8, T::U16], &[D::Vec3, D::Vec4])?
             }
@@ -503,11 +555,17 @@ fn read_primitive(
         .read_colors(0)
         .map(|c| c.into_rgb_f32().map(Vec3::from_array).collect())
         .filter(|c: &Vec<Vec3>| c.len() == nv);
+    // glTF's v points down the image; ours points up.
+    let uvs: Option<Vec<Vec2>> = reader
+        .read_tex_coords(0)
+        .map(|t| t.into_f32().map(|[u, v]| Vec2::new(u, 1.0 - v)).collect())
+        .filter(|t: &Vec<Vec2>| t.len() == nv && t.iter().all(|t| t.is_finite()));
     Ok(Some(RawMesh {
         name: String::new(),
         positions,
         normals,
         colors,
+        uvs,
         triangles,
     }))
 }

@@ -2,7 +2,7 @@
 
 use crate::scene::normals;
 use crate::scene::types::Mesh;
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
 /// One mesh as a file stores it: indices are checked, coordinates are finite.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -13,6 +13,8 @@ pub struct RawMesh {
     pub normals: Option<Vec<Vec3>>,
     /// Per-vertex colour in [0, 1] when the file has one (rendered as the vertex colour).
     pub colors: Option<Vec<Vec3>>,
+    /// Texture coordinates `(u, v)`, `v` up, one per position when the file has them.
+    pub uvs: Option<Vec<Vec2>>,
     pub triangles: Vec<[u32; 3]>,
 }
 
@@ -56,6 +58,7 @@ pub fn into_mesh(
                 })
                 .collect()
         }),
+        uvs_object: raw.uvs.filter(|t| t.len() == vertex_count),
     };
     match raw.normals {
         Some(n) if n.len() == mesh.positions_object.len() => {

@@ -56,6 +56,7 @@ pub fn parse_stl(bytes: &[u8], shown: &str) -> Result<(RawMesh, Vec<String>)> {
         positions,
         normals: None,
         colors: None,
+        uvs: None,
         triangles,
     };
     Ok((mesh, warnings))
