@@ -111,15 +111,15 @@ files! {
     off_mesh_with_colors: "off/mesh_with_colors.off", 6, ["colours"];
     off_comments: "off/comments.off", 12, ["per-face colours"];
     off_wuson: "off/Wuson.off", 3732, [];
-    gltf_box_textured: "gltf/BoxTextured/BoxTextured.gltf", 12, ["CesiumLogoFlat.png"];
-    gltf_box_textured_embedded: "gltf/BoxTextured-Embedded/BoxTextured.gltf", 12, ["embedded baseColorTexture"];
-    gltf_duck: "gltf/Duck.glb", 4212, ["baseColorTexture", "camera"];
+    gltf_box_textured: "gltf/BoxTextured/BoxTextured.gltf", 12, [];
+    gltf_box_textured_embedded: "gltf/BoxTextured-Embedded/BoxTextured.gltf", 12, [];
+    gltf_duck: "gltf/Duck.glb", 4212, ["camera"];
     gltf_milk_truck_instanced: "gltf/CesiumMilkTruck.glb", 3624, ["animation"];
     gltf_box_interleaved: "gltf/BoxInterleaved.glb", 12, [];
-    gltf_morph_targets: "gltf/MorphPrimitivesTest/MorphPrimitivesTest.gltf", 32, ["morph targets", "uv_texture.jpg"];
+    gltf_morph_targets: "gltf/MorphPrimitivesTest/MorphPrimitivesTest.gltf", 32, ["morph targets"];
     gltf_vertex_colours: "gltf/cubevc.glb", 48, [];
-    obj_fuze_texture_with_space: "obj/fuze/fuze.obj", 1000, ["map_Kd", "fuze uv.jpg", "Ns 0"];
-    obj_capsule_texture: "obj/capsule/capsule.obj", 10200, ["map_Kd", "capsule0.jpg"];
+    obj_fuze_texture_with_space: "obj/fuze/fuze.obj", 1000, ["Ns 0"];
+    obj_capsule_texture: "obj/capsule/capsule.obj", 10200, [];
 }
 
 /// Files with per-vertex colours keep them on the mesh (one per vertex, in [0, 1]) and no

@@ -5,13 +5,14 @@
 #define LOAD_MATERIAL(i) materials[i]
 #endif
 
-// `colour`: the vertex colour at the point (1 without VERTEX_COLORS); it scales k_a O_d and
-// k_d O_d channel-wise, k_s O_s is the material's.
-vec3 illuminate(vec3 p_world_rel, vec3 n_world, uint material_index, vec3 colour) {
+// `factor_a`, `factor_d`: what scales k_a O_d and k_d O_d channel-wise at the point (the
+// vertex colour times the texture or checker factor, docs/RULES.md §7a; 1 without
+// VERTEX_COLORS, TEXTURED and CHECKER); k_s O_s is the material's.
+vec3 illuminate_terms(vec3 p_world_rel, vec3 n_world, uint material_index, vec3 factor_a, vec3 factor_d) {
     Material m = ONE_MATERIAL ? materials[0] : LOAD_MATERIAL(material_index);
-    if (VERTEX_COLORS) {
-        m.ambient.xyz *= colour;
-        m.diffuse.xyz *= colour;
+    if (VERTEX_COLORS || TEXTURED || CHECKER) {
+        m.ambient.xyz *= factor_a;
+        m.diffuse.xyz *= factor_d;
     }
     vec3 v = normalize(-p_world_rel);
     vec3 intensity = params.ambient.xyz * m.ambient.xyz;
@@ -47,6 +48,12 @@ vec3 illuminate(vec3 p_world_rel, vec3 n_world, uint material_index, vec3 colour
         }
     }
     return intensity;
+}
+
+// `colour`: the vertex colour at the point (1 without VERTEX_COLORS); it scales k_a O_d and
+// k_d O_d channel-wise.
+vec3 illuminate(vec3 p_world_rel, vec3 n_world, uint material_index, vec3 colour) {
+    return illuminate_terms(p_world_rel, n_world, material_index, colour, colour);
 }
 
 // Atmospheric depth cue: I' = s_o I + (1 - s_o) I_dc, s_o linear in view depth between the planes.

@@ -18,6 +18,10 @@ layout(constant_id = SPEC_ONE_MATERIAL) const bool ONE_MATERIAL = false;
 // Some mesh has per-vertex colours (binding BINDING_VERTEX_COLORS): a vertex colour scales
 // k_a O_d and k_d O_d (docs/RULES.md §7). Off: every colour is the constant 1 and folds away.
 layout(constant_id = SPEC_VERTEX_COLORS) const bool VERTEX_COLORS = false;
+// Colour maps (docs/RULES.md §7a): some textured material on a mesh with UVs; some checker
+// material. Off: shade never reads the UV or surface bindings.
+layout(constant_id = SPEC_TEXTURED) const bool TEXTURED = false;
+layout(constant_id = SPEC_CHECKER) const bool CHECKER = false;
 
 const uint SHADING_FLAT = 0u;
 const uint SHADING_GOURAUD = 1u;

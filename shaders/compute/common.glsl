@@ -50,6 +50,9 @@ layout(binding = TEXEL_MATERIALS) uniform samplerBuffer material_texels;      //
 layout(binding = TEXEL_INSTANCES) uniform samplerBuffer instance_texels;      // 9 texels an instance
 layout(binding = TEXEL_FLAT_COLORS) uniform samplerBuffer flat_colour_texels;
 layout(binding = TEXEL_VERTEX_COLORS) uniform samplerBuffer vertex_colour_texels;   // 1 texel a vertex
+layout(binding = TEXEL_UVS) uniform samplerBuffer uv_texels;                     // (u, v) a vertex
+layout(binding = TEXEL_SURFACE_TABLE) uniform usamplerBuffer surface_table_texels;   // SURFACE_TEXELS_PER_MATERIAL a material
+layout(binding = TEXEL_TEXTURE_TEXELS) uniform usamplerBuffer texture_texels;     // RGBA8 texels
 
 VertexOut load_vertex_out(uint i) {
     int t = int(4u * i);

@@ -13,6 +13,7 @@
 #extension GL_KHR_shader_subgroup_basic : require
 #include "common.glsl"
 #include "lighting.glsl"
+#include "surface.glsl"
 
 layout(local_size_x = TILE_SIZE, local_size_y = TILE_SIZE) in;
 
@@ -93,11 +94,18 @@ void main() {
         }
 
         uint model = shading_model_of(i0);
+        // Texture / checker factors (RULES §7a); flat and Gouraud colours are modulated by T_d.
+        vec3 t_a = vec3(1.0);
+        vec3 t_d = vec3(1.0);
+        if (TEXTURED || CHECKER) {
+            vec3 p_surface = bary.x * v0.world_rel.xyz + bary.y * v1.world_rel.xyz + bary.z * v2.world_rel.xyz;
+            surface_factors(corner, bary, p_surface, floatBitsToUint(v0.normal_world.w), t_a, t_d);
+        }
         vec3 intensity;
         if (model == SHADING_FLAT) {
-            intensity = texelFetch(flat_colour_texels, int(tri)).xyz;
+            intensity = texelFetch(flat_colour_texels, int(tri)).xyz * t_d;
         } else if (model == SHADING_GOURAUD) {
-            intensity = bary.x * v0.gouraud.xyz + bary.y * v1.gouraud.xyz + bary.z * v2.gouraud.xyz;
+            intensity = (bary.x * v0.gouraud.xyz + bary.y * v1.gouraud.xyz + bary.z * v2.gouraud.xyz) * t_d;
         } else {
             vec3 p_world_rel = bary.x * v0.world_rel.xyz + bary.y * v1.world_rel.xyz + bary.z * v2.world_rel.xyz;
             float reach = max(length(v0.world_rel.xyz), max(length(v1.world_rel.xyz), length(v2.world_rel.xyz)));
@@ -120,7 +128,7 @@ void main() {
                 vcolour = bary.x * vertex_colour(corner.x) + bary.y * vertex_colour(corner.y)
                     + bary.z * vertex_colour(corner.z);
             }
-            intensity = illuminate(p_world_rel, n, floatBitsToUint(v0.normal_world.w), vcolour);
+            intensity = illuminate_terms(p_world_rel, n, floatBitsToUint(v0.normal_world.w), vcolour * t_a, vcolour * t_d);
         }
         float view_depth = bary.x * v0.world_rel.w + bary.y * v1.world_rel.w + bary.z * v2.world_rel.w;
         colour = apply_depth_cue(intensity, view_depth);

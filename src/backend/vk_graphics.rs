@@ -10,7 +10,7 @@
 //! the cleared depth, where the compute path keeps it.
 
 use super::{Backend, BackendConfig, BackendStats, RenderStats};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::frame::{Frame, RenderOptions};
 use crate::gpu::{Buffer, GpuContext, GraphicsDraw, GraphicsEngine, GraphicsShaders};
 use crate::raster::constants::SCENE_INPUT_BINDING_COUNT;
@@ -86,6 +86,13 @@ impl VkGraphicsBackend {
             ..options.clone()
         };
         let data = SceneData::new(scene, &producible)?;
+        if data.features.textured || data.features.checker {
+            // A documented limitation (README): the graphics baseline has no colour maps.
+            return Err(Error::invalid(
+                "the vk-graphics backend does not render textures or checker materials; \
+                 use --backend compute or --backend reference",
+            ));
+        }
         let ctx = &self.ctx;
         let params = Buffer::checked_with_data(ctx, "the frame parameters", &[data.params])?;
         let vertices = Buffer::checked_with_data(ctx, "the vertices", &data.vertices)?;

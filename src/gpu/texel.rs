@@ -13,6 +13,7 @@ use ash::vk;
 pub enum TexelFormat {
     Rgba32Float,
     Rgba32Uint,
+    Rg32Float,
     Rg32Uint,
     R32Uint,
 }
@@ -22,6 +23,7 @@ impl TexelFormat {
         match self {
             TexelFormat::Rgba32Float => vk::Format::R32G32B32A32_SFLOAT,
             TexelFormat::Rgba32Uint => vk::Format::R32G32B32A32_UINT,
+            TexelFormat::Rg32Float => vk::Format::R32G32_SFLOAT,
             TexelFormat::Rg32Uint => vk::Format::R32G32_UINT,
             TexelFormat::R32Uint => vk::Format::R32_UINT,
         }
@@ -31,7 +33,7 @@ impl TexelFormat {
     pub fn bytes(self) -> u64 {
         match self {
             TexelFormat::Rgba32Float | TexelFormat::Rgba32Uint => 16,
-            TexelFormat::Rg32Uint => 8,
+            TexelFormat::Rg32Uint | TexelFormat::Rg32Float => 8,
             TexelFormat::R32Uint => 4,
         }
     }

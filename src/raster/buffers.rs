@@ -31,6 +31,8 @@ pub(super) struct BufferKey {
     keep_visibility: bool,
     count_coverage: bool,
     vertex_colors: bool,
+    uvs: bool,
+    surface_words: usize,
 }
 
 impl BufferKey {
@@ -72,6 +74,8 @@ impl BufferKey {
             keep_visibility: options.keep_visibility,
             count_coverage: options.count_coverage,
             vertex_colors: data.features.vertex_colors,
+            uvs: !data.uvs.is_empty(),
+            surface_words: data.surfaces.len(),
         }
     }
 }
@@ -101,6 +105,11 @@ impl BufferCache {
                     .materials
                     .write(bytemuck::cast_slice(&data.materials))?;
                 buffers.lights.write(bytemuck::cast_slice(&data.lights))?;
+                if !data.surfaces.is_empty() {
+                    buffers
+                        .surfaces
+                        .write(bytemuck::cast_slice(&data.surfaces))?;
+                }
                 Ok((kept, buffers))
             }
             _ => Ok((wanted, FrameBuffers::allocate(ctx, data, p, options)?)),
@@ -138,6 +147,11 @@ pub(super) struct FrameBuffers {
     pub active_tiles: Buffer,
     pub raster_dispatch: Buffer,
     pub clip_list: Buffer,
+    /// One vec2 a vertex when the scene's colour maps need texture coordinates, else a
+    /// placeholder.
+    pub uvs: Buffer,
+    /// The colour-map table and texture texels, else a placeholder.
+    pub surfaces: Buffer,
 }
 
 impl FrameBuffers {
@@ -232,6 +246,21 @@ impl FrameBuffers {
                 "the list of triangles to clip",
                 bytes(u64::from(p.num_triangles), 4),
             )?,
+            uvs: if data.uvs.is_empty() {
+                device_only("the texture coordinates (none)", 16)?
+            } else {
+                Buffer::checked(
+                    ctx,
+                    "the texture coordinates",
+                    bytes(u64::from(p.num_vertices), 8),
+                    MemoryUse::Upload,
+                )?
+            },
+            surfaces: if data.surfaces.is_empty() {
+                device_only("the textures (none)", 16)?
+            } else {
+                Buffer::checked_with_data(ctx, "the textures", &data.surfaces)?
+            },
         })
     }
 
@@ -260,6 +289,8 @@ impl FrameBuffers {
         all[BINDING_ACTIVE_TILES as usize] = &self.active_tiles;
         all[BINDING_RASTER_DISPATCH as usize] = &self.raster_dispatch;
         all[BINDING_CLIP_LIST as usize] = &self.clip_list;
+        all[BINDING_UVS as usize] = &self.uvs;
+        all[BINDING_SURFACES as usize] = &self.surfaces;
         all
     }
 
@@ -300,6 +331,9 @@ impl FrameBuffers {
                 &self.vertex_colors,
                 TexelFormat::Rgba32Float,
             ),
+            view(TEXEL_UVS, &self.uvs, TexelFormat::Rg32Float),
+            view(TEXEL_SURFACE_TABLE, &self.surfaces, TexelFormat::Rgba32Uint),
+            view(TEXEL_TEXTURE_TEXELS, &self.surfaces, TexelFormat::R32Uint),
         ];
         debug_assert!(views
             .iter()

@@ -14,14 +14,17 @@ pub struct Chunk {
     pub indices: Vec<u32>,
     /// The colours of `vertices` when the scene has vertex colours, otherwise empty.
     pub vertex_colors: Vec<[f32; 4]>,
+    /// The texture coordinates of `vertices` when the scene needs them, otherwise empty.
+    pub uvs: Vec<[f32; 2]>,
 }
 
 /// Splits `indices` (three per triangle into `vertices`) into chunks of at most
 /// `max_triangles` triangles and `max_vertices` distinct vertices, in triangle order.
-/// `vertex_colors` is empty or one per vertex; each chunk gets the colours of its vertices.
+/// `vertex_colors` and `uvs` are empty or one per vertex; each chunk gets those of its
+/// vertices.
 pub fn split(
     vertices: &[GpuVertexIn],
-    vertex_colors: &[[f32; 4]],
+    (vertex_colors, uvs): (&[[f32; 4]], &[[f32; 2]]),
     indices: &[u32],
     max_triangles: u32,
     max_vertices: u32,
@@ -34,6 +37,7 @@ pub fn split(
         vertices: Vec::new(),
         indices: Vec::new(),
         vertex_colors: Vec::new(),
+        uvs: Vec::new(),
     };
     let mut local: HashMap<u32, u32> = HashMap::new();
     for (tri, corners) in indices.chunks_exact(3).enumerate() {
@@ -49,6 +53,7 @@ pub fn split(
                     vertices: Vec::new(),
                     indices: Vec::new(),
                     vertex_colors: Vec::new(),
+                    uvs: Vec::new(),
                 },
             ));
             local.clear();
@@ -58,6 +63,9 @@ pub fn split(
                 current.vertices.push(vertices[v as usize]);
                 if let Some(c) = vertex_colors.get(v as usize) {
                     current.vertex_colors.push(*c);
+                }
+                if let Some(t) = uvs.get(v as usize) {
+                    current.uvs.push(*t);
                 }
                 (current.vertices.len() - 1) as u32
             });
@@ -90,7 +98,7 @@ mod tests {
         let indices: Vec<u32> = (0..48u32).flat_map(|t| [t, t + 1, t + 2]).collect();
         let colours: Vec<[f32; 4]> = (0..50).map(|i| [i as f32, 0.5, 0.25, 1.0]).collect();
         for (max_t, max_v) in [(7, 1000), (1000, 10), (5, 6), (1, 3), (1000, 1000)] {
-            let chunks = split(&vertices, &colours, &indices, max_t, max_v);
+            let chunks = split(&vertices, (&colours, &[]), &indices, max_t, max_v);
             let mut next = 0u32;
             for c in &chunks {
                 assert_eq!(c.triangle_base, next);
@@ -113,15 +121,15 @@ mod tests {
             }
             assert_eq!(next, 48);
         }
-        assert_eq!(split(&vertices, &[], &indices, 1000, 1000).len(), 1);
-        let uncoloured = split(&vertices, &[], &indices, 7, 1000);
+        assert_eq!(split(&vertices, (&[], &[]), &indices, 1000, 1000).len(), 1);
+        let uncoloured = split(&vertices, (&[], &[]), &indices, 7, 1000);
         assert_eq!(uncoloured.len(), 7);
         assert!(uncoloured.iter().all(|c| c.vertex_colors.is_empty()));
     }
 
     #[test]
     fn an_empty_scene_is_one_empty_chunk() {
-        let chunks = split(&[], &[], &[], 10, 10);
+        let chunks = split(&[], (&[], &[]), &[], 10, 10);
         assert_eq!(chunks.len(), 1);
         assert!(chunks[0].indices.is_empty());
     }

@@ -68,23 +68,36 @@ pub const BINDING_ACTIVE_TILES: u32 = 19;
 pub const BINDING_RASTER_DISPATCH: u32 = 20;
 /// Triangles setup found crossing a clip plane, for setup_clip.
 pub const BINDING_CLIP_LIST: u32 = 21;
+/// Per-vertex texture coordinates (`vec2` a vertex) when some textured or checker
+/// material is on a mesh with UVs, otherwise a placeholder.
+pub const BINDING_UVS: u32 = 22;
+/// The colour maps (`SPEC_TEXTURED`, `SPEC_CHECKER`): `SURFACE_TEXELS_PER_MATERIAL`
+/// `uvec4`s a material (docs/ARCHITECTURE.md), then the textures' RGBA8 texels, one `u32`
+/// each; otherwise a placeholder.
+pub const BINDING_SURFACES: u32 = 23;
 /// Bindings of the compute kernels.
-pub const BINDING_COUNT: u32 = 22;
+pub const BINDING_COUNT: u32 = 24;
 
 /// Uniform-texel-buffer views (src/gpu/texel.rs) of storage bindings, after them: the
 /// per-item inputs kernels read at per-lane addresses (`shaders/compute/common.glsl`).
-pub const TEXEL_VERTICES_OUT: u32 = 22;
-pub const TEXEL_RECORDS: u32 = 23;
-pub const TEXEL_INDICES: u32 = 24;
-pub const TEXEL_TILE_LISTS: u32 = 25;
-pub const TEXEL_VISIBILITY: u32 = 26;
-pub const TEXEL_VERTICES_IN: u32 = 27;
-pub const TEXEL_MATERIALS: u32 = 28;
-pub const TEXEL_INSTANCES: u32 = 29;
-pub const TEXEL_FLAT_COLORS: u32 = 30;
-pub const TEXEL_VERTEX_COLORS: u32 = 31;
+pub const TEXEL_VERTICES_OUT: u32 = 24;
+pub const TEXEL_RECORDS: u32 = 25;
+pub const TEXEL_INDICES: u32 = 26;
+pub const TEXEL_TILE_LISTS: u32 = 27;
+pub const TEXEL_VISIBILITY: u32 = 28;
+pub const TEXEL_VERTICES_IN: u32 = 29;
+pub const TEXEL_MATERIALS: u32 = 30;
+pub const TEXEL_INSTANCES: u32 = 31;
+pub const TEXEL_FLAT_COLORS: u32 = 32;
+pub const TEXEL_VERTEX_COLORS: u32 = 33;
+/// `BINDING_UVS` as `rg32f`.
+pub const TEXEL_UVS: u32 = 34;
+/// The material table at the start of `BINDING_SURFACES`, as `rgba32ui`.
+pub const TEXEL_SURFACE_TABLE: u32 = 35;
+/// `BINDING_SURFACES` as `r32ui`: the texels (a texture's offset counts these).
+pub const TEXEL_TEXTURE_TEXELS: u32 = 36;
 /// Number of texel-view bindings (numbered from `BINDING_COUNT`).
-pub const TEXEL_BINDING_COUNT: u32 = 10;
+pub const TEXEL_BINDING_COUNT: u32 = 13;
 /// Bindings of the graphics shaders: the scene inputs only.
 pub const SCENE_INPUT_BINDING_COUNT: u32 = 7;
 
@@ -101,8 +114,17 @@ pub const SPEC_CULL_BACK: u32 = 8;
 pub const SPEC_ONE_MATERIAL: u32 = 9;
 /// Some mesh has per-vertex colours (`BINDING_VERTEX_COLORS` holds them).
 pub const SPEC_VERTEX_COLORS: u32 = 10;
+/// Some material with a texture is on a mesh with texture coordinates.
+pub const SPEC_TEXTURED: u32 = 11;
+/// Some material is a procedural checker.
+pub const SPEC_CHECKER: u32 = 12;
 /// Number of specialization constants.
-pub const SPEC_COUNT: u32 = 11;
+pub const SPEC_COUNT: u32 = 13;
+
+/// `uvec4`s of one material's entry in `BINDING_SURFACES`: diffuse texture (texel offset,
+/// width, height, present), ambient texture (likewise), checker (present, size, world x and
+/// z offsets as float bits), checker colour 0 and colour 1 (rgb as float bits).
+pub const SURFACE_TEXELS_PER_MATERIAL: u32 = 5;
 
 /// Every constant above, as handed to GLSL.
 pub const GLSL_DEFINES: &[(&str, u32)] = &[
@@ -125,6 +147,7 @@ pub const GLSL_DEFINES: &[(&str, u32)] = &[
     ("FRAME_WRITE_BACKGROUND", FRAME_WRITE_BACKGROUND),
     ("FRAME_SHADE_ALL_TILES", FRAME_SHADE_ALL_TILES),
     ("FRAME_MERGE_VISIBILITY", FRAME_MERGE_VISIBILITY),
+    ("SURFACE_TEXELS_PER_MATERIAL", SURFACE_TEXELS_PER_MATERIAL),
 ];
 
 /// Binding numbers and specialization-constant ids, as handed to GLSL layout qualifiers.
@@ -151,6 +174,8 @@ pub const GLSL_LAYOUT_IDS: &[(&str, u32)] = &[
     ("BINDING_ACTIVE_TILES", BINDING_ACTIVE_TILES),
     ("BINDING_RASTER_DISPATCH", BINDING_RASTER_DISPATCH),
     ("BINDING_CLIP_LIST", BINDING_CLIP_LIST),
+    ("BINDING_UVS", BINDING_UVS),
+    ("BINDING_SURFACES", BINDING_SURFACES),
     ("TEXEL_VERTICES_OUT", TEXEL_VERTICES_OUT),
     ("TEXEL_RECORDS", TEXEL_RECORDS),
     ("TEXEL_INDICES", TEXEL_INDICES),
@@ -161,6 +186,9 @@ pub const GLSL_LAYOUT_IDS: &[(&str, u32)] = &[
     ("TEXEL_INSTANCES", TEXEL_INSTANCES),
     ("TEXEL_FLAT_COLORS", TEXEL_FLAT_COLORS),
     ("TEXEL_VERTEX_COLORS", TEXEL_VERTEX_COLORS),
+    ("TEXEL_UVS", TEXEL_UVS),
+    ("TEXEL_SURFACE_TABLE", TEXEL_SURFACE_TABLE),
+    ("TEXEL_TEXTURE_TEXELS", TEXEL_TEXTURE_TEXELS),
     ("SPEC_SHADING_MASK", SPEC_SHADING_MASK),
     ("SPEC_NUM_LIGHTS", SPEC_NUM_LIGHTS),
     ("SPEC_HAS_ATTENUATION", SPEC_HAS_ATTENUATION),
@@ -172,4 +200,6 @@ pub const GLSL_LAYOUT_IDS: &[(&str, u32)] = &[
     ("SPEC_CULL_BACK", SPEC_CULL_BACK),
     ("SPEC_ONE_MATERIAL", SPEC_ONE_MATERIAL),
     ("SPEC_VERTEX_COLORS", SPEC_VERTEX_COLORS),
+    ("SPEC_TEXTURED", SPEC_TEXTURED),
+    ("SPEC_CHECKER", SPEC_CHECKER),
 ];

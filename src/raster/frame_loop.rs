@@ -53,6 +53,8 @@ struct ChunkView<'a> {
     vertices: &'a [GpuVertexIn],
     /// Empty when the scene has no vertex colours.
     vertex_colors: &'a [[f32; 4]],
+    /// Empty when the scene needs no texture coordinates.
+    uvs: &'a [[f32; 2]],
     indices: &'a [u32],
 }
 
@@ -75,6 +77,9 @@ impl FrameBuffers {
         if !chunk.vertex_colors.is_empty() {
             self.vertex_colors
                 .write(bytemuck::cast_slice(chunk.vertex_colors))?;
+        }
+        if !chunk.uvs.is_empty() {
+            self.uvs.write(bytemuck::cast_slice(chunk.uvs))?;
         }
         self.indices.write(bytemuck::cast_slice(chunk.indices))
     }
@@ -323,12 +328,13 @@ pub fn run_frame(
                 triangle_base: 0,
                 vertices: &data.vertices,
                 vertex_colors: &data.vertex_colors,
+                uvs: &data.uvs,
                 indices: &data.indices,
             }]
         } else {
             owned = chunks::split(
                 &data.vertices,
-                &data.vertex_colors,
+                (&data.vertex_colors, &data.uvs),
                 &data.indices,
                 max_triangles,
                 max_vertices,
@@ -339,6 +345,7 @@ pub fn run_frame(
                     triangle_base: c.triangle_base,
                     vertices: &c.vertices,
                     vertex_colors: &c.vertex_colors,
+                    uvs: &c.uvs,
                     indices: &c.indices,
                 })
                 .collect()
@@ -404,6 +411,7 @@ pub fn run_frame(
             upload_seconds,
             readback_seconds,
             gpu_buffer_bytes: buffers.total_bytes(),
+            texture_bytes: data.texture_bytes,
         };
         cache.keep(key, buffers);
         return Ok((frame, stats));

@@ -6,8 +6,9 @@ use super::kernels::SpecValues;
 use super::layout::{GpuFrameParams, GpuInstance, GpuLight, GpuMaterial, GpuVertexIn};
 use crate::error::{Error, Result};
 use crate::frame::RenderOptions;
-use crate::scene::{Interpolation, LightKind, Scene};
+use crate::scene::{Interpolation, LightKind, Scene, Texture};
 use glam::{DMat4, DVec3, Mat4};
+use std::sync::Arc;
 
 /// Which terms and modes a scene uses: everything else is compiled out of the kernels.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -26,6 +27,10 @@ pub struct SceneFeatures {
     pub one_material: bool,
     /// Some mesh has per-vertex colours ([`SceneData::vertex_colors`] holds them).
     pub vertex_colors: bool,
+    /// Some mesh with texture coordinates has a material with a texture.
+    pub textured: bool,
+    /// Some mesh has a checker material.
+    pub checker: bool,
 }
 
 impl SceneFeatures {
@@ -43,6 +48,8 @@ impl SceneFeatures {
             .with(SPEC_CULL_BACK, u32::from(self.cull_back))
             .with(SPEC_ONE_MATERIAL, u32::from(self.one_material))
             .with(SPEC_VERTEX_COLORS, u32::from(self.vertex_colors))
+            .with(SPEC_TEXTURED, u32::from(self.textured))
+            .with(SPEC_CHECKER, u32::from(self.checker))
     }
 }
 
@@ -58,6 +65,14 @@ pub struct SceneData {
     /// One colour (rgb, 1) per vertex of `vertices` when some mesh has vertex colours
     /// (white for the vertices of meshes without), otherwise empty.
     pub vertex_colors: Vec<[f32; 4]>,
+    /// One `(u, v)` per vertex of `vertices` when some textured or checker material is on
+    /// a mesh with texture coordinates (zero for the vertices of meshes without), else empty.
+    pub uvs: Vec<[f32; 2]>,
+    /// The colour-map table and texels of `BINDING_SURFACES` ([`surface_words`]) when the
+    /// scene is textured or has a checker, otherwise empty.
+    pub surfaces: Vec<u32>,
+    /// Bytes of the texture texels in `surfaces` (for `--stats`).
+    pub texture_bytes: u64,
     pub features: SceneFeatures,
 }
 
@@ -115,6 +130,18 @@ impl SceneData {
             .instances
             .iter()
             .any(|i| i.mesh.colors_object.is_some());
+        let maps_of =
+            |i: &crate::scene::MeshInstance| &scene.materials[i.mesh.material as usize].maps;
+        let textured = scene
+            .instances
+            .iter()
+            .any(|i| i.mesh.uvs_object.is_some() && maps_of(i).has_texture());
+        let checker = scene.instances.iter().any(|i| maps_of(i).checker.is_some());
+        let needs_uvs = scene
+            .instances
+            .iter()
+            .any(|i| i.mesh.uvs_object.is_some() && !maps_of(i).is_empty());
+        let mut uvs = Vec::new();
         let mut vertex_colors = Vec::new();
         let camera = &scene.camera;
         let eye = camera.eye_world.as_dvec3();
@@ -137,7 +164,12 @@ impl SceneData {
             instances.push(GpuInstance {
                 object_to_world_rel: mat4_cols(object_to_world_rel),
                 normal_to_world: mat4_cols(normal_to_world),
-                info: [inst.shading.index(), 0, 0, 0],
+                info: [
+                    inst.shading.index(),
+                    u32::from(needs_uvs && inst.mesh.uvs_object.is_some()),
+                    0,
+                    0,
+                ],
             });
             shading_mask |= 1 << inst.shading.index();
             let base = count_u32(vertices.len(), "vertices")?;
@@ -156,6 +188,12 @@ impl SceneData {
                     Some(c) => vertex_colors.extend(c.iter().map(|&c| vec4(c, 1.0))),
                     None => vertex_colors
                         .extend(std::iter::repeat_n([1.0; 4], mesh.positions_object.len())),
+                }
+            }
+            if needs_uvs {
+                match &mesh.uvs_object {
+                    Some(t) => uvs.extend(t.iter().map(|t| t.to_array())),
+                    None => uvs.extend(std::iter::repeat_n([0.0; 2], mesh.positions_object.len())),
                 }
             }
             for tri in &mesh.triangles {
@@ -215,6 +253,13 @@ impl SceneData {
             cull_back: scene.cull_back_faces,
             one_material: scene.materials.len() == 1,
             vertex_colors: has_vertex_colors,
+            textured,
+            checker,
+        };
+        let (surfaces, texture_bytes) = if textured || checker {
+            surface_words(scene, eye)?
+        } else {
+            (Vec::new(), 0)
         };
 
         // The pixel ray, consistent with Camera::view_to_clip (y points down the image).
@@ -258,7 +303,60 @@ impl SceneData {
             lights,
             indices,
             vertex_colors,
+            uvs,
+            surfaces,
+            texture_bytes,
             features,
         })
     }
+}
+
+/// The contents of `BINDING_SURFACES`: per material `SURFACE_TEXELS_PER_MATERIAL` `uvec4`s
+/// (see `constants.rs`), then every distinct texture's texels (`r | g << 8 | b << 16 |
+/// a << 24`, rows from the top), padded to whole `uvec4`s; and the texels' bytes. A
+/// checker's world offsets are the eye's x and z reduced modulo twice the square size, so
+/// camera-relative positions keep the world's parity.
+fn surface_words(scene: &Scene, eye: DVec3) -> Result<(Vec<u32>, u64)> {
+    let per_material = (SURFACE_TEXELS_PER_MATERIAL * 4) as usize;
+    let mut words = vec![0u32; scene.materials.len() * per_material];
+    let mut placed: Vec<(*const Texture, u32)> = Vec::new();
+    let mut texture_bytes = 0u64;
+    let mut place = |words: &mut Vec<u32>, t: &Arc<Texture>| -> Result<[u32; 4]> {
+        let key = Arc::as_ptr(t);
+        let offset = match placed.iter().find(|(p, _)| *p == key) {
+            Some(&(_, offset)) => offset,
+            None => {
+                let offset = count_u32(words.len(), "texture texels")?;
+                words.extend(t.texels.iter().map(|&c| u32::from_le_bytes(c)));
+                texture_bytes += t.bytes();
+                placed.push((key, offset));
+                offset
+            }
+        };
+        Ok([offset, t.width, t.height, 1])
+    };
+    for (m, material) in scene.materials.iter().enumerate() {
+        let base = m * per_material;
+        let maps = &material.maps;
+        let mut entry = [0u32; 20];
+        if let Some(c) = &maps.checker {
+            let period = 2.0 * f64::from(c.size);
+            let offset = |x: f64| (x.rem_euclid(period) as f32).to_bits();
+            entry[8..12].copy_from_slice(&[1, c.size.to_bits(), offset(eye.x), offset(eye.z)]);
+            for (k, colour) in c.colors.iter().enumerate() {
+                let at = 12 + 4 * k;
+                entry[at..at + 3].copy_from_slice(&colour.to_array().map(f32::to_bits));
+            }
+        } else {
+            if let Some(t) = &maps.diffuse {
+                entry[0..4].copy_from_slice(&place(&mut words, t)?);
+            }
+            if let Some(t) = &maps.ambient {
+                entry[4..8].copy_from_slice(&place(&mut words, t)?);
+            }
+        }
+        words[base..base + per_material].copy_from_slice(&entry);
+    }
+    words.resize(words.len().next_multiple_of(4), 0);
+    Ok((words, texture_bytes))
 }

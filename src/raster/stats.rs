@@ -35,6 +35,8 @@ pub struct FrameStats {
     pub readback_seconds: f64,
     /// Bytes of the GPU buffers the (last run of the) frame allocated.
     pub gpu_buffer_bytes: u64,
+    /// Bytes of those buffers that are texture texels (0 without textures).
+    pub texture_bytes: u64,
 }
 
 impl FrameStats {
@@ -91,6 +93,14 @@ impl fmt::Display for FrameStats {
             "tiles: {} of {} touched, {} tile-list entries",
             self.tiles_touched, self.tiles_total, self.tile_list_entries
         )?;
+        if self.texture_bytes > 0 {
+            writeln!(
+                f,
+                "textures: {} bytes ({:.2} MiB) of GPU memory",
+                self.texture_bytes,
+                self.texture_bytes as f64 / (1024.0 * 1024.0)
+            )?;
+        }
         write!(f, "pixels shaded: {}", self.pixels_shaded)?;
         if self.retries > 0 {
             write!(f, "\nretries after growing buffers: {}", self.retries)?;

@@ -21,7 +21,7 @@ use crate::scene::{Mesh, Scene, ShadingModel};
 use crate::{Error, Result};
 use coverage::Setup;
 use geometry::{Vertex, View};
-use glam::{DVec3, DVec4};
+use glam::{DVec2, DVec3, DVec4};
 use rayon::prelude::*;
 
 /// Edge length of the square tiles the pieces are binned into, in pixels.
@@ -61,6 +61,8 @@ struct Triangle {
     material: usize,
     /// The vertex colours, when the mesh has them (Phong interpolates them).
     colours: Option<[DVec3; 3]>,
+    /// The texture coordinates, when the mesh has them.
+    uvs: Option<[DVec2; 3]>,
     lighting: Lighting,
 }
 
@@ -70,7 +72,7 @@ impl Triangle {
         id: u32,
         (material, shading): (usize, ShadingModel),
         v: [Vertex; 3],
-        colours: Option<[DVec3; 3]>,
+        (colours, uvs): (Option<[DVec3; 3]>, Option<[DVec2; 3]>),
     ) -> Self {
         let p_world_rel = v.map(|v| v.p_world_rel);
         let n_world = v.map(|v| v.n_world);
@@ -104,6 +106,7 @@ impl Triangle {
             face_normal,
             material,
             colours,
+            uvs,
             lighting,
         }
     }
@@ -111,9 +114,18 @@ impl Triangle {
     /// The colour `I'` (depth cue applied, not clamped) at weights `b`.
     fn shade(&self, scene: &Scene, b: DVec3) -> DVec3 {
         let mix3 = |a: [DVec3; 3]| b.x * a[0] + b.y * a[1] + b.z * a[2];
+        let material = &scene.materials[self.material];
+        // The texture or checker factors (T_a, T_d) at the point (docs/RULES.md §7a).
+        let maps = (!material.maps.is_empty()).then(|| {
+            let uv = self.uvs.map(|t| b.x * t[0] + b.y * t[1] + b.z * t[2]);
+            let p_world = mix3(self.p_world_rel) + scene.camera.eye_world.as_dvec3();
+            material.maps.factors(uv, p_world)
+        });
+        let t_d = maps.map_or(DVec3::ONE, |m| m.1);
         let i = match self.lighting {
-            Lighting::Flat(colour) => colour,
-            Lighting::Gouraud(colours) => mix3(colours),
+            // Flat and Gouraud: the texel modulates the lit colour.
+            Lighting::Flat(colour) => colour * t_d,
+            Lighting::Gouraud(colours) => mix3(colours) * t_d,
             Lighting::Phong => {
                 let p = mix3(self.p_world_rel);
                 let n = mix3(self.n_world);
@@ -123,7 +135,8 @@ impl Triangle {
                     n.normalize()
                 };
                 let colour = self.colours.map_or(DVec3::ONE, mix3);
-                shade_point_coloured(scene, &scene.materials[self.material], colour, p, n)
+                let (t_a, t_d) = maps.unwrap_or((DVec3::ONE, DVec3::ONE));
+                shading::shade_point_terms(scene, material, (colour * t_a, colour * t_d), p, n)
             }
         };
         let d_v = b.dot(DVec3::from(self.view_depth));
@@ -176,6 +189,15 @@ fn validate_mesh(mesh: &Mesh, material_count: usize) -> Result<()> {
             )));
         }
     }
+    if let Some(uvs) = &mesh.uvs_object {
+        if uvs.len() != vertex_count {
+            return Err(Error::invalid(format!(
+                "mesh '{}': {} texture coordinates for {vertex_count} positions",
+                mesh.name,
+                uvs.len()
+            )));
+        }
+    }
     if let Some(t) = mesh
         .triangles
         .iter()
@@ -224,12 +246,16 @@ fn prepare(scene: &Scene, width: u32, height: u32) -> Result<Prepared> {
                     .colors_object
                     .as_ref()
                     .map(|c| indices.map(|i| c[i as usize].as_dvec3()));
+                let uvs = mesh
+                    .uvs_object
+                    .as_ref()
+                    .map(|t| indices.map(|i| t[i as usize].as_dvec2()));
                 prepared.triangles.push(Triangle::new(
                     scene,
                     id,
                     (mesh.material as usize, instance.shading),
                     v,
-                    colours,
+                    (colours, uvs),
                 ));
                 prepared
                     .pieces

@@ -49,8 +49,20 @@ pub fn shade_point_coloured(
     p_world_rel: DVec3,
     n: DVec3,
 ) -> DVec3 {
-    let ambient = material.ambient.as_dvec3() * colour;
-    let diffuse = material.diffuse.as_dvec3() * colour;
+    shade_point_terms(scene, material, (colour, colour), p_world_rel, n)
+}
+
+/// [`shade_point`] with `k_a O_d` and `k_d O_d` scaled channel-wise by `factor_a` and
+/// `factor_d` (vertex colour times texture or checker, docs/RULES.md §7a).
+pub fn shade_point_terms(
+    scene: &Scene,
+    material: &Material,
+    (factor_a, factor_d): (DVec3, DVec3),
+    p_world_rel: DVec3,
+    n: DVec3,
+) -> DVec3 {
+    let ambient = material.ambient.as_dvec3() * factor_a;
+    let diffuse = material.diffuse.as_dvec3() * factor_d;
     let specular = material.specular.as_dvec3();
     let shininess = f64::from(material.shininess);
     let eye_world = scene.camera.eye_world.as_dvec3();

@@ -4,10 +4,11 @@
 
 use super::formats::{self, Format};
 use super::obj::{load_obj, DEFAULT_MATERIAL_NAME};
-use super::types::{Material, Mesh};
+use super::types::{Material, Mesh, Texture};
 use crate::error::{Error, Result};
 use glam::Mat4;
 use std::path::Path;
+use std::sync::Arc;
 
 /// One mesh of a loaded file, placed by the file's own transform (glTF nodes; identity
 /// for the other formats).
@@ -97,6 +98,28 @@ pub fn load_model(path: &Path, crease_angle_degrees: Option<f32>) -> Result<Load
         Format::Stl => formats::stl::parse_stl(&bytes, &shown)?,
         _ => formats::off::parse_off(&bytes, &shown)?,
     };
+    let mut material = Material::default_named(DEFAULT_MATERIAL_NAME);
+    if let Some(name) = &raw.texture_file {
+        let file = path.parent().unwrap_or(Path::new("")).join(name);
+        if raw.uvs.is_none() {
+            warnings.push(format!(
+                "{shown}: texture '{name}' (TextureFile comment) is not used: the vertices \
+                 have no texture coordinates (per-face ones are not read)"
+            ));
+        } else {
+            match Texture::load(&file) {
+                Ok(t) => {
+                    let t = Some(Arc::new(t));
+                    material.maps.ambient.clone_from(&t);
+                    material.maps.diffuse = t;
+                }
+                Err(e) => warnings.push(format!(
+                    "{shown}: texture '{name}' (TextureFile comment) cannot be used ({e}); \
+                     the material colour is used"
+                )),
+            }
+        }
+    }
     let (mesh, w) = formats::raw::into_mesh(raw, 0, crease_angle_degrees, &shown);
     warnings.extend(w);
     Ok(LoadedModel {
@@ -105,7 +128,7 @@ pub fn load_model(path: &Path, crease_angle_degrees: Option<f32>) -> Result<Load
             mesh,
             object_to_world: Mat4::IDENTITY,
         }],
-        materials: vec![Material::default_named(DEFAULT_MATERIAL_NAME)],
+        materials: vec![material],
         warnings,
     })
 }

@@ -31,8 +31,8 @@ use crate::error::{Error, Result};
 use glam::{Vec2, Vec3};
 use std::cell::RefCell;
 use std::collections::{HashMap, HashSet};
-use std::sync::Arc;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// `diffuse` of an MTL material without `Kd`.
 pub const MTL_DEFAULT_DIFFUSE: Vec3 = Vec3::splat(0.8);
@@ -345,7 +345,10 @@ fn load_maps(
     warnings: &mut Vec<String>,
 ) -> MaterialMaps {
     let mut load = |key: &str, texture: &Option<String>| -> Option<Arc<Texture>> {
-        let name = texture.as_deref().map(str::trim).filter(|t| !t.is_empty())?;
+        let name = texture
+            .as_deref()
+            .map(str::trim)
+            .filter(|t| !t.is_empty())?;
         let mut file = base_dir.join(name);
         if !file.exists() && name.contains('\\') {
             file = base_dir.join(name.replace('\\', "/"));

@@ -27,7 +27,11 @@ pub struct Texture {
 
 impl std::fmt::Debug for Texture {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "Texture({:?}, {}x{})", self.name, self.width, self.height)
+        write!(
+            f,
+            "Texture({:?}, {}x{})",
+            self.name, self.width, self.height
+        )
     }
 }
 
@@ -169,7 +173,8 @@ impl MaterialMaps {
         let Some(uv) = uv else {
             return (DVec3::ONE, DVec3::ONE);
         };
-        let sample = |t: &Option<Arc<Texture>>| t.as_ref().map_or(DVec3::ONE, |t| t.sample_bilinear(uv));
+        let sample =
+            |t: &Option<Arc<Texture>>| t.as_ref().map_or(DVec3::ONE, |t| t.sample_bilinear(uv));
         (sample(&self.ambient), sample(&self.diffuse))
     }
 }
@@ -184,7 +189,12 @@ mod tests {
             "t",
             2,
             2,
-            vec![[255, 0, 0, 255], [0, 255, 0, 255], [0, 0, 255, 255], [255, 255, 255, 255]],
+            vec![
+                [255, 0, 0, 255],
+                [0, 255, 0, 255],
+                [0, 0, 255, 255],
+                [255, 255, 255, 255],
+            ],
         )
         .expect("valid")
     }

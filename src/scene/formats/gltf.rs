@@ -266,7 +266,9 @@ fn image_bytes(
         if uri.starts_with("data:") {
             let (head, payload) = uri.split_once(',').unwrap_or((uri, ""));
             if !head.ends_with(";base64") {
-                return Err(format!("image {index}: only base64 data: URIs are supported"));
+                return Err(format!(
+                    "image {index}: only base64 data: URIs are supported"
+                ));
             }
             let bytes = base64::engine::general_purpose::STANDARD
                 .decode(payload)
@@ -566,6 +568,7 @@ fn read_primitive(
         normals,
         colors,
         uvs,
+        texture_file: None,
         triangles,
     }))
 }

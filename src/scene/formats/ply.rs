@@ -348,6 +348,8 @@ struct VertexLayout {
     position: [usize; 3],
     normal: Option<[usize; 3]>,
     colour: Option<([usize; 3], f64)>,
+    /// Per-vertex texture coordinates (`s t`, `u v` or `texture_u texture_v`).
+    uv: Option<[usize; 2]>,
 }
 
 fn vertex_layout(e: &Element, shown: &str) -> Result<VertexLayout> {
@@ -376,10 +378,18 @@ fn vertex_layout(e: &Element, shown: &str) -> Result<VertexLayout> {
         &["blue", "b", "diffuse_blue"],
     )
     .map(|(i, s)| (i, s.colour_scale()));
+    let uv = match (
+        scalar(&["s", "u", "texture_u"]),
+        scalar(&["t", "v", "texture_v"]),
+    ) {
+        (Some(a), Some(b)) => Some([a.0, b.0]),
+        _ => None,
+    };
     Ok(VertexLayout {
         position,
         normal,
         colour,
+        uv,
     })
 }
 
@@ -455,6 +465,7 @@ pub fn parse_ply(bytes: &[u8], shown: &str) -> Result<(RawMesh, Vec<String>)> {
                     .iter()
                     .chain(layout.normal.iter().flatten())
                     .chain(layout.colour.iter().flat_map(|(c, _)| c.iter()))
+                    .chain(layout.uv.iter().flatten())
                     .copied()
                     .collect();
                 for (i, p) in e.props.iter().enumerate() {
@@ -467,6 +478,7 @@ pub fn parse_ply(bytes: &[u8], shown: &str) -> Result<(RawMesh, Vec<String>)> {
                 mesh.positions.reserve_exact(count);
                 let mut normals = layout.normal.map(|_| Vec::with_capacity(count));
                 let mut colours = layout.colour.map(|_| Vec::with_capacity(count));
+                let mut uvs = layout.uv.map(|_| Vec::with_capacity(count));
                 let mut values = vec![0.0f64; e.props.len()];
                 for v in 0..count {
                     let what = format!("vertex {v}");
@@ -506,9 +518,13 @@ pub fn parse_ply(bytes: &[u8], shown: &str) -> Result<(RawMesh, Vec<String>)> {
                         );
                         c.push(rgb.clamp(Vec3::ZERO, Vec3::ONE));
                     }
+                    if let (Some(t), Some(i)) = (uvs.as_mut(), layout.uv) {
+                        t.push(glam::Vec2::new(values[i[0]] as f32, values[i[1]] as f32));
+                    }
                 }
                 mesh.normals = normals;
                 mesh.colors = colours;
+                mesh.uvs = uvs.filter(|t| t.iter().all(|t| t.is_finite()));
             }
             "face" | "tristrips" => {
                 let strips = e.name == "tristrips";
@@ -620,21 +636,16 @@ pub fn parse_ply(bytes: &[u8], shown: &str) -> Result<(RawMesh, Vec<String>)> {
     }
     if !unused.is_empty() {
         warnings.push(format!(
-            "{shown}: propert(ies) {} read but not used (texture coordinates, per-face colours \
-             and other extra properties are not rendered)",
+            "{shown}: propert(ies) {} read but not used (per-face texture coordinates, \
+             per-face colours and other extra properties are not rendered)",
             unused.join(", ")
         ));
     }
-    let dir = std::path::Path::new(shown).parent();
-    for t in &header.texture_files {
-        let found = dir.is_some_and(|d| d.join(t).is_file());
-        let state = if found {
-            "is read but textures are not yet rendered"
-        } else {
-            "is missing"
-        };
+    // The first TextureFile is the mesh's texture (load.rs reads it); more are not used.
+    mesh.texture_file = header.texture_files.first().cloned();
+    for t in header.texture_files.iter().skip(1) {
         warnings.push(format!(
-            "{shown}: texture '{t}' (TextureFile comment) {state}; the material colour is used"
+            "{shown}: texture '{t}' (a second TextureFile comment) is not used"
         ));
     }
     if let Body::Binary { bytes, pos, .. } = &body {

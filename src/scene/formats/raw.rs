@@ -15,6 +15,9 @@ pub struct RawMesh {
     pub colors: Option<Vec<Vec3>>,
     /// Texture coordinates `(u, v)`, `v` up, one per position when the file has them.
     pub uvs: Option<Vec<Vec2>>,
+    /// The image file the format names for the mesh (PLY `comment TextureFile`), relative
+    /// to the mesh file.
+    pub texture_file: Option<String>,
     pub triangles: Vec<[u32; 3]>,
 }
 

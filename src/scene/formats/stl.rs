@@ -57,6 +57,7 @@ pub fn parse_stl(bytes: &[u8], shown: &str) -> Result<(RawMesh, Vec<String>)> {
         normals: None,
         colors: None,
         uvs: None,
+        texture_file: None,
         triangles,
     };
     Ok((mesh, warnings))
