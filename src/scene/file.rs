@@ -42,6 +42,10 @@
 //! every field is optional and replaces that term; when `diffuse` is given and `ambient`
 //! is not, `ambient` becomes the new `diffuse` (as for MTL files). The analytic shapes
 //! start from [`Material::default_named`] (0.8 grey, specular 0.3, n = 32).
+//! `checker = { size = S, colors = [[r, g, b], [r, g, b]] }` (S > 0) in `material` makes
+//! a procedural checkerboard (docs/RULES.md §7a): `O_d` is `colors[(⌊a/S⌋ + ⌊b/S⌋) mod 2]`
+//! with `(a, b)` the mesh's texture coordinates when it has them, else world `(x, z)`;
+//! `ambient` and `diffuse` then are `k_a` and `k_d` (default 1) and textures are dropped.
 //!
 //! `[[light]]` (optional; without any, [`default_lights`] are used with a warning; write
 //! `light = []` at the top for none): `kind` (`"point"` \| `"directional"`, required),
@@ -60,7 +64,8 @@ use super::load::load_model;
 use super::mesh_scene::{default_lights, DEFAULT_AMBIENT, DEFAULT_BACKGROUND};
 use super::shapes::{plane, uv_sphere};
 use super::types::{
-    Camera, DepthCue, Interpolation, Light, LightKind, Material, MeshInstance, Scene, ShadingModel,
+    Camera, Checker, DepthCue, Interpolation, Light, LightKind, Material, MaterialMaps,
+    MeshInstance, Scene, ShadingModel,
 };
 use crate::error::{Error, Result};
 use glam::{Mat4, Vec3};
@@ -174,6 +179,14 @@ struct MaterialOverride {
     diffuse: Option<[f32; 3]>,
     specular: Option<[f32; 3]>,
     shininess: Option<f32>,
+    checker: Option<CheckerSpec>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CheckerSpec {
+    size: f32,
+    colors: [[f32; 3]; 2],
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
@@ -454,7 +467,18 @@ fn load_mesh_section(
             }
             other => other,
         };
+        let checker = o.checker.as_ref().map(|c| checker(ctx, i, c)).transpose()?;
         for m in &mut mesh_materials {
+            if let Some(c) = checker {
+                // The checker colour is O_d: ambient and diffuse become k_a, k_d (1 unless
+                // given below), and it replaces any texture.
+                m.maps = MaterialMaps {
+                    checker: Some(c),
+                    ..MaterialMaps::default()
+                };
+                m.ambient = Vec3::ONE;
+                m.diffuse = Vec3::ONE;
+            }
             if let Some(d) = diffuse {
                 m.diffuse = d;
                 m.ambient = d;
@@ -482,6 +506,27 @@ fn load_mesh_section(
         });
     }
     Ok(())
+}
+
+/// A `material.checker` table: `size > 0` and finite, non-negative colours.
+fn checker(ctx: &Ctx, i: usize, c: &CheckerSpec) -> Result<Checker> {
+    let (t, idx) = ("mesh", Some(i));
+    let size = ctx.finite(t, idx, "material.checker.size", c.size)?;
+    if size <= 0.0 {
+        return Err(ctx.error(
+            t,
+            idx,
+            "material.checker.size",
+            format!("must be > 0 (got {size})"),
+        ));
+    }
+    Ok(Checker {
+        size,
+        colors: [
+            ctx.colour(t, idx, "material.checker.colors[0]", c.colors[0])?,
+            ctx.colour(t, idx, "material.checker.colors[1]", c.colors[1])?,
+        ],
+    })
 }
 
 /// `translate · rotate_z · rotate_y · rotate_x · scale` of a `[[mesh]]`.
@@ -984,6 +1029,29 @@ crease_angle = 45
             "{SPHERE}[camera]\neye = [0, 0, 5]\ntarget = [0, 0, 0\n"
         ));
         assert!(msg.starts_with("scene.toml:"), "{msg}");
+    }
+
+    #[test]
+    fn checker_material_parses_and_checks_its_size() {
+        let s = parse(&format!(
+            "{SPHERE}[[mesh]]\nplane = {{ size = 4 }}\n\
+             material = {{ checker = {{ size = 0.5, colors = [[1, 0, 0], [0, 0, 1]] }} }}\n"
+        ))
+        .expect("parses");
+        let m = &s.materials[s.instances[1].mesh.material as usize];
+        let c = m.maps.checker.expect("checker");
+        assert_eq!(c.size, 0.5);
+        assert_eq!(c.colors, [Vec3::X, Vec3::Z]);
+        assert_eq!((m.ambient, m.diffuse), (Vec3::ONE, Vec3::ONE));
+        assert!(s.materials[0].maps.checker.is_none());
+        let msg = error(&format!(
+            "{SPHERE}[[mesh]]\nplane = {{}}\n\
+             material = {{ checker = {{ size = 0, colors = [[1, 0, 0], [0, 0, 1]] }} }}\n"
+        ));
+        assert!(
+            msg.contains("mesh[1].material.checker.size must be > 0"),
+            "{msg}"
+        );
     }
 
     #[test]
