@@ -1038,6 +1038,7 @@ crease_angle = 45
              material = {{ checker = {{ size = 0.5, colors = [[1, 0, 0], [0, 0, 1]] }} }}\n"
         ))
         .expect("parses");
+        let s = s.scene;
         let m = &s.materials[s.instances[1].mesh.material as usize];
         let c = m.maps.checker.expect("checker");
         assert_eq!(c.size, 0.5);
