@@ -576,10 +576,9 @@ fn vk_graphics_says_it_has_no_textures() {
         Vec3::new(0.0, 0.0, 3.0),
         Vec3::ZERO,
     );
-    let e = r
-        .render(&s, &RenderOptions::new(16, 16))
-        .err()
-        .expect("an error");
+    let Err(e) = r.render(&s, &RenderOptions::new(16, 16)) else {
+        panic!("vk-graphics rendered a checker scene")
+    };
     assert!(e.to_string().contains("does not render textures"), "{e}");
 }
 
