@@ -57,6 +57,7 @@ fn fixed_camera() -> Camera {
         fov_y_degrees: 60.0,
         near: 1.0,
         far: 100.0,
+        ortho_height: None,
     }
 }
 

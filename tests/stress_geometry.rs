@@ -17,6 +17,7 @@ fn front_camera() -> Camera {
     Camera {
         near: 0.01,
         far: 10.0,
+        ortho_height: None,
         ..camera(Vec3::new(0.0, 0.0, 1.0), Vec3::ZERO, 90.0)
     }
 }
@@ -357,6 +358,7 @@ fn ground_plane_1e7_crossing_the_near_plane() {
     let cam = Camera {
         near: 0.05,
         far: 1e4,
+        ortho_height: None,
         ..camera(Vec3::ZERO, Vec3::new(0.0, -0.2, -1.0), 60.0)
     };
     for shading in [
@@ -389,6 +391,7 @@ fn sphere_scene(offset: Vec3) -> Scene {
         Camera {
             near: 0.5,
             far: 10.0,
+            ortho_height: None,
             ..camera(offset + Vec3::new(0.5, 0.75, 3.0), offset, 45.0)
         },
     );
@@ -434,6 +437,7 @@ fn near_plane_behind_camera_and_eye_plane() {
     let cam = Camera {
         near: 0.1,
         far: 100.0,
+        ortho_height: None,
         ..camera(Vec3::ZERO, Vec3::new(0.0, 0.0, -1.0), 70.0)
     };
     let cases: Vec<(&str, [Vec3; 3], bool)> = vec![
@@ -573,6 +577,7 @@ fn near_1e4_far_1e6() {
     let cam = Camera {
         near: 1e-4,
         far: 1e6,
+        ortho_height: None,
         ..camera(Vec3::ZERO, Vec3::new(0.0, 0.0, -1.0), 60.0)
     };
     let square = |z: f32, s: f32, dx: f32| {

@@ -14,6 +14,7 @@ fn camera_90(eye_z: f32, near: f32, far: f32) -> Camera {
     Camera {
         near,
         far,
+        ortho_height: None,
         ..common::camera(Vec3::new(0.0, 0.0, eye_z), Vec3::ZERO, 90.0)
     }
 }
@@ -189,6 +190,7 @@ fn overlapping_scene(count: usize, size: u32) -> tileshade::Scene {
             fov_y_degrees: 90.0,
             near: 1.0,
             far: 10.0,
+            ortho_height: None,
         },
     )
 }

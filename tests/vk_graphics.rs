@@ -52,6 +52,7 @@ fn scene_with(instances: Vec<MeshInstance>) -> Scene {
             fov_y_degrees: 45.0,
             near: 0.1,
             far: 100.0,
+            ortho_height: None,
         },
         depth_cue: None,
         background: Vec3::new(0.1, 0.2, 0.3),

@@ -53,7 +53,9 @@ struct FrameParams {
     uint shade_end;
     uint frame_flags;
     // The pixel ray in camera-relative world space: forward_world + x_ndc ray_right +
-    // y_ndc ray_down reaches view depth 1; clip_range: near, far.
+    // y_ndc ray_down reaches view depth 1; clip_range: near, far, orthographic (1) or not
+    // (0). Orthographic: the point at view depth d is d forward_world + x_ndc ray_right +
+    // y_ndc ray_down.
     vec4 ray_right;
     vec4 ray_down;
     vec4 clip_range;

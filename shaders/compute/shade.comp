@@ -39,7 +39,19 @@ vec3 pixel_ray(vec3 p_ndc) {
 float view_depth_of(float z) {
     float n = params.clip_range.x;
     float f = params.clip_range.y;
+    if (params.clip_range.z != 0.0) {
+        return n + z * (f - n);   // orthographic: z is linear in view depth
+    }
     return n * f / (f - z * (f - n));
+}
+
+// The camera-relative point of the pixel at the depth-buffer value z.
+vec3 pixel_point(vec3 p_ndc, float z) {
+    if (params.clip_range.z != 0.0) {
+        return view_depth_of(z) * params.forward_world.xyz + p_ndc.x * params.ray_right.xyz
+            + p_ndc.y * params.ray_down.xyz;
+    }
+    return pixel_ray(p_ndc) * view_depth_of(z);
 }
 
 void main() {
@@ -112,7 +124,7 @@ void main() {
             if (reach > 1e4 * max(length(p_world_rel), params.clip_range.x)) {
                 // Vertices far away, point near the eye: the sum above cancelled in f32.
                 // Rebuild the point from the pixel ray and the depth the raster kept.
-                p_world_rel = pixel_ray(p_ndc) * view_depth_of(uintBitsToFloat(key_words.y));
+                p_world_rel = pixel_point(p_ndc, uintBitsToFloat(key_words.y));
             }
             vec3 n = bary.x * v0.normal_world.xyz + bary.y * v1.normal_world.xyz + bary.z * v2.normal_world.xyz;
             float n_len = length(n);

@@ -242,6 +242,7 @@ impl AnalyticScene {
                 fov_y_degrees,
                 near,
                 far,
+                ortho_height: None,
             },
             depth_cue: None,
             background: Vec3::splat(0.12),

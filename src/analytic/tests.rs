@@ -51,6 +51,7 @@ fn sphere_scene(eye_z: f32, specular: f32) -> AnalyticScene {
             fov_y_degrees: 40.0,
             near: 0.5,
             far: 50.0,
+            ortho_height: None,
         },
         depth_cue: None,
         background: Vec3::new(0.1, 0.1, 0.12),

@@ -106,6 +106,12 @@ pub struct RenderArgs {
     #[arg(long, value_name = "DEG", value_parser = parse_fov, allow_hyphen_values = true)]
     pub fov: Option<f32>,
 
+    /// Orthographic projection. For MESH the view-volume height is solved so that the
+    /// model's projected box fills --fill; for a scene file or --eye/--target it is what
+    /// the perspective camera sees at the target's distance, 2 |target − eye| tan(fov/2).
+    #[arg(long)]
+    pub ortho: bool,
+
     /// Ambient intensity I_a, e.g. 0.2,0.2,0.2.
     #[arg(long, value_name = "R,G,B", value_parser = parse_colour, allow_hyphen_values = true)]
     pub ambient: Option<[f32; 3]>,

@@ -46,13 +46,16 @@ fn assemble(args: &RenderArgs) -> Result<Assembled> {
             crease_angle_degrees: args.crease_angle,
             aspect,
             up: args.up,
-            framing: Some(scene::Framing::from_flags(
-                args.fill,
-                args.view,
-                args.azimuth,
-                args.elevation,
-                args.fov,
-            )),
+            framing: Some(scene::Framing {
+                ortho: args.ortho,
+                ..scene::Framing::from_flags(
+                    args.fill,
+                    args.view,
+                    args.azimuth,
+                    args.elevation,
+                    args.fov,
+                )
+            }),
         };
         let (scene, warnings) = scene::load_mesh_scene_with(path, &options)?;
         camera_is_auto = false;
@@ -111,6 +114,9 @@ fn assemble(args: &RenderArgs) -> Result<Assembled> {
     .apply(&mut scene);
     if let Some(fov) = args.fov {
         scene.camera.fov_y_degrees = fov;
+    }
+    if args.ortho && scene.camera.ortho_height.is_none() {
+        scene.camera.ortho_height = Some(scene::framing::matching_ortho_height(&scene.camera));
     }
     scene::validate(&scene)?;
     Ok(Assembled {

@@ -266,9 +266,14 @@ impl SceneData {
         let forward = camera.forward_world();
         let right = forward.cross(camera.up_world).normalize_or_zero();
         let up = right.cross(forward);
-        let tan_half = (camera.fov_y_degrees.to_radians() * 0.5).tan();
-        let ray_right = right * (tan_half * aspect);
-        let ray_down = -up * tan_half;
+        // Perspective: the ray's offsets at view depth 1. Orthographic: the point's offsets
+        // from the view axis at NDC x = 1 and y = 1 (the same at every depth).
+        let half_h = match camera.ortho_height {
+            Some(h) => 0.5 * h,
+            None => (camera.fov_y_degrees.to_radians() * 0.5).tan(),
+        };
+        let ray_right = right * (half_h * aspect);
+        let ray_down = -up * half_h;
         let cue = scene.depth_cue;
         let params = GpuFrameParams {
             world_rel_to_clip: mat4_cols(camera.world_rel_to_clip(aspect)),
@@ -293,7 +298,16 @@ impl SceneData {
             frame_flags: FRAME_WRITE_BACKGROUND,
             ray_right: vec4(ray_right, 0.0),
             ray_down: vec4(ray_down, 0.0),
-            clip_range: [camera.near, camera.far, 0.0, 0.0],
+            clip_range: [
+                camera.near,
+                camera.far,
+                if camera.ortho_height.is_some() {
+                    1.0
+                } else {
+                    0.0
+                },
+                0.0,
+            ],
         };
         Ok(SceneData {
             params,

@@ -30,7 +30,7 @@ fn towards_light(light: &Light, eye_world: DVec3, p: DVec3) -> Option<(DVec3, f6
 /// normal `n`, for `material` under the scene's ambient light and lights:
 ///
 /// ```text
-/// V = normalize(−P);  I = I_a (k_a O_d)
+/// V = normalize(−P) (orthographic: −forward);  I = I_a (k_a O_d)
 /// per light with NL = dot(N, L) > 0:
 ///     R = 2 N NL − L;  RV = max(dot(R, V), 0);  spec = n == 0 ? 1 : RV^n
 ///     I += f_att I_p ((k_d O_d) NL + (k_s O_s) spec)
@@ -67,7 +67,12 @@ pub fn shade_point_terms(
     let shininess = f64::from(material.shininess);
     let eye_world = scene.camera.eye_world.as_dvec3();
 
-    let v = (-p_world_rel).normalize_or_zero();
+    // Towards the viewer: the eye, or along the view axis for an orthographic camera.
+    let v = if scene.camera.ortho_height.is_some() {
+        -scene.camera.forward_world().as_dvec3()
+    } else {
+        (-p_world_rel).normalize_or_zero()
+    };
     let mut i = scene.ambient.as_dvec3() * ambient;
     for light in &scene.lights {
         let Some((l, f_att)) = towards_light(light, eye_world, p_world_rel) else {
@@ -163,6 +168,7 @@ mod tests {
                 fov_y_degrees: 60.0,
                 near: 0.1,
                 far: 100.0,
+                ortho_height: None,
             },
             depth_cue: None,
             background: Vec3::ZERO,

@@ -21,6 +21,7 @@ fn camera() -> Camera {
         fov_y_degrees: 90.0,
         near: 0.5,
         far: 100.0,
+        ortho_height: None,
     }
 }
 

@@ -28,9 +28,18 @@ impl Camera {
 
     /// Projection from view space to Vulkan clip space for an image of `aspect = width/height`:
     /// `0 <= z <= w` inside the near/far range, and clip `y` points down the framebuffer.
+    /// Orthographic (`ortho_height`): `x, y` scaled by `2/(height · aspect)`, `2/height`,
+    /// `z = (d − near)/(far − near)` for view depth `d`, and `w = 1`.
     pub fn view_to_clip(&self, aspect: f32) -> Mat4 {
-        let mut proj =
-            Mat4::perspective_rh(self.fov_y_degrees.to_radians(), aspect, self.near, self.far);
+        let mut proj = match self.ortho_height {
+            Some(h) => {
+                let (half_w, half_h) = (0.5 * h * aspect, 0.5 * h);
+                Mat4::orthographic_rh(-half_w, half_w, -half_h, half_h, self.near, self.far)
+            }
+            None => {
+                Mat4::perspective_rh(self.fov_y_degrees.to_radians(), aspect, self.near, self.far)
+            }
+        };
         proj.y_axis.y = -proj.y_axis.y;
         proj
     }

@@ -73,6 +73,7 @@ pub fn demo_scene() -> Scene {
             fov_y_degrees: 30.0,
             near: 1.0,
             far: 20.0,
+            ortho_height: None,
         },
         depth_cue: None,
         background: Vec3::splat(0.12),

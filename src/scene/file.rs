@@ -21,7 +21,10 @@
 //! aspect, or [`DEFAULT_IMAGE_SIZE`]'s): `eye`, `target` (`[x, y, z]`, required, must
 //! differ), `up` (default `[0, 1, 0]`, not parallel to the view), `fov_y` (vertical
 //! field of view in degrees, in (0, 180), default 40), `near` (> 0) and `far` (> near);
-//! `near` and `far` default to bracketing the scene's bounding sphere.
+//! `near` and `far` default to bracketing the scene's bounding sphere. `projection =
+//! "orthographic"` (default `"perspective"`) makes an orthographic camera whose view
+//! volume is `ortho_height` world units high (> 0; default: the height the perspective
+//! camera sees at the target's distance, `2 |target − eye| tan(fov_y/2)`).
 //!
 //! `[[mesh]]` (one or more), each with exactly one of:
 //! - `path = "file.obj"`: a mesh file (`.obj`, `.ply`, `.stl`, `.off`, `.gltf`, `.glb`;
@@ -121,6 +124,15 @@ struct CameraSection {
     fov_y: Option<f32>,
     near: Option<f32>,
     far: Option<f32>,
+    projection: Option<ProjectionName>,
+    ortho_height: Option<f32>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+enum ProjectionName {
+    Perspective,
+    Orthographic,
 }
 
 #[derive(Debug, Deserialize)]
@@ -690,14 +702,39 @@ fn camera(ctx: &Ctx, c: &CameraSection, bounds: Option<(Vec3, Vec3)>) -> Result<
             format!("must be > camera.near = {near} (got {far})"),
         ));
     }
-    Ok(Camera {
+    let mut camera = Camera {
         eye_world: eye,
         target_world: target,
         up_world: up,
         fov_y_degrees: fov,
         near,
         far,
-    })
+        ortho_height: None,
+    };
+    match (c.projection, c.ortho_height) {
+        (Some(ProjectionName::Orthographic), h) => {
+            let h = h.unwrap_or_else(|| crate::scene::framing::matching_ortho_height(&camera));
+            if !(h.is_finite() && h > 0.0) {
+                return Err(ctx.error(
+                    t,
+                    None,
+                    "ortho_height",
+                    format!("must be finite and > 0 (got {h})"),
+                ));
+            }
+            camera.ortho_height = Some(h);
+        }
+        (_, Some(_)) => {
+            return Err(ctx.error(
+                t,
+                None,
+                "ortho_height",
+                "needs projection = \"orthographic\"",
+            ))
+        }
+        _ => {}
+    }
+    Ok(camera)
 }
 
 fn depth_cue(ctx: &Ctx, d: &DepthCueSection, background: Vec3) -> Result<DepthCue> {
@@ -1029,6 +1066,31 @@ crease_angle = 45
             "{SPHERE}[camera]\neye = [0, 0, 5]\ntarget = [0, 0, 0\n"
         ));
         assert!(msg.starts_with("scene.toml:"), "{msg}");
+    }
+
+    #[test]
+    fn orthographic_camera_keys() {
+        let cam = "[camera]\neye = [0, 0, 5]\ntarget = [0, 0, 0]\nfov_y = 90\n";
+        let s = parse(&format!(
+            "{cam}projection = \"orthographic\"\northo_height = 3\n{SPHERE}"
+        ))
+        .expect("parses");
+        assert_eq!(s.scene.camera.ortho_height, Some(3.0));
+        // Default: what the 90° perspective sees at distance 5, 2 · 5 · tan 45° = 10.
+        let s = parse(&format!("{cam}projection = \"orthographic\"\n{SPHERE}")).expect("parses");
+        assert!((s.scene.camera.ortho_height.expect("ortho") - 10.0).abs() < 1e-5);
+        let msg = error(&format!("{cam}ortho_height = 3\n{SPHERE}"));
+        assert!(
+            msg.contains("camera.ortho_height needs projection"),
+            "{msg}"
+        );
+        let msg = error(&format!(
+            "{cam}projection = \"orthographic\"\northo_height = -1\n{SPHERE}"
+        ));
+        assert!(
+            msg.contains("camera.ortho_height must be finite and > 0"),
+            "{msg}"
+        );
     }
 
     #[test]

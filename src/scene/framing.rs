@@ -69,6 +69,7 @@ pub fn auto_camera(scene_bounds_min: Vec3, scene_bounds_max: Vec3, aspect: f32) 
         fov_y_degrees: AUTO_FOV_Y_DEGREES,
         near,
         far,
+        ortho_height: None,
     }
 }
 
@@ -191,6 +192,8 @@ pub struct Framing {
     pub elevation_degrees: f32,
     /// Vertical field of view, degrees.
     pub fov_y_degrees: f32,
+    /// An orthographic camera whose view-volume height makes the box fill `fill`.
+    pub ortho: bool,
 }
 
 impl Default for Framing {
@@ -200,6 +203,7 @@ impl Default for Framing {
             azimuth_degrees: DEFAULT_AZIMUTH_DEGREES,
             elevation_degrees: DEFAULT_ELEVATION_DEGREES,
             fov_y_degrees: AUTO_FOV_Y_DEGREES,
+            ortho: false,
         }
     }
 }
@@ -223,6 +227,7 @@ impl Framing {
             azimuth_degrees: azimuth.unwrap_or(az),
             elevation_degrees: elevation.unwrap_or(el),
             fov_y_degrees: fov_y_degrees.unwrap_or(d.fov_y_degrees),
+            ortho: d.ortho,
         }
     }
 }
@@ -312,6 +317,16 @@ pub fn frame_camera(instances: &[MeshInstance], aspect: f32, framing: &Framing) 
     let right = forward.cross(up_hint).normalize();
     let up = right.cross(forward);
     let uvw = frame_coordinates(&points, centre, right, up, to_eye);
+    if framing.ortho {
+        return Some(ortho_camera(
+            &uvw,
+            (centre, right, up, to_eye),
+            up_hint,
+            radius,
+            (aspect, fill),
+            fov,
+        ));
+    }
     let t_y = (fov * 0.5).to_radians().tan();
     let t = (t_y * aspect, t_y);
     let w_max = uvw.iter().map(|p| p.z).fold(f32::MIN, f32::max);
@@ -365,7 +380,54 @@ pub fn frame_camera(instances: &[MeshInstance], aspect: f32, framing: &Framing) 
         fov_y_degrees: fov,
         near,
         far,
+        ortho_height: None,
     })
+}
+
+/// The orthographic camera of [`frame_camera`]: the target at the centre of the points'
+/// box in the image plane, the view-volume height `2 max(h_y, h_x / aspect) / fill` for
+/// the box's half-extents `h_x`, `h_y` (so it fills `fill` of the limiting dimension
+/// exactly), the eye `radius` in front of the nearest point.
+fn ortho_camera(
+    uvw: &[Vec3],
+    (centre, right, up, to_eye): (Vec3, Vec3, Vec3, Vec3),
+    up_hint: Vec3,
+    radius: f32,
+    (aspect, fill): (f32, f32),
+    fov_y_degrees: f32,
+) -> Camera {
+    let [u0, u1, v0, v1, w_max] = uvw.iter().fold(
+        [f32::MAX, f32::MIN, f32::MAX, f32::MIN, f32::MIN],
+        |[a, b, c, d, e], p| [a.min(p.x), b.max(p.x), c.min(p.y), d.max(p.y), e.max(p.z)],
+    );
+    let (half_x, half_y) = (0.5 * (u1 - u0), 0.5 * (v1 - v0));
+    let mut height = 2.0 * half_y.max(half_x / aspect) / fill;
+    if !(height.is_finite() && height > 0.0) {
+        height = 2.0 * radius;
+    }
+    let d = w_max + radius;
+    let target = centre + right * (0.5 * (u0 + u1)) + up * (0.5 * (v0 + v1));
+    let eye = target + to_eye * d;
+    let (min_depth, max_depth) = uvw.iter().fold((f32::MAX, f32::MIN), |(lo, hi), p| {
+        (lo.min(d - p.z), hi.max(d - p.z))
+    });
+    let (near, far) = clip_planes(min_depth, max_depth + radius * 1e-3);
+    Camera {
+        eye_world: eye,
+        target_world: target,
+        up_world: up_hint,
+        fov_y_degrees,
+        near,
+        far,
+        ortho_height: Some(height),
+    }
+}
+
+/// The orthographic height that shows the plane through `camera.target_world` (normal to
+/// the view) as the perspective camera does: `2 |target − eye| tan(fov/2)`.
+pub fn matching_ortho_height(camera: &Camera) -> f32 {
+    2.0 * (camera.target_world - camera.eye_world).length()
+        * (camera.fov_y_degrees.to_radians() * 0.5).tan()
 }
 
 #[cfg(test)]

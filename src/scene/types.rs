@@ -133,7 +133,7 @@ impl Light {
     }
 }
 
-/// A pinhole camera.
+/// A pinhole camera, or an orthographic one when `ortho_height` is set.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Camera {
     pub eye_world: Vec3,
@@ -145,6 +145,10 @@ pub struct Camera {
     pub near: f32,
     /// View-space distance of the far plane (> near).
     pub far: f32,
+    /// Orthographic projection (docs/RULES.md §1): the world-space height of the view
+    /// volume (> 0; its width is `height · W/H`); `None` for the perspective of
+    /// `fov_y_degrees`, which is then unused.
+    pub ortho_height: Option<f32>,
 }
 
 /// Atmospheric depth cue: `I' = s_o I + (1 - s_o) I_dc`.

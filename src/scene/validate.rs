@@ -25,6 +25,13 @@ pub fn validate(scene: &Scene) -> Result<()> {
             c.fov_y_degrees
         ));
     }
+    if let Some(h) = c.ortho_height {
+        if !(h > 0.0 && h.is_finite()) {
+            return bad(format!(
+                "camera.ortho_height must be finite and > 0 (got {h})"
+            ));
+        }
+    }
     if !(c.near > 0.0 && c.near.is_finite()) {
         return bad(format!("camera.near must be > 0 (got {})", c.near));
     }

@@ -160,6 +160,7 @@ pub fn camera(eye: Vec3, target: Vec3, fov_y_degrees: f32) -> Camera {
         fov_y_degrees,
         near: 0.1,
         far: 100.0,
+        ortho_height: None,
     }
 }
 
