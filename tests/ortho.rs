@@ -173,7 +173,10 @@ fn highlight_uses_the_view_direction_and_is_uniform() {
     for p in [(0, 0), (24, 24), (47, 10), (5, 40)] {
         let got = v.rgb8(p.0, p.1);
         for k in 0..3 {
-            assert!(got[k].abs_diff(quantize(want[k])) <= 1, "vk-graphics {p:?}: {got:?}");
+            assert!(
+                got[k].abs_diff(quantize(want[k])) <= 1,
+                "vk-graphics {p:?}: {got:?}"
+            );
         }
     }
 }

@@ -702,3 +702,65 @@ fn stats_count_texture_bytes() {
     assert_eq!(detail.texture_bytes, 64);
     assert!(detail.to_string().contains("textures: 64 bytes"));
 }
+
+/// A PLY with per-vertex `s t` and a `TextureFile` comment, and an OBJ with separate
+/// `map_Kd` (PNG) and `map_Ka` (JPEG) maps, load their textures.
+#[test]
+fn ply_texture_file_and_obj_ambient_map_load() {
+    let dir = std::env::temp_dir().join(format!("tileshade-texload-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let png = image::RgbaImage::from_fn(2, 2, |x, y| {
+        image::Rgba([(x * 200) as u8, (y * 200) as u8, 50, 255])
+    });
+    png.save(dir.join("t 1.png")).expect("png");
+    image::RgbImage::from_pixel(8, 4, image::Rgb([10, 120, 240]))
+        .save(dir.join("a.jpg"))
+        .expect("jpeg");
+    std::fs::write(
+        dir.join("q.ply"),
+        "ply\nformat ascii 1.0\ncomment TextureFile t 1.png\nelement vertex 3\nproperty float x\n\
+         property float y\nproperty float z\nproperty float s\nproperty float t\nelement face 1\n\
+         property list uchar int vertex_indices\nend_header\n0 0 0 0 0\n1 0 0 1 0\n0 1 0 0 1\n3 0 1 2\n",
+    )
+    .expect("ply");
+    let model = tileshade::scene::load_model(&dir.join("q.ply"), None).expect("ply loads");
+    let t = model.materials[0]
+        .maps
+        .diffuse
+        .as_ref()
+        .expect("TextureFile read");
+    assert_eq!(
+        (t.width, t.height, t.texels[3]),
+        (2, 2, [200, 200, 50, 255])
+    );
+    assert_eq!(
+        model.parts[0].mesh.uvs_object.as_deref(),
+        Some(&[Vec2::ZERO, Vec2::X, Vec2::Y][..])
+    );
+    std::fs::write(
+        dir.join("m.mtl"),
+        "newmtl m\nKd 1 1 1\nKa 1 1 1\nmap_Kd t 1.png\nmap_Ka a.jpg\n",
+    )
+    .expect("mtl");
+    std::fs::write(
+        dir.join("q.obj"),
+        "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nusemtl m\nf 1/1 2/2 3/3\n",
+    )
+    .expect("obj");
+    let obj = tileshade::scene::load_obj(&dir.join("q.obj"), None).expect("obj loads");
+    let maps = &obj.materials[0].maps;
+    assert_eq!(
+        maps.diffuse.as_ref().map(|t| (t.width, t.height)),
+        Some((2, 2))
+    );
+    let ambient = maps.ambient.as_ref().expect("map_Ka");
+    assert_eq!((ambient.width, ambient.height), (8, 4));
+    // JPEG is lossy: a flat colour comes back within a few levels.
+    let c = ambient.texels[0];
+    assert!(
+        c[0].abs_diff(10) <= 4 && c[1].abs_diff(120) <= 4 && c[2].abs_diff(240) <= 4,
+        "{c:?}"
+    );
+    assert!(obj.warnings.is_empty(), "{:?}", obj.warnings);
+    std::fs::remove_dir_all(&dir).ok();
+}
