@@ -764,3 +764,49 @@ fn ply_texture_file_and_obj_ambient_map_load() {
     assert!(obj.warnings.is_empty(), "{:?}", obj.warnings);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A textured, checkered scene rendered in chunks of triangles gives the same bytes as in
+/// one piece (each chunk carries its vertices' UVs).
+#[test]
+fn textured_scene_in_chunks_is_the_same_image() {
+    let mut r = gpu_or_skip!();
+    let t = four_by_four();
+    let mut sphere = tileshade::scene::shapes::uv_sphere(1.0, 24, 12);
+    sphere.uvs_object = Some(
+        sphere
+            .positions_object
+            .iter()
+            .map(|p| Vec2::new(p.x.atan2(p.z) / std::f32::consts::TAU * 3.0, p.y * 2.0))
+            .collect(),
+    );
+    let mut floor = tileshade::scene::shapes::plane(6.0);
+    floor.material = 1;
+    let mut s = ambient_only(
+        textured(&t),
+        vec![sphere],
+        ShadingModel::Phong,
+        Vec3::new(0.5, 1.5, 4.0),
+        Vec3::ZERO,
+    );
+    let mut checker = material(Vec3::ONE, Vec3::ZERO, Vec3::ZERO, 1.0);
+    checker.maps = checker_maps(0.5);
+    s.materials.push(checker);
+    s.instances.push(tileshade::MeshInstance {
+        mesh: floor,
+        object_to_world: glam::Mat4::from_translation(Vec3::new(0.0, -1.0, 0.0)),
+        shading: ShadingModel::Gouraud,
+    });
+    let o = RenderOptions::new(80, 60);
+    r.set_max_chunk_triangles(None);
+    let whole = render(&mut r, &s, &o);
+    r.set_max_chunk_triangles(Some(50));
+    let (chunked, stats) = r.render(&s, &o).expect("chunked render");
+    r.set_max_chunk_triangles(None);
+    assert!(stats.chunks > 5, "{} chunks", stats.chunks);
+    assert_eq!(whole.rgba8, chunked.rgba8);
+    let distinct: std::collections::HashSet<[u8; 3]> = (0..60)
+        .flat_map(|y| (0..80).map(move |x| (x, y)))
+        .map(|(x, y)| whole.rgb8(x, y))
+        .collect();
+    assert!(distinct.len() > 100, "{} colours", distinct.len());
+}

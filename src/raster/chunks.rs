@@ -97,8 +97,9 @@ mod tests {
         // A strip: triangle t uses vertices t, t+1, t+2 (shared between neighbours).
         let indices: Vec<u32> = (0..48u32).flat_map(|t| [t, t + 1, t + 2]).collect();
         let colours: Vec<[f32; 4]> = (0..50).map(|i| [i as f32, 0.5, 0.25, 1.0]).collect();
+        let uvs: Vec<[f32; 2]> = (0..50).map(|i| [i as f32 * 0.1, 1.0 - i as f32]).collect();
         for (max_t, max_v) in [(7, 1000), (1000, 10), (5, 6), (1, 3), (1000, 1000)] {
-            let chunks = split(&vertices, (&colours, &[]), &indices, max_t, max_v);
+            let chunks = split(&vertices, (&colours, &uvs), &indices, max_t, max_v);
             let mut next = 0u32;
             for c in &chunks {
                 assert_eq!(c.triangle_base, next);
@@ -115,6 +116,10 @@ mod tests {
                             c.vertex_colors[corners[j] as usize],
                             colours[indices[global + j] as usize]
                         );
+                        assert_eq!(
+                            c.uvs[corners[j] as usize],
+                            uvs[indices[global + j] as usize]
+                        );
                     }
                 }
                 next += (c.indices.len() / 3) as u32;
@@ -124,7 +129,9 @@ mod tests {
         assert_eq!(split(&vertices, (&[], &[]), &indices, 1000, 1000).len(), 1);
         let uncoloured = split(&vertices, (&[], &[]), &indices, 7, 1000);
         assert_eq!(uncoloured.len(), 7);
-        assert!(uncoloured.iter().all(|c| c.vertex_colors.is_empty()));
+        assert!(uncoloured
+            .iter()
+            .all(|c| c.vertex_colors.is_empty() && c.uvs.is_empty()));
     }
 
     #[test]
