@@ -15,7 +15,7 @@ vec3 illuminate_terms(vec3 p_world_rel, vec3 n_world, uint material_index, vec3 
         m.diffuse.xyz *= factor_d;
     }
     // Towards the viewer: the eye, or along the view axis for an orthographic camera.
-    vec3 v = (params.clip_range.z != 0.0) ? -params.forward_world.xyz : normalize(-p_world_rel);
+    vec3 v = ORTHOGRAPHIC ? -params.forward_world.xyz : normalize(-p_world_rel);
     vec3 intensity = params.ambient.xyz * m.ambient.xyz;
     for (uint i = 0u; i < NUM_LIGHTS; i++) {
         Light light = lights[i];

@@ -22,6 +22,8 @@ layout(constant_id = SPEC_VERTEX_COLORS) const bool VERTEX_COLORS = false;
 // material. Off: shade never reads the UV or surface bindings.
 layout(constant_id = SPEC_TEXTURED) const bool TEXTURED = false;
 layout(constant_id = SPEC_CHECKER) const bool CHECKER = false;
+// Orthographic camera: V = -forward in the lighting, the depth buffer is linear in view depth.
+layout(constant_id = SPEC_ORTHOGRAPHIC) const bool ORTHOGRAPHIC = false;
 
 const uint SHADING_FLAT = 0u;
 const uint SHADING_GOURAUD = 1u;
@@ -53,8 +55,8 @@ struct FrameParams {
     uint shade_end;
     uint frame_flags;
     // The pixel ray in camera-relative world space: forward_world + x_ndc ray_right +
-    // y_ndc ray_down reaches view depth 1; clip_range: near, far, orthographic (1) or not
-    // (0). Orthographic: the point at view depth d is d forward_world + x_ndc ray_right +
+    // y_ndc ray_down reaches view depth 1; clip_range: near, far (z, w unused). With
+    // ORTHOGRAPHIC the point at view depth d is d forward_world + x_ndc ray_right +
     // y_ndc ray_down.
     vec4 ray_right;
     vec4 ray_down;

@@ -39,15 +39,15 @@ vec3 pixel_ray(vec3 p_ndc) {
 float view_depth_of(float z) {
     float n = params.clip_range.x;
     float f = params.clip_range.y;
-    if (params.clip_range.z != 0.0) {
-        return n + z * (f - n);   // orthographic: z is linear in view depth
+    if (ORTHOGRAPHIC) {
+        return n + z * (f - n);   // z is linear in view depth
     }
     return n * f / (f - z * (f - n));
 }
 
 // The camera-relative point of the pixel at the depth-buffer value z.
 vec3 pixel_point(vec3 p_ndc, float z) {
-    if (params.clip_range.z != 0.0) {
+    if (ORTHOGRAPHIC) {
         return view_depth_of(z) * params.forward_world.xyz + p_ndc.x * params.ray_right.xyz
             + p_ndc.y * params.ray_down.xyz;
     }

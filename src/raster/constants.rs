@@ -118,8 +118,10 @@ pub const SPEC_VERTEX_COLORS: u32 = 10;
 pub const SPEC_TEXTURED: u32 = 11;
 /// Some material is a procedural checker.
 pub const SPEC_CHECKER: u32 = 12;
+/// The camera is orthographic (`Camera::ortho_height`).
+pub const SPEC_ORTHOGRAPHIC: u32 = 13;
 /// Number of specialization constants.
-pub const SPEC_COUNT: u32 = 13;
+pub const SPEC_COUNT: u32 = 14;
 
 /// `uvec4`s of one material's entry in `BINDING_SURFACES`: diffuse texture (texel offset,
 /// width, height, present), ambient texture (likewise), checker (present, size, world x and
@@ -202,4 +204,5 @@ pub const GLSL_LAYOUT_IDS: &[(&str, u32)] = &[
     ("SPEC_VERTEX_COLORS", SPEC_VERTEX_COLORS),
     ("SPEC_TEXTURED", SPEC_TEXTURED),
     ("SPEC_CHECKER", SPEC_CHECKER),
+    ("SPEC_ORTHOGRAPHIC", SPEC_ORTHOGRAPHIC),
 ];

@@ -49,6 +49,7 @@ impl KernelId {
                 | SPEC_HAS_SPECULAR
                 | SPEC_ONE_MATERIAL
                 | SPEC_VERTEX_COLORS
+                | SPEC_ORTHOGRAPHIC
         );
         match self {
             KernelId::Vertex => lighting,

@@ -31,6 +31,8 @@ pub struct SceneFeatures {
     pub textured: bool,
     /// Some mesh has a checker material.
     pub checker: bool,
+    /// The camera is orthographic.
+    pub orthographic: bool,
 }
 
 impl SceneFeatures {
@@ -50,6 +52,7 @@ impl SceneFeatures {
             .with(SPEC_VERTEX_COLORS, u32::from(self.vertex_colors))
             .with(SPEC_TEXTURED, u32::from(self.textured))
             .with(SPEC_CHECKER, u32::from(self.checker))
+            .with(SPEC_ORTHOGRAPHIC, u32::from(self.orthographic))
     }
 }
 
@@ -255,6 +258,7 @@ impl SceneData {
             vertex_colors: has_vertex_colors,
             textured,
             checker,
+            orthographic: camera.ortho_height.is_some(),
         };
         let (surfaces, texture_bytes) = if textured || checker {
             surface_words(scene, eye)?
