@@ -57,6 +57,7 @@ fn fixed_camera() -> Camera {
         fov_y_degrees: 60.0,
         near: 1.0,
         far: 100.0,
+        ortho_height: None,
     }
 }
 
@@ -162,6 +163,7 @@ fn build_scene(case: &Case) -> Scene {
         material: 0,
         colors_object: None,
         polygons: None,
+        uvs_object: None,
     };
     let mut s = scene(
         vec![instance(mesh, ShadingModel::Flat)],

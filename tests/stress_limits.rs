@@ -14,6 +14,7 @@ fn camera_90(eye_z: f32, near: f32, far: f32) -> Camera {
     Camera {
         near,
         far,
+        ortho_height: None,
         ..common::camera(Vec3::new(0.0, 0.0, eye_z), Vec3::ZERO, 90.0)
     }
 }
@@ -57,6 +58,7 @@ fn grid_mesh(quads: u32, lo: f32, hi: f32) -> tileshade::Mesh {
         material: 0,
         colors_object: None,
         polygons: None,
+        uvs_object: None,
     }
 }
 
@@ -189,6 +191,7 @@ fn overlapping_scene(count: usize, size: u32) -> tileshade::Scene {
             fov_y_degrees: 90.0,
             near: 1.0,
             far: 10.0,
+            ortho_height: None,
         },
     )
 }

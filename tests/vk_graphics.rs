@@ -19,6 +19,7 @@ fn material() -> Material {
         diffuse: Vec3::new(0.8, 0.3, 0.2),
         specular: Vec3::splat(0.5),
         shininess: 20.0,
+        maps: Default::default(),
     }
 }
 
@@ -51,6 +52,7 @@ fn scene_with(instances: Vec<MeshInstance>) -> Scene {
             fov_y_degrees: 45.0,
             near: 0.1,
             far: 100.0,
+            ortho_height: None,
         },
         depth_cue: None,
         background: Vec3::new(0.1, 0.2, 0.3),
@@ -76,6 +78,7 @@ fn triangle_mesh(corners: [Vec3; 3]) -> Mesh {
         material: 0,
         colors_object: None,
         polygons: None,
+        uvs_object: None,
     }
 }
 

@@ -57,6 +57,9 @@ layout(binding = TEXEL_POLYGONS) uniform usamplerBuffer polygon_texels;   // see
 layout(constant_id = SPEC_POLYGON_FLAT) const bool POLYGON_FLAT = false;
 layout(constant_id = SPEC_SCANLINE) const bool SCANLINE = false;
 
+layout(binding = TEXEL_UVS) uniform samplerBuffer uv_texels;                     // (u, v) a vertex
+layout(binding = TEXEL_SURFACE_TABLE) uniform usamplerBuffer surface_table_texels;   // SURFACE_TEXELS_PER_MATERIAL a material
+layout(binding = TEXEL_TEXTURE_TEXELS) uniform usamplerBuffer texture_texels;     // RGBA8 texels
 
 VertexOut load_vertex_out(uint i) {
     int t = int(4u * i);

@@ -3,7 +3,7 @@
 // y), the crossings paired left to right (even–odd), and the span holding the pixel centre;
 // attributes along the two edges, then along the span — over w and 1/w when
 // perspective-correct, directly when AFFINE. Coverage and visibility stay the triangles'.
-// Included by shade.comp after its helpers (pixel_ray, view_depth_of).
+// Included by shade.comp after its helpers (pixel_point, view_depth_of).
 
 bool finite_clip(vec4 c) {
     return !any(isnan(c)) && !any(isinf(c)) && c.w > 0.0;
@@ -106,7 +106,7 @@ void scanline_shade(uint tri, vec3 p_ndc, uint model, float depth, inout vec3 in
     float reach = max(max(length(v0.world_rel.xyz), length(v1.world_rel.xyz)),
         max(length(v2.world_rel.xyz), length(v3.world_rel.xyz)));
     if (reach > 1e4 * max(length(p_world_rel), params.clip_range.x)) {
-        p_world_rel = pixel_ray(p_ndc) * view_depth_of(depth);   // as shade.comp does
+        p_world_rel = pixel_point(p_ndc, depth);   // as shade.comp does
     }
     vec3 n = w.x * v0.normal_world.xyz + w.y * v1.normal_world.xyz + w.z * v2.normal_world.xyz
         + w.w * v3.normal_world.xyz;

@@ -98,6 +98,7 @@ fn torus(centre: DVec3, major: f64, minor: f64, nu: u32, nv: u32) -> Mesh {
         material: 0,
         colors_object: None,
         polygons: None,
+        uvs_object: None,
     }
 }
 
@@ -124,5 +125,6 @@ fn plane_grid(point: DVec3, normal: Vec3, h: f64, n: u32) -> Mesh {
         material: 0,
         colors_object: None,
         polygons: None,
+        uvs_object: None,
     }
 }

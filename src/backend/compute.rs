@@ -102,17 +102,20 @@ impl Backend for ComputeBackend {
             }
         };
         for (index, camera) in cameras.iter().enumerate() {
-            data.set_camera(scene, camera, options);
             let seen = self.ctx.validation_messages().len();
-            let result = run_frame(
-                &self.ctx,
-                &mut self.kernels,
-                &data,
-                options,
-                self.max_chunk_triangles,
-                &mut self.buffers,
-            )
-            .map(|(frame, stats)| (frame, common_stats(stats)));
+            let result = data
+                .set_camera(scene, camera, options)
+                .and_then(|()| {
+                    run_frame(
+                        &self.ctx,
+                        &mut self.kernels,
+                        &data,
+                        options,
+                        self.max_chunk_triangles,
+                        &mut self.buffers,
+                    )
+                })
+                .map(|(frame, stats)| (frame, common_stats(stats)));
             let validation = self.ctx.validation_messages().split_off(seen);
             sink(ViewOutcome {
                 index,

@@ -94,6 +94,13 @@ impl VkGraphicsBackend {
                  use the compute or reference backend, or smooth shading in triangles mode",
             ));
         }
+        if data.features.textured || data.features.checker {
+            // A documented limitation (README): the graphics baseline has no colour maps.
+            return Err(Error::invalid(
+                "the vk-graphics backend does not render textures or checker materials; \
+                 use --backend compute or --backend reference",
+            ));
+        }
         let ctx = &self.ctx;
         let params = Buffer::checked_with_data(ctx, "the frame parameters", &[data.params])?;
         let vertices = Buffer::checked_with_data(ctx, "the vertices", &data.vertices)?;

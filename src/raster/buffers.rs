@@ -33,6 +33,8 @@ pub(super) struct BufferKey {
     vertex_colors: bool,
     /// `TEXEL_POLYGONS` words (0: the placeholder).
     polygon_words: u32,
+    uvs: bool,
+    surface_words: usize,
 }
 
 impl BufferKey {
@@ -75,6 +77,8 @@ impl BufferKey {
             count_coverage: options.count_coverage,
             vertex_colors: data.features.vertex_colors,
             polygon_words: u32::try_from(data.polygons.len()).unwrap_or(u32::MAX),
+            uvs: !data.uvs.is_empty(),
+            surface_words: data.surfaces.len(),
         }
     }
 }
@@ -104,6 +108,11 @@ impl BufferCache {
                     .materials
                     .write(bytemuck::cast_slice(&data.materials))?;
                 buffers.lights.write(bytemuck::cast_slice(&data.lights))?;
+                if !data.surfaces.is_empty() {
+                    buffers
+                        .surfaces
+                        .write(bytemuck::cast_slice(&data.surfaces))?;
+                }
                 Ok((kept, buffers))
             }
             _ => Ok((wanted, FrameBuffers::allocate(ctx, data, p, options)?)),
@@ -146,6 +155,11 @@ pub(super) struct FrameBuffers {
     /// The [`SceneData::geometry_id`] whose vertices, indices and vertex colours the
     /// upload buffers hold in full (a one-chunk frame wrote them); `None` when unknown.
     pub resident_geometry: Option<u64>,
+    /// One vec2 a vertex when the scene's colour maps need texture coordinates, else a
+    /// placeholder.
+    pub uvs: Buffer,
+    /// The colour-map table and texture texels, else a placeholder.
+    pub surfaces: Buffer,
 }
 
 impl FrameBuffers {
@@ -263,6 +277,21 @@ impl FrameBuffers {
                 bytes(u64::from(p.num_triangles), 4),
             )?,
             resident_geometry: None,
+            uvs: if data.uvs.is_empty() {
+                device_only("the texture coordinates (none)", 16)?
+            } else {
+                Buffer::checked(
+                    ctx,
+                    "the texture coordinates",
+                    bytes(u64::from(p.num_vertices), 8),
+                    MemoryUse::Upload,
+                )?
+            },
+            surfaces: if data.surfaces.is_empty() {
+                device_only("the textures (none)", 16)?
+            } else {
+                Buffer::checked_with_data(ctx, "the textures", &data.surfaces)?
+            },
         })
     }
 
@@ -291,6 +320,8 @@ impl FrameBuffers {
         all[BINDING_ACTIVE_TILES as usize] = &self.active_tiles;
         all[BINDING_RASTER_DISPATCH as usize] = &self.raster_dispatch;
         all[BINDING_CLIP_LIST as usize] = &self.clip_list;
+        all[BINDING_UVS as usize] = &self.uvs;
+        all[BINDING_SURFACES as usize] = &self.surfaces;
         all
     }
 
@@ -332,6 +363,9 @@ impl FrameBuffers {
                 TexelFormat::Rgba32Float,
             ),
             view(TEXEL_POLYGONS, &self.polygons, TexelFormat::R32Uint),
+            view(TEXEL_UVS, &self.uvs, TexelFormat::Rg32Float),
+            view(TEXEL_SURFACE_TABLE, &self.surfaces, TexelFormat::Rgba32Uint),
+            view(TEXEL_TEXTURE_TEXELS, &self.surfaces, TexelFormat::R32Uint),
         ];
         debug_assert!(views
             .iter()

@@ -14,6 +14,8 @@ pub struct Chunk {
     pub indices: Vec<u32>,
     /// The colours of `vertices` when the scene has vertex colours, otherwise empty.
     pub vertex_colors: Vec<[f32; 4]>,
+    /// The texture coordinates of `vertices` when the scene needs them, otherwise empty.
+    pub uvs: Vec<[f32; 2]>,
     /// The chunk's `TEXEL_POLYGONS` words (indices into `vertices`) when the scene has
     /// them, otherwise empty.
     pub polygons: Vec<u32>,
@@ -38,6 +40,7 @@ impl Filling {
                 vertices: Vec::new(),
                 indices: Vec::new(),
                 vertex_colors: Vec::new(),
+                uvs: Vec::new(),
                 polygons: Vec::new(),
             },
             local: HashMap::new(),
@@ -51,13 +54,16 @@ impl Filling {
         &mut self,
         v: u32,
         vertices: &[GpuVertexIn],
-        vertex_colors: &[[f32; 4]],
+        (vertex_colors, uvs): (&[[f32; 4]], &[[f32; 2]]),
     ) -> u32 {
         let chunk = &mut self.chunk;
         *self.local.entry(v).or_insert_with(|| {
             chunk.vertices.push(vertices[v as usize]);
             if let Some(c) = vertex_colors.get(v as usize) {
                 chunk.vertex_colors.push(*c);
+            }
+            if let Some(t) = uvs.get(v as usize) {
+                chunk.uvs.push(*t);
             }
             (chunk.vertices.len() - 1) as u32
         })
@@ -74,12 +80,13 @@ impl Filling {
 
 /// Splits `indices` (three per triangle into `vertices`) into chunks of at most
 /// `max_triangles` triangles and `max_vertices` distinct vertices, in triangle order.
-/// `vertex_colors` is empty or one per vertex; each chunk gets the colours of its vertices.
+/// `vertex_colors` and `uvs` are empty or one per vertex; each chunk gets those of its
+/// vertices.
 /// `polygons` is empty or the scene's `TEXEL_POLYGONS` words; a chunk then holds every
 /// corner of its triangles' polygons and its own words.
 pub fn split(
     vertices: &[GpuVertexIn],
-    vertex_colors: &[[f32; 4]],
+    (vertex_colors, uvs): (&[[f32; 4]], &[[f32; 2]]),
     indices: &[u32],
     polygons: &[u32],
     max_triangles: u32,
@@ -116,7 +123,7 @@ pub fn split(
             chunks.push(next.finish(with_polygons));
         }
         for &v in corners {
-            let index = current.local_vertex(v, vertices, vertex_colors);
+            let index = current.local_vertex(v, vertices, (vertex_colors, uvs));
             current.chunk.indices.push(index);
         }
         if !with_polygons {
@@ -131,7 +138,7 @@ pub fn split(
             None => {
                 let s = current.corners.len() as u32;
                 for &v in polygon {
-                    let index = current.local_vertex(v, vertices, vertex_colors);
+                    let index = current.local_vertex(v, vertices, (vertex_colors, uvs));
                     current.corners.push(index);
                 }
                 current.polygon_start.insert(start, s);
@@ -165,8 +172,9 @@ mod tests {
         // A strip: triangle t uses vertices t, t+1, t+2 (shared between neighbours).
         let indices: Vec<u32> = (0..48u32).flat_map(|t| [t, t + 1, t + 2]).collect();
         let colours: Vec<[f32; 4]> = (0..50).map(|i| [i as f32, 0.5, 0.25, 1.0]).collect();
+        let uvs: Vec<[f32; 2]> = (0..50).map(|i| [i as f32 * 0.1, 1.0 - i as f32]).collect();
         for (max_t, max_v) in [(7, 1000), (1000, 10), (5, 6), (1, 3), (1000, 1000)] {
-            let chunks = split(&vertices, &colours, &indices, &[], max_t, max_v);
+            let chunks = split(&vertices, (&colours, &uvs), &indices, &[], max_t, max_v);
             let mut next = 0u32;
             for c in &chunks {
                 assert_eq!(c.triangle_base, next);
@@ -183,16 +191,25 @@ mod tests {
                             c.vertex_colors[corners[j] as usize],
                             colours[indices[global + j] as usize]
                         );
+                        assert_eq!(
+                            c.uvs[corners[j] as usize],
+                            uvs[indices[global + j] as usize]
+                        );
                     }
                 }
                 next += (c.indices.len() / 3) as u32;
             }
             assert_eq!(next, 48);
         }
-        assert_eq!(split(&vertices, &[], &indices, &[], 1000, 1000).len(), 1);
-        let uncoloured = split(&vertices, &[], &indices, &[], 7, 1000);
+        assert_eq!(
+            split(&vertices, (&[], &[]), &indices, &[], 1000, 1000).len(),
+            1
+        );
+        let uncoloured = split(&vertices, (&[], &[]), &indices, &[], 7, 1000);
         assert_eq!(uncoloured.len(), 7);
-        assert!(uncoloured.iter().all(|c| c.vertex_colors.is_empty()));
+        assert!(uncoloured
+            .iter()
+            .all(|c| c.vertex_colors.is_empty() && c.uvs.is_empty()));
     }
 
     #[test]
@@ -203,7 +220,7 @@ mod tests {
         let mut polygons = vec![0, 5, 0, 5, 0, 5, 0, 0];
         polygons.extend([0, 1, 2, 3, 4]);
         for max_t in [1, 2, 3, 4] {
-            let chunks = split(&vertices, &[], &indices, &polygons, max_t, 100);
+            let chunks = split(&vertices, (&[], &[]), &indices, &polygons, max_t, 100);
             for c in &chunks {
                 let n = c.indices.len() / 3;
                 // The pentagon's corners once per chunk that has one of its triangles.
@@ -230,7 +247,7 @@ mod tests {
 
     #[test]
     fn an_empty_scene_is_one_empty_chunk() {
-        let chunks = split(&[], &[], &[], &[], 10, 10);
+        let chunks = split(&[], (&[], &[]), &[], &[], 10, 10);
         assert_eq!(chunks.len(), 1);
         assert!(chunks[0].indices.is_empty());
     }

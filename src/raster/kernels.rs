@@ -49,6 +49,7 @@ impl KernelId {
                 | SPEC_HAS_SPECULAR
                 | SPEC_ONE_MATERIAL
                 | SPEC_VERTEX_COLORS
+                | SPEC_ORTHOGRAPHIC
         );
         match self {
             KernelId::Vertex => lighting,
@@ -60,7 +61,12 @@ impl KernelId {
                 lighting
                     || matches!(
                         id,
-                        SPEC_HAS_DEPTH_CUE | SPEC_AFFINE | SPEC_KEEP_LINEAR | SPEC_SCANLINE
+                        SPEC_HAS_DEPTH_CUE
+                            | SPEC_AFFINE
+                            | SPEC_KEEP_LINEAR
+                            | SPEC_TEXTURED
+                            | SPEC_CHECKER
+                            | SPEC_SCANLINE
                     )
             }
         }

@@ -7,10 +7,11 @@ use super::layout::{GpuFrameParams, GpuInstance, GpuLight, GpuMaterial, GpuVerte
 use crate::error::{Error, Result};
 use crate::frame::RenderOptions;
 use crate::scene::{
-    Camera, Interpolation, LightKind, MeshInstance, PolygonMode, Scene, ShadingModel,
+    Camera, Interpolation, LightKind, MeshInstance, PolygonMode, Scene, ShadingModel, Texture,
 };
 use glam::{DMat4, DVec3, Mat4};
 use std::collections::HashMap;
+use std::sync::Arc;
 
 /// Which terms and modes a scene uses: everything else is compiled out of the kernels.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -33,6 +34,12 @@ pub struct SceneFeatures {
     pub polygon_flat: bool,
     /// Some Gouraud or Phong mesh in scanline mode has such polygons.
     pub scanline: bool,
+    /// Some mesh with texture coordinates has a material with a texture.
+    pub textured: bool,
+    /// Some mesh has a checker material.
+    pub checker: bool,
+    /// The camera is orthographic.
+    pub orthographic: bool,
 }
 
 impl SceneFeatures {
@@ -52,6 +59,9 @@ impl SceneFeatures {
             .with(SPEC_VERTEX_COLORS, u32::from(self.vertex_colors))
             .with(SPEC_POLYGON_FLAT, u32::from(self.polygon_flat))
             .with(SPEC_SCANLINE, u32::from(self.scanline))
+            .with(SPEC_TEXTURED, u32::from(self.textured))
+            .with(SPEC_CHECKER, u32::from(self.checker))
+            .with(SPEC_ORTHOGRAPHIC, u32::from(self.orthographic))
     }
 
     /// True when the kernels read [`SceneData::polygons`].
@@ -75,6 +85,18 @@ pub struct SceneData {
     /// The `TEXEL_POLYGONS` words (see `constants.rs`) with global vertex indices when
     /// [`SceneFeatures::polygons`], otherwise empty.
     pub polygons: Vec<u32>,
+    /// One `(u, v)` per vertex of `vertices` when some textured or checker material is on
+    /// a mesh with texture coordinates (zero for the vertices of meshes without), else empty.
+    pub uvs: Vec<[f32; 2]>,
+    /// The colour-map table and texels of `BINDING_SURFACES` ([`surface_words`]) when the
+    /// scene is textured or has a checker, otherwise empty (camera-dependent: a checker's
+    /// world offsets are relative to the eye).
+    pub surfaces: Vec<u32>,
+    /// Bytes of the texture texels in `surfaces` (for `--stats`).
+    pub texture_bytes: u64,
+    /// The instances read their mesh's UVs (`GpuInstance::info[1]`): some textured or
+    /// checker material is on a mesh with texture coordinates.
+    needs_uvs: bool,
     pub features: SceneFeatures,
     /// Identifies `vertices`, `indices` and `vertex_colors`: unique to each
     /// [`SceneData::new`] and kept by [`SceneData::set_camera`], so buffers that hold the
@@ -107,6 +129,7 @@ impl SceneData {
     /// outputs `options` asks for. Errors when a mesh names a material the scene lacks
     /// (the kernels index the material buffer with it).
     pub fn new(scene: &Scene, options: &RenderOptions) -> Result<Self> {
+        crate::scene::validate::check_supported(scene)?;
         if let Some(bad) = scene
             .instances
             .iter()
@@ -143,6 +166,17 @@ impl SceneData {
         let mut indices = Vec::new();
         let mut shading_mask = 0u32;
         let mut polygons = PolygonWords::new(scene);
+        let maps_of = |i: &MeshInstance| &scene.materials[i.mesh.material as usize].maps;
+        let textured = scene
+            .instances
+            .iter()
+            .any(|i| i.mesh.uvs_object.is_some() && maps_of(i).has_texture());
+        let checker = scene.instances.iter().any(|i| maps_of(i).checker.is_some());
+        let needs_uvs = scene
+            .instances
+            .iter()
+            .any(|i| i.mesh.uvs_object.is_some() && !maps_of(i).is_empty());
+        let mut uvs = Vec::new();
         for (instance_index, inst) in scene.instances.iter().enumerate() {
             shading_mask |= 1 << inst.shading.index();
             let base = count_u32(vertices.len(), "vertices")?;
@@ -166,6 +200,12 @@ impl SceneData {
             for tri in &mesh.triangles {
                 for &i in tri {
                     indices.push(base + i);
+                }
+            }
+            if needs_uvs {
+                match &mesh.uvs_object {
+                    Some(t) => uvs.extend(t.iter().map(|t| t.to_array())),
+                    None => uvs.extend(std::iter::repeat_n([0.0; 2], mesh.positions_object.len())),
                 }
             }
             polygons.add_instance(inst, base);
@@ -201,6 +241,9 @@ impl SceneData {
             vertex_colors: has_vertex_colors,
             polygon_flat,
             scanline,
+            textured,
+            checker,
+            orthographic: scene.camera.ortho_height.is_some(),
         };
 
         let mut data = SceneData {
@@ -212,10 +255,14 @@ impl SceneData {
             indices,
             vertex_colors,
             polygons,
+            uvs,
+            surfaces: Vec::new(),
+            texture_bytes: 0,
+            needs_uvs,
             features,
             geometry_id: NEXT_GEOMETRY_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
         };
-        data.set_camera(scene, &scene.camera, options);
+        data.set_camera(scene, &scene.camera, options)?;
         Ok(data)
     }
 
@@ -223,14 +270,26 @@ impl SceneData {
     /// geometry (and its id): the instance transforms, the lights and the frame
     /// parameters are camera-relative, the vertices and indices are not. `scene` must be
     /// the scene this data was made from, with any camera.
-    pub fn set_camera(&mut self, scene: &Scene, camera: &Camera, options: &RenderOptions) {
+    pub fn set_camera(
+        &mut self,
+        scene: &Scene,
+        camera: &Camera,
+        options: &RenderOptions,
+    ) -> Result<()> {
         let eye = camera.eye_world.as_dvec3();
-        self.instances = camera_relative_instances(scene, eye);
+        self.instances = camera_relative_instances(scene, eye, self.needs_uvs);
         self.lights = camera_relative_lights(scene, eye);
         // Both counts were checked against u32 by `new`.
         let vertices = self.vertices.len() as u32;
         let triangles = (self.indices.len() / 3) as u32;
         self.params = frame_params(scene, camera, options, vertices, triangles);
+        self.features.orthographic = camera.ortho_height.is_some();
+        (self.surfaces, self.texture_bytes) = if self.features.textured || self.features.checker {
+            surface_words(scene, eye)?
+        } else {
+            (Vec::new(), 0)
+        };
+        Ok(())
     }
 
     /// The id of this data's geometry (see the field's documentation).
@@ -241,7 +300,8 @@ impl SceneData {
 
 /// The instances' transforms relative to the eye at `eye` (f64 first, so meshes far from
 /// the origin keep their precision).
-fn camera_relative_instances(scene: &Scene, eye: DVec3) -> Vec<GpuInstance> {
+/// `needs_uvs`: a mesh with texture coordinates reads them (`info[1]`).
+fn camera_relative_instances(scene: &Scene, eye: DVec3, needs_uvs: bool) -> Vec<GpuInstance> {
     let translate_to_eye = DMat4::from_translation(-eye);
     scene
         .instances
@@ -257,7 +317,12 @@ fn camera_relative_instances(scene: &Scene, eye: DVec3) -> Vec<GpuInstance> {
             GpuInstance {
                 object_to_world_rel: mat4_cols(object_to_world_rel),
                 normal_to_world: mat4_cols(normal_to_world),
-                info: [inst.shading.index(), 0, 0, 0],
+                info: [
+                    inst.shading.index(),
+                    u32::from(needs_uvs && inst.mesh.uvs_object.is_some()),
+                    0,
+                    0,
+                ],
             }
         })
         .collect()
@@ -304,9 +369,14 @@ fn frame_params(
     let forward = camera.forward_world();
     let right = forward.cross(camera.up_world).normalize_or_zero();
     let up = right.cross(forward);
-    let tan_half = (camera.fov_y_degrees.to_radians() * 0.5).tan();
-    let ray_right = right * (tan_half * aspect);
-    let ray_down = -up * tan_half;
+    // Perspective: the ray's offsets at view depth 1. Orthographic: the point's offsets
+    // from the view axis at NDC x = 1 and y = 1 (the same at every depth).
+    let half_h = match camera.ortho_height {
+        Some(h) => 0.5 * h,
+        None => (camera.fov_y_degrees.to_radians() * 0.5).tan(),
+    };
+    let ray_right = right * (half_h * aspect);
+    let ray_down = -up * half_h;
     let cue = scene.depth_cue;
     GpuFrameParams {
         world_rel_to_clip: mat4_cols(camera.world_rel_to_clip(aspect)),
@@ -331,7 +401,16 @@ fn frame_params(
         frame_flags: FRAME_WRITE_BACKGROUND,
         ray_right: vec4(ray_right, 0.0),
         ray_down: vec4(ray_down, 0.0),
-        clip_range: [camera.near, camera.far, 0.0, 0.0],
+        clip_range: [
+            camera.near,
+            camera.far,
+            if camera.ortho_height.is_some() {
+                1.0
+            } else {
+                0.0
+            },
+            0.0,
+        ],
     }
 }
 
@@ -409,4 +488,54 @@ impl PolygonWords {
         self.pairs.append(&mut self.corners);
         self.pairs
     }
+}
+
+/// The contents of `BINDING_SURFACES`: per material `SURFACE_TEXELS_PER_MATERIAL` `uvec4`s
+/// (see `constants.rs`), then every distinct texture's texels (`r | g << 8 | b << 16 |
+/// a << 24`, rows from the top), padded to whole `uvec4`s; and the texels' bytes. A
+/// checker's world offsets are the eye's x and z reduced modulo twice the square size, so
+/// camera-relative positions keep the world's parity.
+fn surface_words(scene: &Scene, eye: DVec3) -> Result<(Vec<u32>, u64)> {
+    let per_material = (SURFACE_TEXELS_PER_MATERIAL * 4) as usize;
+    let mut words = vec![0u32; scene.materials.len() * per_material];
+    let mut placed: Vec<(*const Texture, u32)> = Vec::new();
+    let mut texture_bytes = 0u64;
+    let mut place = |words: &mut Vec<u32>, t: &Arc<Texture>| -> Result<[u32; 4]> {
+        let key = Arc::as_ptr(t);
+        let offset = match placed.iter().find(|(p, _)| *p == key) {
+            Some(&(_, offset)) => offset,
+            None => {
+                let offset = count_u32(words.len(), "texture texels")?;
+                words.extend(t.texels.iter().map(|&c| u32::from_le_bytes(c)));
+                texture_bytes += t.bytes();
+                placed.push((key, offset));
+                offset
+            }
+        };
+        Ok([offset, t.width, t.height, 1])
+    };
+    for (m, material) in scene.materials.iter().enumerate() {
+        let base = m * per_material;
+        let maps = &material.maps;
+        let mut entry = [0u32; 20];
+        if let Some(c) = &maps.checker {
+            let period = 2.0 * f64::from(c.size);
+            let offset = |x: f64| (x.rem_euclid(period) as f32).to_bits();
+            entry[8..12].copy_from_slice(&[1, c.size.to_bits(), offset(eye.x), offset(eye.z)]);
+            for (k, colour) in c.colors.iter().enumerate() {
+                let at = 12 + 4 * k;
+                entry[at..at + 3].copy_from_slice(&colour.to_array().map(f32::to_bits));
+            }
+        } else {
+            if let Some(t) = &maps.diffuse {
+                entry[0..4].copy_from_slice(&place(&mut words, t)?);
+            }
+            if let Some(t) = &maps.ambient {
+                entry[4..8].copy_from_slice(&place(&mut words, t)?);
+            }
+        }
+        words[base..base + per_material].copy_from_slice(&entry);
+    }
+    words.resize(words.len().next_multiple_of(4), 0);
+    Ok((words, texture_bytes))
 }

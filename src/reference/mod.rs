@@ -22,7 +22,7 @@ use crate::scene::{Mesh, MeshInstance, PolygonMode, Scene, ShadingModel};
 use crate::{Error, Result};
 use coverage::Setup;
 use geometry::{Vertex, View};
-use glam::{DVec3, DVec4};
+use glam::{DVec2, DVec3, DVec4};
 use rayon::prelude::*;
 use std::collections::HashMap;
 
@@ -63,6 +63,8 @@ struct Triangle {
     material: usize,
     /// The vertex colours, when the mesh has them (Phong interpolates them).
     colours: Option<[DVec3; 3]>,
+    /// The texture coordinates, when the mesh has them.
+    uvs: Option<[DVec2; 3]>,
     lighting: Lighting,
     /// Index into [`Prepared::polygons`] when the triangle is part of a polygon of a
     /// scanline-mode mesh (RULES.md §8).
@@ -75,7 +77,7 @@ impl Triangle {
         id: u32,
         (material, shading): (usize, ShadingModel),
         v: [Vertex; 3],
-        colours: Option<[DVec3; 3]>,
+        (colours, uvs): (Option<[DVec3; 3]>, Option<[DVec2; 3]>),
     ) -> Self {
         let p_world_rel = v.map(|v| v.p_world_rel);
         let n_world = v.map(|v| v.n_world);
@@ -109,6 +111,7 @@ impl Triangle {
             face_normal,
             material,
             colours,
+            uvs,
             lighting,
             scanline_polygon: None,
         }
@@ -117,9 +120,18 @@ impl Triangle {
     /// The colour `I'` (depth cue applied, not clamped) at weights `b`.
     fn shade(&self, scene: &Scene, b: DVec3) -> DVec3 {
         let mix3 = |a: [DVec3; 3]| b.x * a[0] + b.y * a[1] + b.z * a[2];
+        let material = &scene.materials[self.material];
+        // The texture or checker factors (T_a, T_d) at the point (docs/RULES.md §7a).
+        let maps = (!material.maps.is_empty()).then(|| {
+            let uv = self.uvs.map(|t| b.x * t[0] + b.y * t[1] + b.z * t[2]);
+            let p_world = mix3(self.p_world_rel) + scene.camera.eye_world.as_dvec3();
+            material.maps.factors(uv, p_world)
+        });
+        let t_d = maps.map_or(DVec3::ONE, |m| m.1);
         let i = match self.lighting {
-            Lighting::Flat(colour) => colour,
-            Lighting::Gouraud(colours) => mix3(colours),
+            // Flat and Gouraud: the texel modulates the lit colour.
+            Lighting::Flat(colour) => colour * t_d,
+            Lighting::Gouraud(colours) => mix3(colours) * t_d,
             Lighting::Phong => {
                 let p = mix3(self.p_world_rel);
                 let n = mix3(self.n_world);
@@ -129,7 +141,8 @@ impl Triangle {
                     n.normalize()
                 };
                 let colour = self.colours.map_or(DVec3::ONE, mix3);
-                shade_point_coloured(scene, &scene.materials[self.material], colour, p, n)
+                let (t_a, t_d) = maps.unwrap_or((DVec3::ONE, DVec3::ONE));
+                shading::shade_point_terms(scene, material, (colour * t_a, colour * t_d), p, n)
             }
         };
         let d_v = b.dot(DVec3::from(self.view_depth));
@@ -184,6 +197,15 @@ fn validate_mesh(mesh: &Mesh, material_count: usize) -> Result<()> {
             )));
         }
     }
+    if let Some(uvs) = &mesh.uvs_object {
+        if uvs.len() != vertex_count {
+            return Err(Error::invalid(format!(
+                "mesh '{}': {} texture coordinates for {vertex_count} positions",
+                mesh.name,
+                uvs.len()
+            )));
+        }
+    }
     if let Some(t) = mesh
         .triangles
         .iter()
@@ -204,6 +226,7 @@ fn validate_mesh(mesh: &Mesh, material_count: usize) -> Result<()> {
 /// Transforms, culls, clips, snaps and sets up every triangle (RULES.md §1–§4), serially
 /// in triangle order.
 fn prepare(scene: &Scene, width: u32, height: u32) -> Result<Prepared> {
+    crate::scene::validate::check_supported(scene)?;
     if scene.triangle_count() >= NO_TRIANGLE as usize {
         return Err(Error::invalid("scene: too many triangles for 32-bit ids"));
     }
@@ -238,12 +261,16 @@ fn prepare(scene: &Scene, width: u32, height: u32) -> Result<Prepared> {
                     .colors_object
                     .as_ref()
                     .map(|c| indices.map(|i| c[i as usize].as_dvec3()));
+                let uvs = mesh
+                    .uvs_object
+                    .as_ref()
+                    .map(|t| indices.map(|i| t[i as usize].as_dvec2()));
                 let mut tri = Triangle::new(
                     scene,
                     id,
                     (mesh.material as usize, instance.shading),
                     v,
-                    colours,
+                    (colours, uvs),
                 );
                 faces.apply(t, &mut tri, &mut prepared.polygons);
                 prepared.triangles.push(tri);

@@ -30,7 +30,7 @@ fn towards_light(light: &Light, eye_world: DVec3, p: DVec3) -> Option<(DVec3, f6
 /// normal `n`, for `material` under the scene's ambient light and lights:
 ///
 /// ```text
-/// V = normalize(−P);  I = I_a (k_a O_d)
+/// V = normalize(−P) (orthographic: −forward);  I = I_a (k_a O_d)
 /// per light with NL = dot(N, L) > 0:
 ///     R = 2 N NL − L;  RV = max(dot(R, V), 0);  spec = n == 0 ? 1 : RV^n
 ///     I += f_att I_p ((k_d O_d) NL + (k_s O_s) spec)
@@ -49,13 +49,30 @@ pub fn shade_point_coloured(
     p_world_rel: DVec3,
     n: DVec3,
 ) -> DVec3 {
-    let ambient = material.ambient.as_dvec3() * colour;
-    let diffuse = material.diffuse.as_dvec3() * colour;
+    shade_point_terms(scene, material, (colour, colour), p_world_rel, n)
+}
+
+/// [`shade_point`] with `k_a O_d` and `k_d O_d` scaled channel-wise by `factor_a` and
+/// `factor_d` (vertex colour times texture or checker, docs/RULES.md §7a).
+pub fn shade_point_terms(
+    scene: &Scene,
+    material: &Material,
+    (factor_a, factor_d): (DVec3, DVec3),
+    p_world_rel: DVec3,
+    n: DVec3,
+) -> DVec3 {
+    let ambient = material.ambient.as_dvec3() * factor_a;
+    let diffuse = material.diffuse.as_dvec3() * factor_d;
     let specular = material.specular.as_dvec3();
     let shininess = f64::from(material.shininess);
     let eye_world = scene.camera.eye_world.as_dvec3();
 
-    let v = (-p_world_rel).normalize_or_zero();
+    // Towards the viewer: the eye, or along the view axis for an orthographic camera.
+    let v = if scene.camera.ortho_height.is_some() {
+        -scene.camera.forward_world().as_dvec3()
+    } else {
+        (-p_world_rel).normalize_or_zero()
+    };
     let mut i = scene.ambient.as_dvec3() * ambient;
     for light in &scene.lights {
         let Some((l, f_att)) = towards_light(light, eye_world, p_world_rel) else {
@@ -151,6 +168,7 @@ mod tests {
                 fov_y_degrees: 60.0,
                 near: 0.1,
                 far: 100.0,
+                ortho_height: None,
             },
             depth_cue: None,
             background: Vec3::ZERO,
@@ -166,6 +184,7 @@ mod tests {
             diffuse: Vec3::splat(diffuse),
             specular: Vec3::splat(specular),
             shininess,
+            maps: Default::default(),
         }
     }
 

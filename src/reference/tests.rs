@@ -21,6 +21,7 @@ fn camera() -> Camera {
         fov_y_degrees: 90.0,
         near: 0.5,
         far: 100.0,
+        ortho_height: None,
     }
 }
 
@@ -31,6 +32,7 @@ fn material(ambient: Vec3, diffuse: Vec3, specular: Vec3, shininess: f32) -> Mat
         diffuse,
         specular,
         shininess,
+        maps: Default::default(),
     }
 }
 
@@ -48,6 +50,7 @@ fn mesh(
         material,
         colors_object: None,
         polygons: None,
+        uvs_object: None,
     }
 }
 

@@ -64,6 +64,7 @@ pub fn uv_sphere(radius: f32, segments: u32, rings: u32) -> Mesh {
         material: 0,
         colors_object: None,
         polygons: None,
+        uvs_object: None,
     }
 }
 
@@ -107,6 +108,7 @@ pub fn quad(corners: [Vec3; 4], normal: Vec3) -> Mesh {
         material: 0,
         colors_object: None,
         polygons: None,
+        uvs_object: None,
     }
 }
 

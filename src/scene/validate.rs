@@ -1,11 +1,39 @@
 //! The invariants every backend relies on, checked once before rendering.
 
-use super::types::{LightKind, Polygons, Scene};
+use super::types::{LightKind, PolygonMode, Polygons, Scene, ShadingModel};
 use crate::error::{Error, Result};
 use glam::Vec3;
 
 /// How far a normal's length may be from 1.
 const UNIT_TOLERANCE: f32 = 1e-3;
+
+/// Errors naming the mesh when the scene combines what no renderer implements: a Gouraud
+/// or Phong mesh with polygons in the scanline polygon mode whose material has a texture or
+/// a checker (the scan-line interpolation covers the lighting attributes, not texture
+/// coordinates; docs/RULES.md §8). Every backend checks this before rendering, after the
+/// command-line overrides.
+pub fn check_supported(scene: &Scene) -> Result<()> {
+    for inst in &scene.instances {
+        let mesh = &inst.mesh;
+        let scanline = mesh
+            .polygons
+            .as_ref()
+            .is_some_and(|p| p.mode == PolygonMode::Scanline);
+        let mapped = scene
+            .materials
+            .get(mesh.material as usize)
+            .is_some_and(|m| !m.maps.is_empty());
+        if scanline && mapped && inst.shading != ShadingModel::Flat {
+            return Err(Error::invalid(format!(
+                "mesh '{}': the scanline polygon mode does not interpolate texture \
+                 coordinates, so it cannot render the mesh's texture or checker material; \
+                 use --polygons triangles (the default) or a material without colour maps",
+                mesh.name
+            )));
+        }
+    }
+    Ok(())
+}
 
 /// Checks a scene: finite camera with `0 < fov_y < 180`, `0 < near < far` and an up
 /// vector not parallel to the view; finite, non-negative lights, attenuation and
@@ -24,6 +52,13 @@ pub fn validate(scene: &Scene) -> Result<()> {
             "camera.fov_y must be in (0, 180) degrees (got {})",
             c.fov_y_degrees
         ));
+    }
+    if let Some(h) = c.ortho_height {
+        if !(h > 0.0 && h.is_finite()) {
+            return bad(format!(
+                "camera.ortho_height must be finite and > 0 (got {h})"
+            ));
+        }
     }
     if !(c.near > 0.0 && c.near.is_finite()) {
         return bad(format!("camera.near must be > 0 (got {})", c.near));
@@ -128,6 +163,21 @@ pub fn validate(scene: &Scene) -> Result<()> {
                 return bad(format!(
                     "{what}: vertex colour {v} ({}) must be finite and non-negative",
                     colors[v]
+                ));
+            }
+        }
+        if let Some(uvs) = &mesh.uvs_object {
+            if uvs.len() != mesh.positions_object.len() {
+                return bad(format!(
+                    "{what}: {} texture coordinates for {} positions",
+                    uvs.len(),
+                    mesh.positions_object.len()
+                ));
+            }
+            if let Some(v) = uvs.iter().position(|t| !t.is_finite()) {
+                return bad(format!(
+                    "{what}: texture coordinate {v} ({}) is not finite",
+                    uvs[v]
                 ));
             }
         }

@@ -128,6 +128,7 @@ pub fn material(ambient: Vec3, diffuse: Vec3, specular: Vec3, shininess: f32) ->
         diffuse,
         specular,
         shininess,
+        maps: Default::default(),
     }
 }
 
@@ -159,6 +160,7 @@ pub fn camera(eye: Vec3, target: Vec3, fov_y_degrees: f32) -> Camera {
         fov_y_degrees,
         near: 0.1,
         far: 100.0,
+        ortho_height: None,
     }
 }
 
@@ -201,6 +203,7 @@ pub fn mesh(positions: &[Vec3], normals: &[Vec3], triangles: &[[u32; 3]]) -> Mes
         material: 0,
         colors_object: None,
         polygons: None,
+        uvs_object: None,
     }
 }
 

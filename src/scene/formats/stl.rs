@@ -56,6 +56,8 @@ pub fn parse_stl(bytes: &[u8], shown: &str) -> Result<(RawMesh, Vec<String>)> {
         positions,
         normals: None,
         colors: None,
+        uvs: None,
+        texture_file: None,
         triangles,
         faces: Default::default(),
     };
