@@ -12,6 +12,22 @@ pub struct RenderOptions {
     /// Also count, per pixel, how many front- and back-facing triangles cover it
     /// (every covering triangle, not only the visible one).
     pub count_coverage: bool,
+    /// Also return, per covered pixel, the view depth and the world-space shading normal
+    /// of the visible surface ([`Frame::depth_view`], [`Frame::normal_world`]).
+    pub keep_geometry: bool,
+    /// Render only this window of the `width × height` image (screen tiles of an image
+    /// too large for one frame); the frame is the region's size and its pixels are
+    /// those of the whole image's render at the same place (docs/RULES.md §8).
+    pub region: Option<Region>,
+}
+
+/// A rectangle of pixels of an image: columns `x .. x + width`, rows `y .. y + height`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Region {
+    pub x: u32,
+    pub y: u32,
+    pub width: u32,
+    pub height: u32,
 }
 
 impl RenderOptions {
@@ -40,7 +56,33 @@ impl RenderOptions {
             keep_linear: false,
             keep_visibility: false,
             count_coverage: false,
+            keep_geometry: false,
+            region: None,
         }
+    }
+
+    /// The window of the image this render produces: the region, or the whole image.
+    pub fn frame_region(&self) -> Region {
+        self.region.unwrap_or(Region {
+            x: 0,
+            y: 0,
+            width: self.width,
+            height: self.height,
+        })
+    }
+
+    /// Errors naming the region unless it is non-empty and lies inside the image.
+    pub fn check_region(&self) -> crate::Result<()> {
+        let r = self.frame_region();
+        let inside = u64::from(r.x) + u64::from(r.width) <= u64::from(self.width)
+            && u64::from(r.y) + u64::from(r.height) <= u64::from(self.height);
+        if r.width == 0 || r.height == 0 || !inside {
+            return Err(crate::Error::invalid(format!(
+                "region {}x{} at ({}, {}) is empty or leaves the {}x{} image",
+                r.width, r.height, r.x, r.y, self.width, self.height
+            )));
+        }
+        Ok(())
     }
 }
 
@@ -60,7 +102,16 @@ pub struct Frame {
     pub visibility: Option<Vec<u32>>,
     /// `[front_hits, back_hits]` per pixel (when asked).
     pub coverage: Option<Vec<[u32; 2]>>,
+    /// View depth (distance along the view axis) of the visible surface, `+∞` where
+    /// uncovered (with `keep_geometry`).
+    pub depth_view: Option<Vec<f32>>,
+    /// Unit world-space shading normal of the visible surface, `[0, 0, 0]` where
+    /// uncovered (with `keep_geometry`).
+    pub normal_world: Option<Vec<[f32; 3]>>,
 }
+
+/// The view depth [`Frame::depth_view`] holds where no triangle covers a pixel.
+pub const NO_DEPTH: f32 = f32::INFINITY;
 
 /// What a CPU renderer (the f64 reference, the analytic ray caster) found at one pixel.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -72,6 +123,10 @@ pub struct PixelSample {
     pub id: u32,
     /// Front- and back-facing triangles covering the pixel.
     pub hits: [u32; 2],
+    /// View depth of the visible surface ([`NO_DEPTH`] where uncovered).
+    pub depth_view: f32,
+    /// World-space shading normal of the visible surface (zero where uncovered).
+    pub normal_world: [f32; 3],
 }
 
 impl Frame {
@@ -99,6 +154,12 @@ impl Frame {
             coverage: options
                 .count_coverage
                 .then(|| samples.iter().map(|p| p.hits).collect()),
+            depth_view: options
+                .keep_geometry
+                .then(|| samples.iter().map(|p| p.depth_view).collect()),
+            normal_world: options
+                .keep_geometry
+                .then(|| samples.iter().map(|p| p.normal_world).collect()),
         }
     }
 

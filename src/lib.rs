@@ -14,6 +14,7 @@ pub mod error;
 pub mod frame;
 pub mod gpu;
 pub mod metrics;
+pub mod outputs;
 pub mod png_file;
 pub mod raster;
 pub mod reference;

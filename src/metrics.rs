@@ -321,6 +321,7 @@ mod tests {
             linear_rgb: Some(vec![[f32::from(level) / 255.0; 3]; n]),
             visibility: Some(vec![7; n]),
             coverage: None,
+            ..Frame::default()
         }
     }
 

@@ -18,6 +18,8 @@ layout(constant_id = SPEC_ONE_MATERIAL) const bool ONE_MATERIAL = false;
 // Some mesh has per-vertex colours (binding BINDING_VERTEX_COLORS): a vertex colour scales
 // k_a O_d and k_d O_d (docs/RULES.md §7). Off: every colour is the constant 1 and folds away.
 layout(constant_id = SPEC_VERTEX_COLORS) const bool VERTEX_COLORS = false;
+// Shade also writes the view depth and shading normal of each pixel (binding BINDING_GEOMETRY).
+layout(constant_id = SPEC_KEEP_GEOMETRY) const bool KEEP_GEOMETRY = false;
 
 const uint SHADING_FLAT = 0u;
 const uint SHADING_GOURAUD = 1u;
@@ -53,6 +55,10 @@ struct FrameParams {
     vec4 ray_right;
     vec4 ray_down;
     vec4 clip_range;
+    // This frame is the window of an image_window.z × image_window.w image whose first
+    // pixel is (image_window.x, image_window.y) (screen tiles, docs/RULES.md §8): the
+    // viewport and the pixel centres are the whole image's; width, height are the window's.
+    uvec4 image_window;
 };
 
 struct VertexIn {

@@ -141,6 +141,7 @@ layout(std430, binding = BINDING_VISIBILITY) buffer VisibilityBuf { uint64_t vis
 layout(std430, binding = BINDING_RGBA8) buffer Rgba8Buf { uint rgba8[]; };
 layout(std430, binding = BINDING_LINEAR) buffer LinearBuf { vec4 linear_rgb[]; };
 layout(std430, binding = BINDING_COVERAGE) buffer CoverageBuf { uvec2 coverage[]; };
+layout(std430, binding = BINDING_GEOMETRY) buffer GeometryBuf { vec4 geometry_out[]; };   // normal, view depth
 // Tiles with a non-empty list, in tile order, written by bin_scan; raster runs one
 // workgroup per entry (an indirect dispatch), so empty tiles cost nothing.
 layout(std430, binding = BINDING_ACTIVE_TILES) buffer ActiveTileBuf { uint active_tiles[]; };

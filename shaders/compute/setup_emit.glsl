@@ -52,8 +52,12 @@ int64_t ceil_subpixel(int64_t v) { return -((-v) >> SUBPIXEL_BITS); }
 // every branch under a mask anyway, and a kernel writes the record once, at one place.
 uint set_up(uint tri_id, EMIT_VEC clip0, EMIT_VEC clip1, EMIT_VEC clip2, out TriRecord rec) {
     EMIT_VEC clip[3] = EMIT_VEC[3](clip0, clip1, clip2);
-    float half_w = 0.5 * float(params.width);
-    float half_h = 0.5 * float(params.height);
+    // The viewport is the whole image's; a window (screen tile) moves the snapped
+    // coordinates by its integer origin, so its pixels are the whole image's (RULES §8).
+    float half_w = 0.5 * float(params.image_window.z);
+    float half_h = 0.5 * float(params.image_window.w);
+    int64_t window_x = int64_t(params.image_window.x) << SUBPIXEL_BITS;
+    int64_t window_y = int64_t(params.image_window.y) << SUBPIXEL_BITS;
     int64_t sx[3];
     int64_t sy[3];
     float depth_fb[3];
@@ -67,8 +71,8 @@ uint set_up(uint tri_id, EMIT_VEC clip0, EMIT_VEC clip1, EMIT_VEC clip2, out Tri
         EMIT_FLOAT x_fb = (c.x / c.w) * EMIT_FLOAT(half_w) + EMIT_FLOAT(half_w);
         EMIT_FLOAT y_fb = (c.y / c.w) * EMIT_FLOAT(half_h) + EMIT_FLOAT(half_h);
         depth_fb[i] = float(c.z / c.w);
-        sx[i] = int64_t(roundEven(x_fb * EMIT_FLOAT(SUBPIXEL_SCALE)));
-        sy[i] = int64_t(roundEven(y_fb * EMIT_FLOAT(SUBPIXEL_SCALE)));
+        sx[i] = int64_t(roundEven(x_fb * EMIT_FLOAT(SUBPIXEL_SCALE))) - window_x;
+        sy[i] = int64_t(roundEven(y_fb * EMIT_FLOAT(SUBPIXEL_SCALE))) - window_y;
     }
     int64_t area2 = (sx[1] - sx[0]) * (sy[2] - sy[0]) - (sx[2] - sx[0]) * (sy[1] - sy[0]);
     bool front_facing = i64_negative(area2);

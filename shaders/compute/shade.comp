@@ -13,6 +13,7 @@
 #extension GL_KHR_shader_subgroup_basic : require
 #include "common.glsl"
 #include "lighting.glsl"
+#include "geometry_out.glsl"
 
 layout(local_size_x = TILE_SIZE, local_size_y = TILE_SIZE) in;
 
@@ -77,8 +78,10 @@ void main() {
         VertexOut v1 = load_vertex_out(corner.y);
         VertexOut v2 = load_vertex_out(corner.z);
 
-        vec3 p_ndc = vec3(2.0 * (float(px) + 0.5) / float(params.width) - 1.0,
-            2.0 * (float(py) + 0.5) / float(params.height) - 1.0, 1.0);
+        // The pixel centre in the whole image's NDC (a window's pixels are the image's).
+        uvec4 window = params.image_window;
+        vec3 p_ndc = vec3(2.0 * (float(px + window.x) + 0.5) / float(window.z) - 1.0,
+            2.0 * (float(py + window.y) + 0.5) / float(window.w) - 1.0, 1.0);
         vec3 c0 = v0.clip.xyw;
         vec3 c1 = v1.clip.xyw;
         vec3 c2 = v2.clip.xyw;
@@ -124,6 +127,9 @@ void main() {
         }
         float view_depth = bary.x * v0.world_rel.w + bary.y * v1.world_rel.w + bary.z * v2.world_rel.w;
         colour = apply_depth_cue(intensity, view_depth);
+        if (KEEP_GEOMETRY) {
+            geometry_out[pixel] = vec4(shading_normal(model, bary, v0, v1, v2), view_depth);
+        }
     }
     colour = clamp(colour, 0.0, 1.0);
     rgba8[pixel] = pack_rgba8(colour);

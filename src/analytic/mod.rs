@@ -303,6 +303,11 @@ type Pixel = crate::frame::PixelSample;
 pub fn render(scene: &AnalyticScene, options: &RenderOptions) -> Result<Frame> {
     let (width, height) = (options.width, options.height);
     options.check_size(u32::MAX)?;
+    if options.region.is_some() {
+        return Err(crate::Error::invalid(
+            "the analytic ray caster renders whole images only (no region)",
+        ));
+    }
     scene.surface.validate()?;
     let lighting = scene.lighting_scene();
     crate::scene::validate(&lighting)?;
@@ -341,6 +346,8 @@ pub fn render(scene: &AnalyticScene, options: &RenderOptions) -> Result<Frame> {
             rgb8: c.to_array().map(shading::quantize),
             id: 0,
             hits: counts,
+            depth_view: p.dot(view.forward_world) as f32,
+            normal_world: hit.normal.as_vec3().to_array(),
         }
     };
 

@@ -38,6 +38,7 @@ impl ComputeBackend {
         options: &RenderOptions,
     ) -> Result<(Frame, FrameStats)> {
         options.check_size(self.ctx.info.max_image_dimension)?;
+        options.check_region()?;
         let data = SceneData::new(scene, options)?;
         run_frame(
             &self.ctx,

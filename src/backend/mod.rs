@@ -73,6 +73,22 @@ pub trait Backend {
             .unwrap_or_default()
     }
 
+    /// Most pixels one frame (or screen tile) may hold: every per-pixel buffer (16 bytes
+    /// a pixel at most) within `maxStorageBufferRange` and every texel view within
+    /// `maxTexelBufferElements`; unlimited for a CPU renderer. Larger images are rendered
+    /// in screen tiles ([`crate::outputs::render_image`]).
+    fn max_frame_pixels(&self) -> u64 {
+        self.gpu().map_or(u64::MAX, |ctx| {
+            (ctx.info.max_storage_buffer_range / 16).min(ctx.info.max_texel_buffer_elements)
+        })
+    }
+
+    /// Longest side of an image this backend renders (the device's largest viewport).
+    fn max_image_side(&self) -> u32 {
+        self.gpu()
+            .map_or(u32::MAX, |ctx| ctx.info.max_image_dimension)
+    }
+
     /// True when the validation layer is active.
     fn validation_enabled(&self) -> bool {
         self.gpu().is_some_and(GpuContext::validation_enabled)

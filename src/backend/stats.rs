@@ -44,3 +44,30 @@ impl fmt::Display for BackendStats {
         }
     }
 }
+
+impl BackendStats {
+    /// The backend's counters by name (for `--stats-json`): what was culled, clipped,
+    /// binned and shaded.
+    pub fn counts(&self) -> Vec<(&'static str, u64)> {
+        match self {
+            BackendStats::Compute(s) => vec![
+                ("triangles_in", s.triangles_in),
+                ("chunks", u64::from(s.chunks)),
+                ("triangles_clipped", s.triangles_clipped),
+                ("clipped_pieces", s.clipped_pieces),
+                ("culled_zero_area", s.culled_zero_area),
+                ("culled_back_facing", s.culled_back_facing),
+                ("culled_off_screen", s.culled_off_screen),
+                ("culled_no_pixel_centre", s.culled_no_pixel_centre),
+                ("tiles_total", s.tiles_total),
+                ("tiles_touched", s.tiles_touched),
+                ("tile_list_entries", s.tile_list_entries),
+                ("pixels_shaded", s.pixels_shaded),
+                ("retries", u64::from(s.retries)),
+                ("gpu_buffer_bytes", s.gpu_buffer_bytes),
+            ],
+            BackendStats::VkGraphics(s) => vec![("triangles_in", s.triangles)],
+            BackendStats::Reference(s) => vec![("triangles_in", s.triangles)],
+        }
+    }
+}

@@ -80,6 +80,12 @@ impl VkGraphicsBackend {
     ) -> Result<(Frame, GraphicsStats)> {
         let start = std::time::Instant::now();
         options.check_size(self.ctx.info.max_image_dimension)?;
+        if options.keep_geometry || options.region.is_some() {
+            return Err(crate::Error::invalid(
+                "the vk-graphics backend produces no depth or normal outputs and no screen \
+                 tiles (use the compute or reference backend)",
+            ));
+        }
         // This pipeline counts no coverage, so the scene data is built without it.
         let producible = RenderOptions {
             count_coverage: false,
@@ -128,6 +134,8 @@ impl VkGraphicsBackend {
                 .map(|v| v.into_iter().map(|c| [c[0], c[1], c[2]]).collect()),
             visibility: images.visibility,
             coverage: None,
+            depth_view: None,
+            normal_world: None,
         };
         let stats = GraphicsStats {
             device: self.ctx.info.name.clone(),

@@ -30,6 +30,7 @@ pub(super) struct BufferKey {
     keep_linear: bool,
     keep_visibility: bool,
     count_coverage: bool,
+    keep_geometry: bool,
     vertex_colors: bool,
 }
 
@@ -71,6 +72,7 @@ impl BufferKey {
             keep_linear: options.keep_linear,
             keep_visibility: options.keep_visibility,
             count_coverage: options.count_coverage,
+            keep_geometry: options.keep_geometry,
             vertex_colors: data.features.vertex_colors,
         }
     }
@@ -138,6 +140,8 @@ pub(super) struct FrameBuffers {
     pub active_tiles: Buffer,
     pub raster_dispatch: Buffer,
     pub clip_list: Buffer,
+    /// Normal and view depth per pixel with `keep_geometry`, else a placeholder.
+    pub geometry: Buffer,
 }
 
 impl FrameBuffers {
@@ -213,7 +217,7 @@ impl FrameBuffers {
                 ctx,
                 "the visibility buffer",
                 bytes(pixels, 8),
-                if options.keep_visibility {
+                if options.keep_visibility || options.keep_geometry {
                     MemoryUse::Readback
                 } else {
                     MemoryUse::DeviceOnly
@@ -231,6 +235,11 @@ impl FrameBuffers {
             clip_list: device_only(
                 "the list of triangles to clip",
                 bytes(u64::from(p.num_triangles), 4),
+            )?,
+            geometry: output(
+                options.keep_geometry,
+                "the depth and normal image",
+                bytes(pixels, 16),
             )?,
         })
     }
@@ -260,6 +269,7 @@ impl FrameBuffers {
         all[BINDING_ACTIVE_TILES as usize] = &self.active_tiles;
         all[BINDING_RASTER_DISPATCH as usize] = &self.raster_dispatch;
         all[BINDING_CLIP_LIST as usize] = &self.clip_list;
+        all[BINDING_GEOMETRY as usize] = &self.geometry;
         all
     }
 

@@ -68,21 +68,24 @@ pub const BINDING_ACTIVE_TILES: u32 = 19;
 pub const BINDING_RASTER_DISPATCH: u32 = 20;
 /// Triangles setup found crossing a clip plane, for setup_clip.
 pub const BINDING_CLIP_LIST: u32 = 21;
+/// Per-pixel geometry outputs (`SPEC_KEEP_GEOMETRY`): one `vec4` a pixel, xyz the
+/// world-space shading normal, w the view depth; otherwise a 16-byte placeholder.
+pub const BINDING_GEOMETRY: u32 = 22;
 /// Bindings of the compute kernels.
-pub const BINDING_COUNT: u32 = 22;
+pub const BINDING_COUNT: u32 = 23;
 
 /// Uniform-texel-buffer views (src/gpu/texel.rs) of storage bindings, after them: the
 /// per-item inputs kernels read at per-lane addresses (`shaders/compute/common.glsl`).
-pub const TEXEL_VERTICES_OUT: u32 = 22;
-pub const TEXEL_RECORDS: u32 = 23;
-pub const TEXEL_INDICES: u32 = 24;
-pub const TEXEL_TILE_LISTS: u32 = 25;
-pub const TEXEL_VISIBILITY: u32 = 26;
-pub const TEXEL_VERTICES_IN: u32 = 27;
-pub const TEXEL_MATERIALS: u32 = 28;
-pub const TEXEL_INSTANCES: u32 = 29;
-pub const TEXEL_FLAT_COLORS: u32 = 30;
-pub const TEXEL_VERTEX_COLORS: u32 = 31;
+pub const TEXEL_VERTICES_OUT: u32 = 23;
+pub const TEXEL_RECORDS: u32 = 24;
+pub const TEXEL_INDICES: u32 = 25;
+pub const TEXEL_TILE_LISTS: u32 = 26;
+pub const TEXEL_VISIBILITY: u32 = 27;
+pub const TEXEL_VERTICES_IN: u32 = 28;
+pub const TEXEL_MATERIALS: u32 = 29;
+pub const TEXEL_INSTANCES: u32 = 30;
+pub const TEXEL_FLAT_COLORS: u32 = 31;
+pub const TEXEL_VERTEX_COLORS: u32 = 32;
 /// Number of texel-view bindings (numbered from `BINDING_COUNT`).
 pub const TEXEL_BINDING_COUNT: u32 = 10;
 /// Bindings of the graphics shaders: the scene inputs only.
@@ -101,8 +104,10 @@ pub const SPEC_CULL_BACK: u32 = 8;
 pub const SPEC_ONE_MATERIAL: u32 = 9;
 /// Some mesh has per-vertex colours (`BINDING_VERTEX_COLORS` holds them).
 pub const SPEC_VERTEX_COLORS: u32 = 10;
+/// Shade writes the per-pixel geometry outputs (`BINDING_GEOMETRY`).
+pub const SPEC_KEEP_GEOMETRY: u32 = 11;
 /// Number of specialization constants.
-pub const SPEC_COUNT: u32 = 11;
+pub const SPEC_COUNT: u32 = 12;
 
 /// Every constant above, as handed to GLSL.
 pub const GLSL_DEFINES: &[(&str, u32)] = &[
@@ -151,6 +156,7 @@ pub const GLSL_LAYOUT_IDS: &[(&str, u32)] = &[
     ("BINDING_ACTIVE_TILES", BINDING_ACTIVE_TILES),
     ("BINDING_RASTER_DISPATCH", BINDING_RASTER_DISPATCH),
     ("BINDING_CLIP_LIST", BINDING_CLIP_LIST),
+    ("BINDING_GEOMETRY", BINDING_GEOMETRY),
     ("TEXEL_VERTICES_OUT", TEXEL_VERTICES_OUT),
     ("TEXEL_RECORDS", TEXEL_RECORDS),
     ("TEXEL_INDICES", TEXEL_INDICES),
@@ -172,4 +178,5 @@ pub const GLSL_LAYOUT_IDS: &[(&str, u32)] = &[
     ("SPEC_CULL_BACK", SPEC_CULL_BACK),
     ("SPEC_ONE_MATERIAL", SPEC_ONE_MATERIAL),
     ("SPEC_VERTEX_COLORS", SPEC_VERTEX_COLORS),
+    ("SPEC_KEEP_GEOMETRY", SPEC_KEEP_GEOMETRY),
 ];

@@ -16,7 +16,7 @@ use super::passes::{self, shade::ShadeTiles};
 use super::scene_data::SceneData;
 use super::stats::FrameStats;
 use crate::error::{Error, Result};
-use crate::frame::{Frame, RenderOptions, NO_TRIANGLE};
+use crate::frame::{Frame, RenderOptions, NO_DEPTH, NO_TRIANGLE};
 use crate::gpu::{GpuContext, KernelCache, PassTiming, Recorder};
 
 /// Timestamp slots: clear + vertex + setup + clip + 3 binning + raster + shade.
@@ -118,7 +118,7 @@ impl ImagePlan {
     fn new(chunked: bool, options: &RenderOptions) -> Self {
         ImagePlan {
             shade_all_tiles: chunked || options.keep_linear,
-            clear_visibility: chunked || options.keep_visibility,
+            clear_visibility: chunked || options.keep_visibility || options.keep_geometry,
         }
     }
 
@@ -428,7 +428,7 @@ fn read_frame(
     } else {
         None
     };
-    let visibility = if options.keep_visibility {
+    let ids = if options.keep_visibility || options.keep_geometry {
         let keys: Vec<u64> = buffers.visibility.read(pixels)?;
         Some(
             keys.into_iter()
@@ -439,11 +439,19 @@ fn read_frame(
                         (k & 0xFFFF_FFFF) as u32
                     }
                 })
-                .collect(),
+                .collect::<Vec<u32>>(),
         )
     } else {
         None
     };
+    let (depth_view, normal_world) = match (&ids, options.keep_geometry) {
+        (Some(ids), true) => {
+            let geometry = read_geometry(buffers, ids)?;
+            (Some(geometry.0), Some(geometry.1))
+        }
+        _ => (None, None),
+    };
+    let visibility = ids.filter(|_| options.keep_visibility);
     let coverage = if options.count_coverage {
         Some(buffers.coverage.read::<[u32; 2]>(pixels)?)
     } else {
@@ -456,5 +464,24 @@ fn read_frame(
         linear_rgb,
         visibility,
         coverage,
+        depth_view,
+        normal_world,
     })
+}
+
+/// The view depths and normals shade wrote; uncovered pixels (which shade never visits,
+/// so the buffer holds an earlier frame's values there) get [`NO_DEPTH`] and zero.
+fn read_geometry(buffers: &FrameBuffers, ids: &[u32]) -> Result<(Vec<f32>, Vec<[f32; 3]>)> {
+    let geometry: Vec<[f32; 4]> = buffers.geometry.read(ids.len())?;
+    Ok(geometry
+        .iter()
+        .zip(ids)
+        .map(|(g, &id)| {
+            if id == NO_TRIANGLE {
+                (NO_DEPTH, [0.0; 3])
+            } else {
+                (g[3], [g[0], g[1], g[2]])
+            }
+        })
+        .unzip())
 }

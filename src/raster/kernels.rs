@@ -57,7 +57,11 @@ impl KernelId {
             KernelId::BinCount | KernelId::BinScan | KernelId::BinScatter => false,
             KernelId::Raster => id == SPEC_COUNT_COVERAGE,
             KernelId::Shade => {
-                lighting || matches!(id, SPEC_HAS_DEPTH_CUE | SPEC_AFFINE | SPEC_KEEP_LINEAR)
+                lighting
+                    || matches!(
+                        id,
+                        SPEC_HAS_DEPTH_CUE | SPEC_AFFINE | SPEC_KEEP_LINEAR | SPEC_KEEP_GEOMETRY
+                    )
             }
         }
     }

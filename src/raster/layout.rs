@@ -36,6 +36,9 @@ pub struct GpuFrameParams {
     pub ray_down: [f32; 4],
     /// near, far
     pub clip_range: [f32; 4],
+    /// x, y of this frame's first pixel in the whole image, the image's width, height
+    /// (a screen tile renders a window of the image; `[0, 0, width, height]` otherwise).
+    pub image_window: [u32; 4],
 }
 
 #[repr(C)]
@@ -79,7 +82,7 @@ pub const VERTEX_OUT_SIZE: u64 = 64;
 /// Size of `TriRecord` in GLSL.
 pub const TRI_RECORD_SIZE: u64 = 96;
 
-const _: () = assert!(std::mem::size_of::<GpuFrameParams>() == 240);
+const _: () = assert!(std::mem::size_of::<GpuFrameParams>() == 256);
 const _: () = assert!(std::mem::size_of::<GpuVertexIn>() == 32);
 const _: () = assert!(std::mem::size_of::<GpuInstance>() == 144);
 const _: () = assert!(std::mem::size_of::<GpuMaterial>() == 48);

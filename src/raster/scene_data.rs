@@ -26,6 +26,8 @@ pub struct SceneFeatures {
     pub one_material: bool,
     /// Some mesh has per-vertex colours ([`SceneData::vertex_colors`] holds them).
     pub vertex_colors: bool,
+    /// Shade writes the view depth and shading normal of every covered pixel.
+    pub keep_geometry: bool,
 }
 
 impl SceneFeatures {
@@ -43,6 +45,7 @@ impl SceneFeatures {
             .with(SPEC_CULL_BACK, u32::from(self.cull_back))
             .with(SPEC_ONE_MATERIAL, u32::from(self.one_material))
             .with(SPEC_VERTEX_COLORS, u32::from(self.vertex_colors))
+            .with(SPEC_KEEP_GEOMETRY, u32::from(self.keep_geometry))
     }
 }
 
@@ -83,7 +86,10 @@ impl SceneData {
     /// outputs `options` asks for. Errors when a mesh names a material the scene lacks
     /// (the kernels index the material buffer with it).
     pub fn new(scene: &Scene, options: &RenderOptions) -> Result<Self> {
-        let (width, height) = (options.width, options.height);
+        // The camera sees the whole image; the frame is its window (all of it by default).
+        let window = options.frame_region();
+        let (width, height) = (window.width, window.height);
+        let aspect = options.width as f32 / options.height as f32;
         if let Some(bad) = scene
             .instances
             .iter()
@@ -118,7 +124,6 @@ impl SceneData {
         let mut vertex_colors = Vec::new();
         let camera = &scene.camera;
         let eye = camera.eye_world.as_dvec3();
-        let aspect = width as f32 / height as f32;
         let translate_to_eye = DMat4::from_translation(-eye);
 
         let mut vertices = Vec::new();
@@ -215,6 +220,7 @@ impl SceneData {
             cull_back: scene.cull_back_faces,
             one_material: scene.materials.len() == 1,
             vertex_colors: has_vertex_colors,
+            keep_geometry: options.keep_geometry,
         };
 
         // The pixel ray, consistent with Camera::view_to_clip (y points down the image).
@@ -249,6 +255,7 @@ impl SceneData {
             ray_right: vec4(ray_right, 0.0),
             ray_down: vec4(ray_down, 0.0),
             clip_range: [camera.near, camera.far, 0.0, 0.0],
+            image_window: [window.x, window.y, options.width, options.height],
         };
         Ok(SceneData {
             params,

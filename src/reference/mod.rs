@@ -126,8 +126,27 @@ impl Triangle {
                 shade_point_coloured(scene, &scene.materials[self.material], colour, p, n)
             }
         };
-        let d_v = b.dot(DVec3::from(self.view_depth));
-        shading::apply_depth_cue(scene.depth_cue.as_ref(), i, d_v)
+        shading::apply_depth_cue(scene.depth_cue.as_ref(), i, self.view_depth_at(b))
+    }
+
+    /// The interpolated view depth `d_v = Σ b_i d_i` at weights `b` (RULES.md §8).
+    fn view_depth_at(&self, b: DVec3) -> f64 {
+        b.dot(DVec3::from(self.view_depth))
+    }
+
+    /// The world-space shading normal at weights `b` (RULES.md §8): the face normal for
+    /// flat, else the normalised interpolated vertex normal (the face normal where that
+    /// has zero length).
+    fn shading_normal(&self, b: DVec3) -> DVec3 {
+        if matches!(self.lighting, Lighting::Flat(_)) {
+            return self.face_normal;
+        }
+        let n = b.x * self.n_world[0] + b.y * self.n_world[1] + b.z * self.n_world[2];
+        if n.length_squared() == 0.0 {
+            self.face_normal
+        } else {
+            n.normalize()
+        }
     }
 }
 
@@ -336,6 +355,8 @@ fn resolve_pixel(
         rgb8: colour.to_array().map(shading::quantize),
         id: triangle.id,
         hits,
+        depth_view: triangle.view_depth_at(b) as f32,
+        normal_world: triangle.shading_normal(b).as_vec3().to_array(),
     }
 }
 
@@ -343,23 +364,32 @@ fn resolve_pixel(
 /// every pixel).
 fn render_tiled(scene: &Scene, options: &RenderOptions, tile: u32) -> Result<Frame> {
     validate_options(options)?;
+    options.check_region()?;
     let (width, height) = (options.width, options.height);
     let prepared = prepare(scene, width, height)?;
     let bins = Bins::new(&prepared.pieces, width, height, tile);
 
+    // A region renders its window of the whole image's pixels.
+    let region = options.frame_region();
     let background = shading::background_sample(scene.background);
-    let mut pixels = vec![Pixel::default(); width as usize * height as usize];
+    let mut pixels = vec![Pixel::default(); region.width as usize * region.height as usize];
     pixels
-        .par_chunks_mut(width as usize)
+        .par_chunks_mut(region.width as usize)
         .enumerate()
-        .for_each(|(py, row)| {
-            for (px, pixel) in row.iter_mut().enumerate() {
-                let at = (px as u32, py as u32);
+        .for_each(|(row_index, row)| {
+            let py = region.y + row_index as u32;
+            for (column, pixel) in row.iter_mut().enumerate() {
+                let at = (region.x + column as u32, py);
                 *pixel = resolve_pixel(scene, &prepared, &bins, (width, height), at, &background);
             }
         });
 
-    Ok(Frame::from_samples(width, height, &pixels, options))
+    Ok(Frame::from_samples(
+        region.width,
+        region.height,
+        &pixels,
+        options,
+    ))
 }
 
 #[cfg(test)]

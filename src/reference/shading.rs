@@ -129,6 +129,8 @@ pub fn background_sample(background: glam::Vec3) -> PixelSample {
         rgb8: c.to_array().map(quantize),
         id: NO_TRIANGLE,
         hits: [0, 0],
+        depth_view: crate::frame::NO_DEPTH,
+        normal_world: [0.0; 3],
     }
 }
 
