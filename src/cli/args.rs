@@ -68,7 +68,8 @@ pub struct RenderArgs {
     #[arg(long, value_name = "FILE")]
     pub scene: Option<PathBuf>,
 
-    /// Output PNG path. Written only when the render succeeds (no partial files).
+    /// Colour image path (.png, or .jpg/.jpeg for JPEG); the other --outputs are named
+    /// from it. Written only when the render succeeds (no partial files).
     #[arg(short, long, value_name = "OUT.png", default_value = "tileshade.png")]
     pub output: PathBuf,
 
@@ -171,6 +172,41 @@ pub struct RenderArgs {
     /// Turn on the Khronos validation layer (when installed) and fail on any message.
     #[arg(long)]
     pub validation: bool,
+
+    /// Outputs to write, comma-separated: color, alpha, depth (16-bit PNG over near..far
+    /// and f32 .npy), normal (PNG of n/2+1/2 and f32 .npy), id (false-colour PNG and u32
+    /// .npy of triangle and object ids), mask. File names: `{output}` in -o, or a suffix
+    /// (out.png -> out-depth.png, out-depth.npy).
+    #[arg(long, value_name = "LIST", value_parser = parse_outputs, default_value = "color")]
+    pub outputs: crate::outputs::OutputSet,
+
+    /// Alpha 0 where no triangle covers the pixel (fractional at edges with --ssaa).
+    #[arg(long)]
+    pub transparent: bool,
+
+    /// Supersampling: K x K samples a pixel, box-filtered (1 to 4).
+    #[arg(long, value_name = "K", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=4))]
+    pub ssaa: u32,
+
+    /// Bits a channel of the colour, alpha and normal PNGs.
+    #[arg(long, value_name = "8|16", default_value_t = 8, value_parser = parse_png_bits)]
+    pub png_bits: u32,
+
+    /// Write per-image statistics (passes, counts, timings, warnings) as JSON to FILE.
+    #[arg(long, value_name = "FILE")]
+    pub stats_json: Option<PathBuf>,
+}
+
+fn parse_outputs(text: &str) -> Result<crate::outputs::OutputSet, String> {
+    crate::outputs::OutputSet::parse(text).map_err(|e| e.to_string())
+}
+
+fn parse_png_bits(text: &str) -> Result<u32, String> {
+    match text.trim() {
+        "8" => Ok(8),
+        "16" => Ok(16),
+        _ => Err(format!("expected 8 or 16, got '{text}'")),
+    }
 }
 
 fn parse_numbers<const N: usize>(text: &str, what: &str) -> Result<[f32; N], String> {

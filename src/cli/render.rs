@@ -4,8 +4,7 @@
 use super::args::{Backend as BackendArg, InterpolationArg, RenderArgs, ShadingArg};
 use crate::backend::{self, BackendKind};
 use crate::error::Result;
-use crate::frame::RenderOptions;
-use crate::png_file::{check_png_path, write_png_atomically};
+use crate::outputs::{self, FileFormat, ImageRequest, OutputKind, PngBits, WriteOptions};
 use crate::scene::{self, Interpolation, Scene, ShadingModel};
 use glam::Vec3;
 
@@ -132,15 +131,55 @@ fn check_validation(messages: &[String]) -> Result<()> {
     )))
 }
 
+/// The image `args` ask for at `size`.
+fn image_request(args: &RenderArgs, (width, height): (u32, u32)) -> ImageRequest {
+    ImageRequest {
+        ssaa: args.ssaa,
+        outputs: args.outputs,
+        transparent: args.transparent,
+        keep_linear: args.png_bits == 16,
+        ..ImageRequest::new(width, height)
+    }
+}
+
+/// How the files of `args` are encoded; errors (before anything renders) for a colour
+/// path that is not .png/.jpg/.jpeg, a missing folder, or JPEG with 16 bits or alpha.
+fn write_options(args: &RenderArgs) -> Result<WriteOptions> {
+    let color = outputs::color_format(&args.output)?;
+    let dir = crate::atomic_file::parent_dir(&args.output);
+    if !dir.is_dir() {
+        return Err(crate::Error::invalid(format!(
+            "--output {}: the folder {} does not exist",
+            args.output.display(),
+            dir.display()
+        )));
+    }
+    let jpeg_colour = color == FileFormat::Jpeg && args.outputs.contains(OutputKind::Color);
+    if jpeg_colour && (args.transparent || args.png_bits == 16) {
+        return Err(crate::Error::invalid(format!(
+            "--output {}: JPEG is 8-bit RGB (no --transparent, no --png-bits 16): write a .png",
+            args.output.display()
+        )));
+    }
+    Ok(WriteOptions {
+        outputs: args.outputs,
+        color,
+        bits: if args.png_bits == 16 {
+            PngBits::Sixteen
+        } else {
+            PngBits::Eight
+        },
+    })
+}
+
 /// Runs `tileshade render`.
 pub fn run(args: &RenderArgs) -> Result<()> {
-    check_png_path(&args.output)?;
+    let writing = write_options(args)?;
     let assembled = assemble(args)?;
     for w in &assembled.warnings {
         eprintln!("warning: {w}");
     }
-    let (width, height) = assembled.size;
-    let options = RenderOptions::new(width, height);
+    let request = image_request(args, assembled.size);
     let kind = match args.backend {
         BackendArg::Compute => BackendKind::Compute,
         BackendArg::VkGraphics => BackendKind::VkGraphics,
@@ -148,12 +187,30 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     };
     let config = super::backend_config(args.device.as_deref(), args.validation);
     let mut renderer = backend::open(kind, &config)?;
-    let (frame, stats) = renderer.render(&assembled.scene, &options)?;
+    let (image, mut stats) = outputs::render_image(renderer.as_mut(), &assembled.scene, &request)?;
     check_validation(&renderer.validation_messages())?;
     if args.stats {
-        println!("{}", stats.detail);
+        if let Some(frame) = &stats.last_frame {
+            println!("{}", frame.detail);
+        }
     }
-    write_png_atomically(&args.output, frame.width, frame.height, &frame.rgba8)?;
-    eprintln!("wrote {} ({}x{})", args.output.display(), width, height);
+    let written = outputs::write_all(&image, &writing, |file| {
+        outputs::output_path(&args.output, file)
+    })?;
+    for path in &written {
+        eprintln!(
+            "wrote {} ({}x{})",
+            path.display(),
+            image.width,
+            image.height
+        );
+    }
+    if let Some(path) = &args.stats_json {
+        stats
+            .warnings
+            .splice(0..0, assembled.warnings.iter().cloned());
+        let entry = super::stats_json::image_entry(renderer.as_ref(), &stats, &written);
+        super::stats_json::write(path, &[entry])?;
+    }
     Ok(())
 }
