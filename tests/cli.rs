@@ -48,8 +48,8 @@ fn bad_output_paths_are_named() {
         &["--output /no/such/folder/x.png"],
         Path::new("/no/such/folder/x.png"),
     );
-    let dir = scratch_dir("jpg");
-    let jpg = dir.join("x.jpg");
+    let dir = scratch_dir("bmp");
+    let jpg = dir.join("x.bmp");
     let out = tileshade()
         .args(["render", "-o"])
         .arg(&jpg)

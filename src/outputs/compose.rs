@@ -132,15 +132,15 @@ fn plan_tiles(request: &ImageRequest, max_pixels: u64, max_side: u32) -> Vec<Reg
     let (w, h) = (request.width, request.height);
     let samples = u64::from(w) * k * u64::from(h) * k;
     let side = match request.tile_side {
-        Some(side) => side.max(1),
+        Some(side) => side.div_ceil(TILE_SIZE).max(1) * TILE_SIZE,
         None if samples <= max_pixels => return vec![whole(w, h)],
         None => {
-            // The largest square of samples one frame holds.
+            // The largest square of samples one frame holds, down to whole raster tiles.
             let most = ((max_pixels as f64).sqrt() as u64).min(u64::from(max_side)) / k;
-            u32::try_from(most).unwrap_or(u32::MAX)
+            let most = u32::try_from(most).unwrap_or(u32::MAX);
+            (most / TILE_SIZE).max(1) * TILE_SIZE
         }
     };
-    let side = side.div_ceil(TILE_SIZE).max(1) * TILE_SIZE;
     let mut tiles = Vec::new();
     for y in (0..h).step_by(side as usize) {
         for x in (0..w).step_by(side as usize) {
