@@ -496,3 +496,30 @@ fn jpeg_colour_decodes_close_to_the_image() {
     assert!(outputs::encode(&transparent, file, PngBits::Eight).is_err());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn the_float_image_alone_shades_only_covered_pixels() {
+    // keep_linear makes shade visit every tile; tiles raster never wrote must read as
+    // empty (they once read stale or zeroed visibility keys and were painted with
+    // triangle 0).
+    let mut gpu = gpu_or_skip!();
+    let scene = &scenes()[2].1;
+    let (w, h) = (320, 240);
+    let linear_only = RenderOptions {
+        keep_linear: true,
+        ..RenderOptions::new(w, h)
+    };
+    let a = common::render(&mut gpu, scene, &linear_only);
+    let b = common::render(&mut gpu, scene, &geometry_options(w, h));
+    let plain = common::render(&mut gpu, scene, &RenderOptions::new(w, h));
+    assert_eq!(a.rgba8, plain.rgba8);
+    assert_eq!(b.rgba8, plain.rgba8);
+    let ids = b.visibility.as_ref().unwrap();
+    let background = scene.background.to_array();
+    let linear = a.linear_rgb.as_ref().unwrap();
+    let uncovered = (0..ids.len()).filter(|&i| ids[i] == NO_TRIANGLE).count();
+    assert!(uncovered > 1000);
+    for i in (0..ids.len()).filter(|&i| ids[i] == NO_TRIANGLE) {
+        assert_eq!(linear[i], background, "pixel {i}");
+    }
+}

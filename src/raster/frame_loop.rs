@@ -110,7 +110,8 @@ struct ImagePlan {
     /// Shade every tile (else only bin_scan's active tiles, the rest filled by the host).
     shade_all_tiles: bool,
     /// Clear the visibility buffer up front (chunked frames merge into it; a read-back
-    /// visibility must hold the empty key outside the active tiles).
+    /// visibility, and shade visiting every tile, need the empty key outside the active
+    /// tiles).
     clear_visibility: bool,
 }
 
@@ -118,7 +119,12 @@ impl ImagePlan {
     fn new(chunked: bool, options: &RenderOptions) -> Self {
         ImagePlan {
             shade_all_tiles: chunked || options.keep_linear,
-            clear_visibility: chunked || options.keep_visibility || options.keep_geometry,
+            // Shade reads the visibility of every tile it visits, also those raster never
+            // wrote (the buffer would hold a previous frame's keys, or zeros: triangle 0).
+            clear_visibility: chunked
+                || options.keep_linear
+                || options.keep_visibility
+                || options.keep_geometry,
         }
     }
 
