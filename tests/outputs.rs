@@ -523,3 +523,88 @@ fn the_float_image_alone_shades_only_covered_pixels() {
         assert_eq!(linear[i], background, "pixel {i}");
     }
 }
+
+#[test]
+fn the_command_writes_every_output_and_its_stats() {
+    use common::cli::{assert_fails_naming, have_vulkan, scratch_dir, stderr, tileshade};
+    if !have_vulkan() {
+        return;
+    }
+    let dir = scratch_dir("outputs");
+    let teapot = data_path("teapot.obj");
+    let template = dir.join("pot-{output}.png");
+    let stats = dir.join("stats.json");
+    let out = tileshade()
+        .arg("render")
+        .arg(&teapot)
+        .args([
+            "--size",
+            "64x48",
+            "--ssaa",
+            "2",
+            "--transparent",
+            "--png-bits",
+            "16",
+        ])
+        .args([
+            "--outputs",
+            "color,alpha,depth,normal,id,mask",
+            "--validation",
+            "-o",
+        ])
+        .arg(&template)
+        .arg("--stats-json")
+        .arg(&stats)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", stderr(&out));
+    for name in [
+        "pot-color.png",
+        "pot-alpha.png",
+        "pot-depth.png",
+        "pot-depth.npy",
+        "pot-normal.png",
+        "pot-normal.npy",
+        "pot-id.png",
+        "pot-id.npy",
+        "pot-mask.png",
+    ] {
+        assert!(dir.join(name).is_file(), "{name} missing");
+    }
+    let colour = image::open(dir.join("pot-color.png")).unwrap();
+    assert_eq!(colour.color(), image::ColorType::Rgba16);
+    let alpha = colour.to_rgba16();
+    assert!(alpha.pixels().any(|p| p.0[3] == 0) && alpha.pixels().any(|p| p.0[3] == 65535));
+    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(&stats).unwrap()).unwrap();
+    let image = &json["images"][0];
+    assert_eq!(image["ssaa"], 2);
+    assert_eq!(image["samples"], serde_json::json!([128, 96]));
+    assert_eq!(image["files"].as_array().unwrap().len(), 9);
+    assert!(image["passes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|p| p["name"] == "shade"));
+    assert!(image["counts"]["pixels_shaded"].as_u64().unwrap() > 0);
+    assert!(image["wall_ms"].as_f64().unwrap() > 0.0);
+
+    // JPEG colour cannot be transparent; the error names the path, nothing is written.
+    let jpg = dir.join("x.jpg");
+    let out = tileshade()
+        .arg("render")
+        .arg(&teapot)
+        .args(["--transparent", "-o"])
+        .arg(&jpg)
+        .output()
+        .unwrap();
+    assert_fails_naming(&out, &["x.jpg", "JPEG"], &jpg);
+    let out = tileshade()
+        .arg("render")
+        .arg(&teapot)
+        .args(["--outputs", "color,zbuffer", "-o"])
+        .arg(dir.join("y.png"))
+        .output()
+        .unwrap();
+    assert_fails_naming(&out, &["--outputs", "zbuffer"], &dir.join("y.png"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
