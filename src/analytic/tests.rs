@@ -18,11 +18,10 @@ fn material(specular: f32, shininess: f32) -> Material {
 
 fn all_outputs(width: u32, height: u32) -> RenderOptions {
     RenderOptions {
-        width,
-        height,
         keep_linear: true,
         keep_visibility: true,
         count_coverage: true,
+        ..RenderOptions::new(width, height)
     }
 }
 

@@ -85,11 +85,10 @@ fn scene(instances: Vec<MeshInstance>, materials: Vec<Material>, lights: Vec<Lig
 
 fn all_outputs(width: u32, height: u32) -> RenderOptions {
     RenderOptions {
-        width,
-        height,
         keep_linear: true,
         keep_visibility: true,
         count_coverage: true,
+        ..RenderOptions::new(width, height)
     }
 }
 
