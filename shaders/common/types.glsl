@@ -20,6 +20,9 @@ layout(constant_id = SPEC_ONE_MATERIAL) const bool ONE_MATERIAL = false;
 layout(constant_id = SPEC_VERTEX_COLORS) const bool VERTEX_COLORS = false;
 // Shade also writes the view depth and shading normal of each pixel (binding BINDING_GEOMETRY).
 layout(constant_id = SPEC_KEEP_GEOMETRY) const bool KEEP_GEOMETRY = false;
+// The frame is a window of a larger image (FrameParams.image_window); off, the window is
+// the whole image and its offsets fold away.
+layout(constant_id = SPEC_WINDOWED) const bool WINDOWED = false;
 
 const uint SHADING_FLAT = 0u;
 const uint SHADING_GOURAUD = 1u;

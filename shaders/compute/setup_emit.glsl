@@ -54,10 +54,11 @@ uint set_up(uint tri_id, EMIT_VEC clip0, EMIT_VEC clip1, EMIT_VEC clip2, out Tri
     EMIT_VEC clip[3] = EMIT_VEC[3](clip0, clip1, clip2);
     // The viewport is the whole image's; a window (screen tile) moves the snapped
     // coordinates by its integer origin, so its pixels are the whole image's (RULES §8).
-    float half_w = 0.5 * float(params.image_window.z);
-    float half_h = 0.5 * float(params.image_window.w);
-    int64_t window_x = int64_t(params.image_window.x) << SUBPIXEL_BITS;
-    int64_t window_y = int64_t(params.image_window.y) << SUBPIXEL_BITS;
+    uvec4 window = WINDOWED ? params.image_window : uvec4(0u, 0u, params.width, params.height);
+    float half_w = 0.5 * float(window.z);
+    float half_h = 0.5 * float(window.w);
+    int64_t window_x = int64_t(window.x) << SUBPIXEL_BITS;
+    int64_t window_y = int64_t(window.y) << SUBPIXEL_BITS;
     int64_t sx[3];
     int64_t sy[3];
     float depth_fb[3];

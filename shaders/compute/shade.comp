@@ -79,7 +79,7 @@ void main() {
         VertexOut v2 = load_vertex_out(corner.z);
 
         // The pixel centre in the whole image's NDC (a window's pixels are the image's).
-        uvec4 window = params.image_window;
+        uvec4 window = WINDOWED ? params.image_window : uvec4(0u, 0u, params.width, params.height);
         vec3 p_ndc = vec3(2.0 * (float(px + window.x) + 0.5) / float(window.z) - 1.0,
             2.0 * (float(py + window.y) + 0.5) / float(window.w) - 1.0, 1.0);
         vec3 c0 = v0.clip.xyw;

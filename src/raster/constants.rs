@@ -106,8 +106,10 @@ pub const SPEC_ONE_MATERIAL: u32 = 9;
 pub const SPEC_VERTEX_COLORS: u32 = 10;
 /// Shade writes the per-pixel geometry outputs (`BINDING_GEOMETRY`).
 pub const SPEC_KEEP_GEOMETRY: u32 = 11;
+/// The frame is a window (screen tile) of a larger image (`GpuFrameParams::image_window`).
+pub const SPEC_WINDOWED: u32 = 12;
 /// Number of specialization constants.
-pub const SPEC_COUNT: u32 = 12;
+pub const SPEC_COUNT: u32 = 13;
 
 /// Every constant above, as handed to GLSL.
 pub const GLSL_DEFINES: &[(&str, u32)] = &[
@@ -179,4 +181,5 @@ pub const GLSL_LAYOUT_IDS: &[(&str, u32)] = &[
     ("SPEC_ONE_MATERIAL", SPEC_ONE_MATERIAL),
     ("SPEC_VERTEX_COLORS", SPEC_VERTEX_COLORS),
     ("SPEC_KEEP_GEOMETRY", SPEC_KEEP_GEOMETRY),
+    ("SPEC_WINDOWED", SPEC_WINDOWED),
 ];

@@ -52,15 +52,19 @@ impl KernelId {
         );
         match self {
             KernelId::Vertex => lighting,
-            KernelId::Setup => lighting || id == SPEC_CULL_BACK,
-            KernelId::SetupClip => id == SPEC_CULL_BACK,
+            KernelId::Setup => lighting || matches!(id, SPEC_CULL_BACK | SPEC_WINDOWED),
+            KernelId::SetupClip => matches!(id, SPEC_CULL_BACK | SPEC_WINDOWED),
             KernelId::BinCount | KernelId::BinScan | KernelId::BinScatter => false,
             KernelId::Raster => id == SPEC_COUNT_COVERAGE,
             KernelId::Shade => {
                 lighting
                     || matches!(
                         id,
-                        SPEC_HAS_DEPTH_CUE | SPEC_AFFINE | SPEC_KEEP_LINEAR | SPEC_KEEP_GEOMETRY
+                        SPEC_HAS_DEPTH_CUE
+                            | SPEC_AFFINE
+                            | SPEC_KEEP_LINEAR
+                            | SPEC_KEEP_GEOMETRY
+                            | SPEC_WINDOWED
                     )
             }
         }

@@ -28,6 +28,8 @@ pub struct SceneFeatures {
     pub vertex_colors: bool,
     /// Shade writes the view depth and shading normal of every covered pixel.
     pub keep_geometry: bool,
+    /// The frame is a window of a larger image (setup and shade add its origin).
+    pub windowed: bool,
 }
 
 impl SceneFeatures {
@@ -46,6 +48,7 @@ impl SceneFeatures {
             .with(SPEC_ONE_MATERIAL, u32::from(self.one_material))
             .with(SPEC_VERTEX_COLORS, u32::from(self.vertex_colors))
             .with(SPEC_KEEP_GEOMETRY, u32::from(self.keep_geometry))
+            .with(SPEC_WINDOWED, u32::from(self.windowed))
     }
 }
 
@@ -221,6 +224,7 @@ impl SceneData {
             one_material: scene.materials.len() == 1,
             vertex_colors: has_vertex_colors,
             keep_geometry: options.keep_geometry,
+            windowed: options.region.is_some(),
         };
 
         // The pixel ray, consistent with Camera::view_to_clip (y points down the image).
