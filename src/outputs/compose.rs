@@ -176,20 +176,29 @@ fn centre_order(k: u32) -> Vec<(u32, u32)> {
     order
 }
 
-/// Object (mesh instance) id of each triangle id: instance `i` owns the ids from the
-/// sum of the triangle counts before it.
-fn object_of(scene: &Scene, triangle: u32) -> u32 {
+/// The first triangle id after each instance: instance `i` owns the ids from the sum of
+/// the triangle counts before it.
+fn instance_ends(scene: &Scene) -> Vec<u64> {
+    scene
+        .instances
+        .iter()
+        .scan(0u64, |end, instance| {
+            *end += instance.mesh.triangles.len() as u64;
+            Some(*end)
+        })
+        .collect()
+}
+
+/// Object (mesh instance) id of triangle `triangle`, given [`instance_ends`].
+fn object_of(ends: &[u64], triangle: u32) -> u32 {
     if triangle == NO_TRIANGLE {
         return NO_TRIANGLE;
     }
-    let mut end = 0u64;
-    for (index, instance) in scene.instances.iter().enumerate() {
-        end += instance.mesh.triangles.len() as u64;
-        if u64::from(triangle) < end {
-            return index as u32;
-        }
-    }
-    NO_TRIANGLE
+    let index = ends.partition_point(|&end| end <= u64::from(triangle));
+    u32::try_from(index)
+        .ok()
+        .filter(|&i| (i as usize) < ends.len())
+        .unwrap_or(NO_TRIANGLE)
 }
 
 /// The image of `request`'s size and planes, empty planes allocated.
@@ -350,8 +359,9 @@ pub fn render_image(
         stats.add(frame_stats);
     }
     if let (Some(objects), Some(triangles)) = (image.object_id.as_mut(), &image.triangle_id) {
+        let ends = instance_ends(scene);
         for (o, &t) in objects.iter_mut().zip(triangles) {
-            *o = object_of(scene, t);
+            *o = object_of(&ends, t);
         }
     }
     if request.outputs.contains(OutputKind::Depth) && scene.camera.far <= scene.camera.near {
@@ -366,6 +376,16 @@ pub fn render_image(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn object_ids_count_triangles_per_instance() {
+        let ends = [3u64, 3, 10];
+        let ids: Vec<u32> = [0, 2, 3, 9, 10, NO_TRIANGLE]
+            .into_iter()
+            .map(|t| object_of(&ends, t))
+            .collect();
+        assert_eq!(ids, [0, 0, 2, 2, NO_TRIANGLE, NO_TRIANGLE]);
+    }
 
     #[test]
     fn centre_order_starts_at_the_centre() {
