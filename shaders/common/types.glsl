@@ -24,6 +24,11 @@ layout(constant_id = SPEC_TEXTURED) const bool TEXTURED = false;
 layout(constant_id = SPEC_CHECKER) const bool CHECKER = false;
 // Orthographic camera: V = -forward in the lighting, the depth buffer is linear in view depth.
 layout(constant_id = SPEC_ORTHOGRAPHIC) const bool ORTHOGRAPHIC = false;
+// Shade also writes the view depth and shading normal of each pixel (binding BINDING_GEOMETRY).
+layout(constant_id = SPEC_KEEP_GEOMETRY) const bool KEEP_GEOMETRY = false;
+// The frame is a window of a larger image (FrameParams.image_window); off, the window is
+// the whole image and its offsets fold away.
+layout(constant_id = SPEC_WINDOWED) const bool WINDOWED = false;
 
 const uint SHADING_FLAT = 0u;
 const uint SHADING_GOURAUD = 1u;
@@ -61,6 +66,10 @@ struct FrameParams {
     vec4 ray_right;
     vec4 ray_down;
     vec4 clip_range;
+    // This frame is the window of an image_window.z × image_window.w image whose first
+    // pixel is (image_window.x, image_window.y) (screen tiles, docs/RULES.md §9): the
+    // viewport and the pixel centres are the whole image's; width, height are the window's.
+    uvec4 image_window;
 };
 
 struct VertexIn {

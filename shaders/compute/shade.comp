@@ -14,6 +14,7 @@
 #include "common.glsl"
 #include "lighting.glsl"
 #include "surface.glsl"
+#include "geometry_out.glsl"
 
 layout(local_size_x = TILE_SIZE, local_size_y = TILE_SIZE) in;
 
@@ -91,8 +92,10 @@ void main() {
         VertexOut v1 = load_vertex_out(corner.y);
         VertexOut v2 = load_vertex_out(corner.z);
 
-        vec3 p_ndc = vec3(2.0 * (float(px) + 0.5) / float(params.width) - 1.0,
-            2.0 * (float(py) + 0.5) / float(params.height) - 1.0, 1.0);
+        // The pixel centre in the whole image's NDC (a window's pixels are the image's).
+        uvec4 window = WINDOWED ? params.image_window : uvec4(0u, 0u, params.width, params.height);
+        vec3 p_ndc = vec3(2.0 * (float(px + window.x) + 0.5) / float(window.z) - 1.0,
+            2.0 * (float(py + window.y) + 0.5) / float(window.w) - 1.0, 1.0);
         vec3 c0 = v0.clip.xyw;
         vec3 c1 = v1.clip.xyw;
         vec3 c2 = v2.clip.xyw;
@@ -144,11 +147,16 @@ void main() {
             intensity = illuminate_terms(p_world_rel, n, floatBitsToUint(v0.normal_world.w), vcolour * t_a, vcolour * t_d);
         }
         float view_depth = bary.x * v0.world_rel.w + bary.y * v1.world_rel.w + bary.z * v2.world_rel.w;
+        // The depth output is the pixel's triangle's, also in the scanline mode (RULES §9).
+        float depth_out = view_depth;
         if (SCANLINE) {
             // A pixel of a scanline polygon: its own interpolation (docs/RULES.md §8).
             scanline_shade(tri, p_ndc, model, uintBitsToFloat(key_words.y), intensity, view_depth);
         }
         colour = apply_depth_cue(intensity, view_depth);
+        if (KEEP_GEOMETRY) {
+            geometry_out[pixel] = vec4(shading_normal(model, bary, v0, v1, v2), depth_out);
+        }
     }
     colour = clamp(colour, 0.0, 1.0);
     rgba8[pixel] = pack_rgba8(colour);

@@ -8,6 +8,7 @@ mod inputs;
 mod plan;
 mod progress;
 pub mod render;
+pub mod stats_json;
 mod template;
 
 pub use args::{Cli, Command};

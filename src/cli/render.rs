@@ -5,6 +5,7 @@ use super::args::{Backend as BackendArg, InterpolationArg, PolygonsArg, RenderAr
 use crate::backend::BackendKind;
 use crate::error::Result;
 use crate::frame::{Frame, RenderOptions};
+use crate::outputs::{self, FileFormat, ImageRequest, OutputKind, PngBits, WriteOptions};
 use crate::png_file::write_png_atomically;
 use crate::scene::{self, Interpolation, PolygonMode, Scene, ShadingModel};
 use glam::Vec3;
@@ -178,6 +179,47 @@ pub(super) fn backend_kind(arg: BackendArg) -> BackendKind {
         BackendArg::VkGraphics => BackendKind::VkGraphics,
         BackendArg::Reference => BackendKind::Reference,
     }
+}
+
+/// The image `args` ask for at `size`.
+fn image_request(args: &RenderArgs, (width, height): (u32, u32)) -> ImageRequest {
+    ImageRequest {
+        ssaa: args.ssaa,
+        outputs: args.outputs,
+        transparent: args.transparent,
+        keep_linear: args.png_bits == 16,
+        ..ImageRequest::new(width, height)
+    }
+}
+
+/// How the files of `args` are encoded; errors (before anything renders) for a colour
+/// path that is not .png/.jpg/.jpeg, a missing folder, or JPEG with 16 bits or alpha.
+fn write_options(args: &RenderArgs) -> Result<WriteOptions> {
+    let color = outputs::color_format(&args.output)?;
+    let dir = crate::atomic_file::parent_dir(&args.output);
+    if !dir.is_dir() {
+        return Err(crate::Error::invalid(format!(
+            "--output {}: the folder {} does not exist",
+            args.output.display(),
+            dir.display()
+        )));
+    }
+    let jpeg_colour = color == FileFormat::Jpeg && args.outputs.contains(OutputKind::Color);
+    if jpeg_colour && (args.transparent || args.png_bits == 16) {
+        return Err(crate::Error::invalid(format!(
+            "--output {}: JPEG is 8-bit RGB (no --transparent, no --png-bits 16): write a .png",
+            args.output.display()
+        )));
+    }
+    Ok(WriteOptions {
+        outputs: args.outputs,
+        color,
+        bits: if args.png_bits == 16 {
+            PngBits::Sixteen
+        } else {
+            PngBits::Eight
+        },
+    })
 }
 
 /// Runs `tileshade render`.

@@ -30,6 +30,7 @@ pub(super) struct BufferKey {
     keep_linear: bool,
     keep_visibility: bool,
     count_coverage: bool,
+    keep_geometry: bool,
     vertex_colors: bool,
     /// `TEXEL_POLYGONS` words (0: the placeholder).
     polygon_words: u32,
@@ -75,6 +76,7 @@ impl BufferKey {
             keep_linear: options.keep_linear,
             keep_visibility: options.keep_visibility,
             count_coverage: options.count_coverage,
+            keep_geometry: options.keep_geometry,
             vertex_colors: data.features.vertex_colors,
             polygon_words: u32::try_from(data.polygons.len()).unwrap_or(u32::MAX),
             uvs: !data.uvs.is_empty(),
@@ -160,6 +162,8 @@ pub(super) struct FrameBuffers {
     pub uvs: Buffer,
     /// The colour-map table and texture texels, else a placeholder.
     pub surfaces: Buffer,
+    /// Normal and view depth per pixel with `keep_geometry`, else a placeholder.
+    pub geometry: Buffer,
 }
 
 impl FrameBuffers {
@@ -246,7 +250,7 @@ impl FrameBuffers {
                 ctx,
                 "the visibility buffer",
                 bytes(pixels, 8),
-                if options.keep_visibility {
+                if options.keep_visibility || options.keep_geometry {
                     MemoryUse::Readback
                 } else {
                     MemoryUse::DeviceOnly
@@ -292,6 +296,11 @@ impl FrameBuffers {
             } else {
                 Buffer::checked_with_data(ctx, "the textures", &data.surfaces)?
             },
+            geometry: output(
+                options.keep_geometry,
+                "the depth and normal image",
+                bytes(pixels, 16),
+            )?,
         })
     }
 
@@ -322,6 +331,7 @@ impl FrameBuffers {
         all[BINDING_CLIP_LIST as usize] = &self.clip_list;
         all[BINDING_UVS as usize] = &self.uvs;
         all[BINDING_SURFACES as usize] = &self.surfaces;
+        all[BINDING_GEOMETRY as usize] = &self.geometry;
         all
     }
 

@@ -75,33 +75,36 @@ pub const BINDING_UVS: u32 = 22;
 /// `uvec4`s a material (docs/ARCHITECTURE.md), then the textures' RGBA8 texels, one `u32`
 /// each; otherwise a placeholder.
 pub const BINDING_SURFACES: u32 = 23;
+/// Per-pixel geometry outputs (`SPEC_KEEP_GEOMETRY`): one `vec4` a pixel, xyz the
+/// world-space shading normal, w the view depth; otherwise a 16-byte placeholder.
+pub const BINDING_GEOMETRY: u32 = 24;
 /// Bindings of the compute kernels.
-pub const BINDING_COUNT: u32 = 24;
+pub const BINDING_COUNT: u32 = 25;
 
 /// Uniform-texel-buffer views (src/gpu/texel.rs) of storage bindings, after them: the
 /// per-item inputs kernels read at per-lane addresses (`shaders/compute/common.glsl`).
-pub const TEXEL_VERTICES_OUT: u32 = 24;
-pub const TEXEL_RECORDS: u32 = 25;
-pub const TEXEL_INDICES: u32 = 26;
-pub const TEXEL_TILE_LISTS: u32 = 27;
-pub const TEXEL_VISIBILITY: u32 = 28;
-pub const TEXEL_VERTICES_IN: u32 = 29;
-pub const TEXEL_MATERIALS: u32 = 30;
-pub const TEXEL_INSTANCES: u32 = 31;
-pub const TEXEL_FLAT_COLORS: u32 = 32;
-pub const TEXEL_VERTEX_COLORS: u32 = 33;
+pub const TEXEL_VERTICES_OUT: u32 = 25;
+pub const TEXEL_RECORDS: u32 = 26;
+pub const TEXEL_INDICES: u32 = 27;
+pub const TEXEL_TILE_LISTS: u32 = 28;
+pub const TEXEL_VISIBILITY: u32 = 29;
+pub const TEXEL_VERTICES_IN: u32 = 30;
+pub const TEXEL_MATERIALS: u32 = 31;
+pub const TEXEL_INSTANCES: u32 = 32;
+pub const TEXEL_FLAT_COLORS: u32 = 33;
+pub const TEXEL_VERTEX_COLORS: u32 = 34;
 /// `BINDING_UVS` as `rg32f`.
-pub const TEXEL_UVS: u32 = 34;
+pub const TEXEL_UVS: u32 = 35;
 /// The material table at the start of `BINDING_SURFACES`, as `rgba32ui`.
-pub const TEXEL_SURFACE_TABLE: u32 = 35;
+pub const TEXEL_SURFACE_TABLE: u32 = 36;
 /// `BINDING_SURFACES` as `r32ui`: the texels (a texture's offset counts these).
-pub const TEXEL_TEXTURE_TEXELS: u32 = 36;
+pub const TEXEL_TEXTURE_TEXELS: u32 = 37;
 /// The polygons of the chunk's triangles (`shaders/compute/common.glsl`, `load_polygon`):
 /// two words per triangle — the start of its polygon's corners after those pairs and its
 /// corner count, 0 for a triangle that is no part of a flat or scanline polygon of more
 /// than three corners — then the corner lists (vertex indices), when
 /// `SPEC_POLYGON_FLAT` or `SPEC_SCANLINE`; otherwise a 16-byte placeholder.
-pub const TEXEL_POLYGONS: u32 = 37;
+pub const TEXEL_POLYGONS: u32 = 38;
 /// Number of texel-view bindings (numbered from `BINDING_COUNT`).
 pub const TEXEL_BINDING_COUNT: u32 = 14;
 /// Bindings of the graphics shaders: the scene inputs only.
@@ -132,8 +135,13 @@ pub const SPEC_TEXTURED: u32 = 13;
 pub const SPEC_CHECKER: u32 = 14;
 /// The camera is orthographic (`Camera::ortho_height`).
 pub const SPEC_ORTHOGRAPHIC: u32 = 15;
+
+/// Shade writes the per-pixel geometry outputs (`BINDING_GEOMETRY`).
+pub const SPEC_KEEP_GEOMETRY: u32 = 16;
+/// The frame is a window (screen tile) of a larger image (`GpuFrameParams::image_window`).
+pub const SPEC_WINDOWED: u32 = 17;
 /// Number of specialization constants.
-pub const SPEC_COUNT: u32 = 16;
+pub const SPEC_COUNT: u32 = 18;
 
 /// `uvec4`s of one material's entry in `BINDING_SURFACES`: diffuse texture (texel offset,
 /// width, height, present), ambient texture (likewise), checker (present, size, world x and
@@ -190,6 +198,7 @@ pub const GLSL_LAYOUT_IDS: &[(&str, u32)] = &[
     ("BINDING_CLIP_LIST", BINDING_CLIP_LIST),
     ("BINDING_UVS", BINDING_UVS),
     ("BINDING_SURFACES", BINDING_SURFACES),
+    ("BINDING_GEOMETRY", BINDING_GEOMETRY),
     ("TEXEL_VERTICES_OUT", TEXEL_VERTICES_OUT),
     ("TEXEL_RECORDS", TEXEL_RECORDS),
     ("TEXEL_INDICES", TEXEL_INDICES),
@@ -220,4 +229,6 @@ pub const GLSL_LAYOUT_IDS: &[(&str, u32)] = &[
     ("SPEC_TEXTURED", SPEC_TEXTURED),
     ("SPEC_CHECKER", SPEC_CHECKER),
     ("SPEC_ORTHOGRAPHIC", SPEC_ORTHOGRAPHIC),
+    ("SPEC_KEEP_GEOMETRY", SPEC_KEEP_GEOMETRY),
+    ("SPEC_WINDOWED", SPEC_WINDOWED),
 ];

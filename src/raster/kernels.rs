@@ -53,8 +53,10 @@ impl KernelId {
         );
         match self {
             KernelId::Vertex => lighting,
-            KernelId::Setup => lighting || matches!(id, SPEC_CULL_BACK | SPEC_POLYGON_FLAT),
-            KernelId::SetupClip => id == SPEC_CULL_BACK,
+            KernelId::Setup => {
+                lighting || matches!(id, SPEC_CULL_BACK | SPEC_POLYGON_FLAT | SPEC_WINDOWED)
+            }
+            KernelId::SetupClip => matches!(id, SPEC_CULL_BACK | SPEC_WINDOWED),
             KernelId::BinCount | KernelId::BinScan | KernelId::BinScatter => false,
             KernelId::Raster => id == SPEC_COUNT_COVERAGE,
             KernelId::Shade => {
@@ -67,6 +69,8 @@ impl KernelId {
                             | SPEC_TEXTURED
                             | SPEC_CHECKER
                             | SPEC_SCANLINE
+                            | SPEC_KEEP_GEOMETRY
+                            | SPEC_WINDOWED
                     )
             }
         }

@@ -40,6 +40,10 @@ pub struct SceneFeatures {
     pub checker: bool,
     /// The camera is orthographic.
     pub orthographic: bool,
+    /// Shade writes the view depth and shading normal of every covered pixel.
+    pub keep_geometry: bool,
+    /// The frame is a window of a larger image (setup and shade add its origin).
+    pub windowed: bool,
 }
 
 impl SceneFeatures {
@@ -62,6 +66,8 @@ impl SceneFeatures {
             .with(SPEC_TEXTURED, u32::from(self.textured))
             .with(SPEC_CHECKER, u32::from(self.checker))
             .with(SPEC_ORTHOGRAPHIC, u32::from(self.orthographic))
+            .with(SPEC_KEEP_GEOMETRY, u32::from(self.keep_geometry))
+            .with(SPEC_WINDOWED, u32::from(self.windowed))
     }
 
     /// True when the kernels read [`SceneData::polygons`].
@@ -244,6 +250,8 @@ impl SceneData {
             textured,
             checker,
             orthographic: scene.camera.ortho_height.is_some(),
+            keep_geometry: options.keep_geometry,
+            windowed: options.region.is_some(),
         };
 
         let mut data = SceneData {
@@ -363,8 +371,10 @@ fn frame_params(
     num_vertices: u32,
     num_triangles: u32,
 ) -> GpuFrameParams {
-    let (width, height) = (options.width, options.height);
-    let aspect = width as f32 / height as f32;
+    // The camera sees the whole image; the frame is its window (all of it by default).
+    let window = options.frame_region();
+    let (width, height) = (window.width, window.height);
+    let aspect = options.width as f32 / options.height as f32;
     // The pixel ray, consistent with Camera::view_to_clip (y points down the image).
     let forward = camera.forward_world();
     let right = forward.cross(camera.up_world).normalize_or_zero();
@@ -411,6 +421,7 @@ fn frame_params(
             },
             0.0,
         ],
+        image_window: [window.x, window.y, options.width, options.height],
     }
 }
 

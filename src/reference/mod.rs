@@ -145,8 +145,27 @@ impl Triangle {
                 shading::shade_point_terms(scene, material, (colour * t_a, colour * t_d), p, n)
             }
         };
-        let d_v = b.dot(DVec3::from(self.view_depth));
-        shading::apply_depth_cue(scene.depth_cue.as_ref(), i, d_v)
+        shading::apply_depth_cue(scene.depth_cue.as_ref(), i, self.view_depth_at(b))
+    }
+
+    /// The interpolated view depth `d_v = Σ b_i d_i` at weights `b` (RULES.md §9).
+    fn view_depth_at(&self, b: DVec3) -> f64 {
+        b.dot(DVec3::from(self.view_depth))
+    }
+
+    /// The world-space shading normal at weights `b` (RULES.md §9): the face normal for
+    /// flat, else the normalised interpolated vertex normal (the face normal where that
+    /// has zero length).
+    fn shading_normal(&self, b: DVec3) -> DVec3 {
+        if matches!(self.lighting, Lighting::Flat(_)) {
+            return self.face_normal;
+        }
+        let n = b.x * self.n_world[0] + b.y * self.n_world[1] + b.z * self.n_world[2];
+        if n.length_squared() == 0.0 {
+            self.face_normal
+        } else {
+            n.normalize()
+        }
     }
 }
 
@@ -458,16 +477,17 @@ fn resolve_pixel(
         polygon::scanline_weights(&polygon.clip, ndc, scene.interpolation)
             .map(|w| polygon.shade(scene, &w, triangle.face_normal))
     });
-    let shaded = scanline.unwrap_or_else(|| {
-        let b = interpolation::barycentrics(&triangle.clip, ndc, scene.interpolation);
-        triangle.shade(scene, b)
-    });
+    // The depth and normal outputs are the triangle's, also in the scanline mode (RULES §9).
+    let b = interpolation::barycentrics(&triangle.clip, ndc, scene.interpolation);
+    let shaded = scanline.unwrap_or_else(|| triangle.shade(scene, b));
     let colour = shading::final_colour(shaded);
     Pixel {
         colour: colour.as_vec3().to_array(),
         rgb8: colour.to_array().map(shading::quantize),
         id: triangle.id,
         hits,
+        depth_view: triangle.view_depth_at(b) as f32,
+        normal_world: triangle.shading_normal(b).as_vec3().to_array(),
     }
 }
 
@@ -475,23 +495,32 @@ fn resolve_pixel(
 /// every pixel).
 fn render_tiled(scene: &Scene, options: &RenderOptions, tile: u32) -> Result<Frame> {
     validate_options(options)?;
+    options.check_region()?;
     let (width, height) = (options.width, options.height);
     let prepared = prepare(scene, width, height)?;
     let bins = Bins::new(&prepared.pieces, width, height, tile);
 
+    // A region renders its window of the whole image's pixels.
+    let region = options.frame_region();
     let background = shading::background_sample(scene.background);
-    let mut pixels = vec![Pixel::default(); width as usize * height as usize];
+    let mut pixels = vec![Pixel::default(); region.width as usize * region.height as usize];
     pixels
-        .par_chunks_mut(width as usize)
+        .par_chunks_mut(region.width as usize)
         .enumerate()
-        .for_each(|(py, row)| {
-            for (px, pixel) in row.iter_mut().enumerate() {
-                let at = (px as u32, py as u32);
+        .for_each(|(row_index, row)| {
+            let py = region.y + row_index as u32;
+            for (column, pixel) in row.iter_mut().enumerate() {
+                let at = (region.x + column as u32, py);
                 *pixel = resolve_pixel(scene, &prepared, &bins, (width, height), at, &background);
             }
         });
 
-    Ok(Frame::from_samples(width, height, &pixels, options))
+    Ok(Frame::from_samples(
+        region.width,
+        region.height,
+        &pixels,
+        options,
+    ))
 }
 
 #[cfg(test)]
