@@ -30,7 +30,20 @@
 //!   mesh in the file (glTF node transforms are applied before the `[[mesh]]` one);
 //! - `sphere = { radius = 1, segments = 32, rings = 16 }` (the defaults; radius > 0,
 //!   segments >= 3, rings >= 2): a UV sphere with exact normals;
-//! - `plane = { size = 1 }` (size > 0): a square in the XZ plane facing +Y;
+//! - `plane = { size = 1, subdivisions = 1 }` (size > 0, subdivisions >= 1): a square in
+//!   the XZ plane facing +Y, of `subdivisions²` quads;
+//! - `tube = { radius = 1, length = 2, segments = 32 }` (> 0, > 0, >= 3): an open tube
+//!   along Y of `segments` flat facets, with exact normals;
+//! - `grid = { size = [1, 1], cells = [nx, nz], profile = [...] }` (cells >= 1; the
+//!   optional profile gives the height `y` of each of the `nx + 1` vertex columns along
+//!   X): a rectangle in the XZ plane facing +Y; with a profile its normals are computed
+//!   (and creased by `crease_angle`);
+//! - `vertices = [[x, y, z], ...]` and `faces = [[0, 1, 2, 3], ...]` (vertex indices,
+//!   counter-clockwise seen from the front, at least 3 per face; a face of more than 3
+//!   becomes a fan of triangles from its first vertex), with optional `normals` (one per
+//!   vertex; without them they are computed like an OBJ's): a mesh written in the file;
+//!
+//! The tessellated shapes and inline meshes are described in [`super::procedural`].
 //!
 //! and optionally `shading` (`"flat"` \| `"gouraud"` \| `"phong"`, default `"phong"`),
 //! `scale` (a number or `[x, y, z]`, non-zero, default 1), `rotate_degrees` (`[x, y, z]`,
@@ -58,9 +71,12 @@
 use super::framing::{auto_camera, world_bounds, AUTO_FOV_Y_DEGREES};
 use super::load::load_model;
 use super::mesh_scene::{default_lights, DEFAULT_AMBIENT, DEFAULT_BACKGROUND};
+use super::normals::compute_normals;
+use super::procedural::{grid, inline_mesh, subdivided_plane, tube};
 use super::shapes::{plane, uv_sphere};
 use super::types::{
-    Camera, DepthCue, Interpolation, Light, LightKind, Material, MeshInstance, Scene, ShadingModel,
+    Camera, DepthCue, Interpolation, Light, LightKind, Material, Mesh, MeshInstance, Scene,
+    ShadingModel,
 };
 use crate::error::{Error, Result};
 use glam::{Mat4, Vec3};
@@ -124,6 +140,11 @@ struct MeshSection {
     path: Option<String>,
     sphere: Option<SphereSpec>,
     plane: Option<PlaneSpec>,
+    tube: Option<TubeSpec>,
+    grid: Option<GridSpec>,
+    vertices: Option<Vec<[f32; 3]>>,
+    normals: Option<Vec<[f32; 3]>>,
+    faces: Option<Vec<Vec<u32>>>,
     shading: Option<ShadingModel>,
     translate: Option<[f32; 3]>,
     rotate_degrees: Option<[f32; 3]>,
@@ -148,6 +169,34 @@ struct SphereSpec {
 struct PlaneSpec {
     #[serde(default = "one")]
     size: f32,
+    subdivisions: Option<u32>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TubeSpec {
+    #[serde(default = "one")]
+    radius: f32,
+    #[serde(default = "two")]
+    length: f32,
+    #[serde(default = "default_segments")]
+    segments: u32,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct GridSpec {
+    #[serde(default = "unit_square")]
+    size: [f32; 2],
+    cells: [u32; 2],
+    profile: Option<Vec<f32>>,
+}
+
+fn two() -> f32 {
+    2.0
+}
+fn unit_square() -> [f32; 2] {
+    [1.0, 1.0]
 }
 
 fn one() -> f32 {
@@ -356,12 +405,18 @@ fn load_mesh_section(
         section.path.is_some(),
         section.sphere.is_some(),
         section.plane.is_some(),
+        section.tube.is_some(),
+        section.grid.is_some(),
+        section.vertices.is_some() || section.faces.is_some(),
     ];
     if sources.iter().filter(|&&s| s).count() != 1 {
         return Err(Error::load(
             &ctx.path,
             ctx.locate_table(t, idx),
-            format!("mesh[{i}] needs exactly one of path, sphere, plane"),
+            format!(
+                "mesh[{i}] needs exactly one of path, sphere, plane, tube, grid, \
+                 vertices + faces"
+            ),
         ));
     }
     let crease = match section.crease_angle {
@@ -388,6 +443,9 @@ fn load_mesh_section(
             .map(|p| (p.mesh, p.object_to_world))
             .collect();
         (meshes, loaded.materials)
+    } else if let Some(mesh) = tessellated_mesh(ctx, i, section, crease, warnings)? {
+        let material = Material::default_named(&mesh.name);
+        (vec![(mesh, Mat4::IDENTITY)], vec![material])
     } else {
         if crease.is_some() {
             warnings.push(format!(
@@ -423,7 +481,11 @@ fn load_mesh_section(
             if size <= 0.0 {
                 return Err(ctx.error(t, idx, "plane", format!("size must be > 0 (got {size})")));
             }
-            plane(size)
+            match section.plane.as_ref().and_then(|p| p.subdivisions) {
+                None | Some(1) => plane(size),
+                Some(0) => return Err(ctx.error(t, idx, "plane", "subdivisions must be >= 1")),
+                Some(n) => subdivided_plane(size, n),
+            }
         };
         let material = Material::default_named(&mesh.name);
         (vec![(mesh, Mat4::IDENTITY)], vec![material])
@@ -482,6 +544,108 @@ fn load_mesh_section(
         });
     }
     Ok(())
+}
+
+/// The mesh of a `[[mesh]]`'s `tube`, `grid` or inline `vertices` + `faces` (with
+/// `normals` or computed ones, creased by `crease`); `None` for the other sources.
+fn tessellated_mesh(
+    ctx: &Ctx,
+    i: usize,
+    section: &MeshSection,
+    crease: Option<f32>,
+    warnings: &mut Vec<String>,
+) -> Result<Option<Mesh>> {
+    let t = "mesh";
+    let idx = Some(i);
+    let positive = |key: &str, v: f32| -> Result<f32> {
+        let v = ctx.finite(t, idx, key, v)?;
+        if v > 0.0 {
+            Ok(v)
+        } else {
+            Err(ctx.error(t, idx, key, format!("must be > 0 (got {v})")))
+        }
+    };
+    let ignored_crease = |warnings: &mut Vec<String>, why: &str| {
+        if crease.is_some() {
+            warnings.push(format!(
+                "{}: mesh[{i}].crease_angle is ignored: {why}",
+                ctx.path
+            ));
+        }
+    };
+    if let Some(s) = &section.tube {
+        let radius = positive("tube.radius", s.radius)?;
+        let length = positive("tube.length", s.length)?;
+        if s.segments < 3 {
+            return Err(ctx.error(
+                t,
+                idx,
+                "tube",
+                format!("segments must be >= 3 (got {})", s.segments),
+            ));
+        }
+        ignored_crease(warnings, "a tube has exact normals");
+        return Ok(Some(tube(radius, length, s.segments)));
+    }
+    if let Some(g) = &section.grid {
+        let width = positive("grid.size", g.size[0])?;
+        let depth = positive("grid.size", g.size[1])?;
+        if g.cells.contains(&0) {
+            return Err(ctx.error(
+                t,
+                idx,
+                "grid",
+                format!("cells must be >= 1 each (got {:?})", g.cells),
+            ));
+        }
+        if let Some(p) = &g.profile {
+            if p.len() != g.cells[0] as usize + 1 {
+                return Err(ctx.error(
+                    t,
+                    idx,
+                    "grid",
+                    format!(
+                        "profile has {} heights; cells = [{}, _] needs {} (one per vertex column)",
+                        p.len(),
+                        g.cells[0],
+                        g.cells[0] + 1
+                    ),
+                ));
+            }
+            if let Some(h) = p.iter().find(|h| !h.is_finite()) {
+                return Err(ctx.error(t, idx, "grid", format!("profile must be finite (got {h})")));
+            }
+        }
+        let mut mesh = grid(width, depth, g.cells, g.profile.as_deref());
+        if g.profile.is_some() || crease.is_some() {
+            compute_normals(&mut mesh, crease);
+        }
+        return Ok(Some(mesh));
+    }
+    if section.vertices.is_none() && section.faces.is_none() {
+        return Ok(None);
+    }
+    let (Some(vertices), Some(faces)) = (&section.vertices, &section.faces) else {
+        let missing = if section.vertices.is_none() {
+            "vertices"
+        } else {
+            "faces"
+        };
+        return Err(ctx.error(
+            t,
+            idx,
+            missing,
+            "is missing (an inline mesh needs vertices and faces)",
+        ));
+    };
+    let mut mesh = inline_mesh(vertices, section.normals.as_deref(), faces)
+        .map_err(|e| ctx.error(t, idx, &e.key, e.message))?;
+    if section.normals.is_some() {
+        ignored_crease(warnings, "the mesh gives its normals");
+    } else {
+        compute_normals(&mut mesh, crease);
+    }
+    Ok(Some(mesh))
 }
 
 /// `translate · rotate_z · rotate_y · rotate_x · scale` of a `[[mesh]]`.
@@ -705,7 +869,7 @@ impl Ctx<'_> {
             (t, Some(i)) => format!("{t}[{i}].{key}"),
             (t, None) => format!("{t}.{key}"),
         };
-        let first_key = key.split('.').next().unwrap_or(key);
+        let first_key = key.split(['.', '[']).next().unwrap_or(key);
         let line = self
             .locate_key(table, index, first_key)
             .or_else(|| self.locate_table(table, index));
@@ -1027,6 +1191,105 @@ crease_angle = 45
         let err = parse("[[mesh]]\npath = \"no-such.obj\"\n").expect_err("missing");
         assert!(matches!(err, Error::Io { .. }));
         assert!(err.to_string().contains("no-such.obj"));
+    }
+
+    #[test]
+    fn inline_and_tessellated_meshes() {
+        let text = r#"
+light = []
+[[mesh]]
+vertices = [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0.5, 1.5, 0]]
+faces = [[0, 1, 2, 4, 3]]
+[[mesh]]
+vertices = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]
+normals = [[0, 0, 3], [0, 0, 1], [0, 0, 1]]
+faces = [[0, 1, 2]]
+[[mesh]]
+tube = { radius = 0.5, length = 3, segments = 8 }
+[[mesh]]
+grid = { size = [4, 1], cells = [4, 1], profile = [0, 0.5, 0, 0.5, 0] }
+crease_angle = 30
+[[mesh]]
+plane = { size = 2, subdivisions = 3 }
+"#;
+        let s = parse(text).expect("scene").scene;
+        let counts: Vec<usize> = s.instances.iter().map(|i| i.mesh.triangles.len()).collect();
+        assert_eq!(counts, [3, 1, 16, 8, 18]);
+        // A pentagon as a fan from its first vertex, with computed normals facing +Z.
+        assert_eq!(s.instances[0].mesh.triangles[2], [0, 4, 3]);
+        assert!(s.instances[0]
+            .mesh
+            .normals_object
+            .iter()
+            .all(|n| (*n - Vec3::Z).length() < 1e-6));
+        assert_eq!(s.instances[1].mesh.normals_object[0], Vec3::Z);
+        // The creased corrugation: every vertex normal is one of its two facet normals.
+        let grid = &s.instances[3].mesh;
+        let facet = Vec3::new(-0.5, 1.0, 0.0).normalize();
+        for n in &grid.normals_object {
+            assert!(
+                (n.x.abs() - facet.x.abs()).abs() < 1e-5 && (n.y - facet.y).abs() < 1e-5,
+                "{n}"
+            );
+        }
+        assert_eq!(s.materials[2].name, "tube");
+    }
+
+    #[test]
+    fn inline_mesh_errors_name_the_key() {
+        let cases = [
+            (
+                "[[mesh]]\nvertices = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]\nfaces = [[0, 1, 2], [0, 2, 3]]\n",
+                "scene.toml:3: mesh[0].faces[1] vertex index 3 is out of range",
+            ),
+            (
+                "[[mesh]]\nvertices = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]\nfaces = [[0, 1]]\n",
+                "scene.toml:3: mesh[0].faces[0] needs at least 3 vertex indices",
+            ),
+            (
+                "[[mesh]]\nvertices = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]\nnormals = [[0, 0, 1]]\nfaces = [[0, 1, 2]]\n",
+                "scene.toml:3: mesh[0].normals has 1 entries for 3 vertices",
+            ),
+            (
+                "[[mesh]]\nvertices = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]\n",
+                "scene.toml:1: mesh[0].faces is missing",
+            ),
+            (
+                "[[mesh]]\nfaces = [[0, 1, 2]]\nsphere = {}\n",
+                "scene.toml:1: mesh[0] needs exactly one of",
+            ),
+            (
+                "[[mesh]]\ntube = { segments = 2 }\n",
+                "scene.toml:2: mesh[0].tube segments must be >= 3",
+            ),
+            (
+                "[[mesh]]\ntube = { length = -1 }\n",
+                "mesh[0].tube.length must be > 0",
+            ),
+            (
+                "[[mesh]]\ngrid = { cells = [2, 1], profile = [0, 1] }\n",
+                "scene.toml:2: mesh[0].grid profile has 2 heights; cells = [2, _] needs 3",
+            ),
+            (
+                "[[mesh]]\ngrid = { cells = [0, 1] }\n",
+                "mesh[0].grid cells must be >= 1",
+            ),
+            (
+                "[[mesh]]\nplane = { subdivisions = 0 }\n",
+                "mesh[0].plane subdivisions must be >= 1",
+            ),
+            (
+                "[[mesh]]\nvertices = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]\nfaces = [[0, 1, -2]]\n",
+                "scene.toml:3:",
+            ),
+        ];
+        for (text, expected) in cases {
+            let msg = error(text);
+            assert!(
+                msg.starts_with(expected) || msg.contains(expected),
+                "got {msg:?}, expected {expected:?}"
+            );
+        }
     }
 
     #[test]

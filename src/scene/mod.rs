@@ -5,6 +5,7 @@
 //! - [`obj`]: Wavefront OBJ/MTL files → meshes and materials ([`load_obj`]).
 //! - [`normals`]: computed (area-weighted, welded, optionally creased) vertex normals.
 //! - [`shapes`]: analytic meshes (UV sphere, plane, quad).
+//! - [`procedural`]: tessellated plane, grid and tube; meshes written inline in a scene file.
 //! - [`framing`]: scene bounds and an automatic camera ([`auto_camera`]).
 //! - [`file`]: the TOML scene format ([`load_scene_file`]).
 //! - [`mesh_scene`]: a default scene around one OBJ file ([`load_mesh_scene`]).
@@ -23,6 +24,7 @@ pub mod mesh_scene;
 pub mod normals;
 pub mod obj;
 pub mod overrides;
+pub mod procedural;
 pub mod shapes;
 pub mod types;
 pub mod validate;
