@@ -12,6 +12,8 @@ pub mod bench;
 pub mod cli;
 pub mod error;
 pub mod frame;
+#[cfg(feature = "cli")]
+pub mod gallery;
 pub mod gpu;
 pub mod metrics;
 pub mod png_file;
@@ -19,6 +21,8 @@ pub mod raster;
 pub mod reference;
 pub mod scene;
 pub mod shaders;
+#[cfg(feature = "cli")]
+pub mod text;
 
 pub use backend::{
     Backend, BackendConfig, BackendKind, BackendStats, ComputeBackend, GraphicsStats,

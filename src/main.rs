@@ -35,6 +35,7 @@ fn main() -> ExitCode {
         Command::Render(args) => tileshade::cli::render::run(args),
         Command::Devices => devices(),
         Command::Bench(args) => tileshade::cli::bench::run_bench(args),
+        Command::Gallery(args) => tileshade::cli::gallery::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -10,8 +10,8 @@
 //! - `passes.png`: the compute passes' median GPU times stacked per case, the graphics
 //!   baseline's total as a cross.
 //!
-//! Text uses a TrueType font found on the system (DejaVu Sans or Liberation Sans, or
-//! the file in `TILESHADE_FONT`); without one the charts are drawn without text.
+//! Text uses the font embedded in the program (DejaVu Sans, see [`crate::text`]), or the
+//! TrueType file in `TILESHADE_FONT`; no system font is needed.
 
 use super::plan::{shading_name, Case};
 use super::report::write_atomically;
@@ -24,25 +24,20 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 const FONT: &str = "sans-serif";
-const FONT_CANDIDATES: [&str; 4] = [
-    "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
-    "/usr/share/fonts/truetype/liberation/LiberationSans-Regular.ttf",
-    "/usr/share/fonts/TTF/DejaVuSans.ttf",
-    "/usr/share/fonts/dejavu/DejaVuSans.ttf",
-];
-
-/// Registers the first usable font once; false when there is none.
+/// Registers the embedded font ([`crate::text::FONT_TTF`]) once, or the TrueType file
+/// named by `TILESHADE_FONT` when that is set and readable; false only when neither
+/// registers.
 pub fn font_available() -> bool {
     static FONT_OK: OnceLock<bool> = OnceLock::new();
     *FONT_OK.get_or_init(|| {
-        let env = std::env::var("TILESHADE_FONT").ok();
-        let candidates = env.iter().map(String::as_str).chain(FONT_CANDIDATES);
-        for path in candidates {
-            if let Ok(bytes) = std::fs::read(path) {
-                let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
-                if plotters::style::register_font(FONT, FontStyle::Normal, bytes).is_ok() {
-                    return true;
-                }
+        let from_env = std::env::var("TILESHADE_FONT")
+            .ok()
+            .and_then(|path| std::fs::read(path).ok())
+            .map(|bytes| &*Box::leak(bytes.into_boxed_slice()));
+        let candidates = from_env.into_iter().chain([crate::text::FONT_TTF]);
+        for bytes in candidates {
+            if plotters::style::register_font(FONT, FontStyle::Normal, bytes).is_ok() {
+                return true;
             }
         }
         false

@@ -24,9 +24,13 @@ pub enum Command {
     /// Benchmark the compute rasterizer against the vk-graphics baseline, the f64
     /// reference and analytic truth: a table on stdout, CSV, JSON and PNG charts.
     Bench(BenchArgs),
+    /// Render the lecture's figures (scenes/gallery/) into DIR: one PNG per panel, a
+    /// captioned contact sheet gallery.png and gallery.json with each panel's numbers.
+    Gallery(GalleryArgs),
 }
 
 pub use super::bench::BenchArgs;
+pub use super::gallery::GalleryArgs;
 
 /// Which renderer produces the image.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]

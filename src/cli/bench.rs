@@ -237,8 +237,8 @@ pub fn run_bench(args: &BenchArgs) -> Result<()> {
     if !args.no_charts {
         if !charts::font_available() {
             eprintln!(
-                "warning: no TrueType font found (apt-get install fonts-dejavu-core, or set \
-                 TILESHADE_FONT): charts are drawn without text"
+                "warning: neither the embedded font nor TILESHADE_FONT could be registered: \
+                 charts are drawn without text"
             );
         }
         let base = config.sweep.base_case();

@@ -2,6 +2,7 @@
 
 pub mod args;
 pub mod bench;
+pub mod gallery;
 pub mod render;
 
 pub use args::{Cli, Command};
