@@ -10,14 +10,17 @@ use image::{Rgba, RgbaImage};
 /// DejaVu Sans, embedded.
 pub static FONT_TTF: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
 
-fn font() -> FontRef<'static> {
-    // The embedded file is a valid TrueType font (checked by the unit test below).
-    FontRef::try_from_slice(FONT_TTF).expect("the embedded DejaVu Sans parses")
+/// The embedded font (a valid TrueType file, checked by the unit test below; `None`
+/// would draw no text rather than fail).
+fn font() -> Option<FontRef<'static>> {
+    FontRef::try_from_slice(FONT_TTF).ok()
 }
 
 /// Width in pixels of `text` at `px` pixels per em (advances and kerning).
 pub fn text_width(text: &str, px: f32) -> f32 {
-    let font = font();
+    let Some(font) = font() else {
+        return 0.0;
+    };
     let scaled = font.as_scaled(PxScale::from(px));
     let mut width = 0.0;
     let mut previous = None;
@@ -34,7 +37,9 @@ pub fn text_width(text: &str, px: f32) -> f32 {
 
 /// Height of one line of text at `px` (ascent − descent + line gap), in pixels.
 pub fn line_height(px: f32) -> f32 {
-    let font = font();
+    let Some(font) = font() else {
+        return px * 1.2;
+    };
     let scaled = font.as_scaled(PxScale::from(px));
     scaled.ascent() - scaled.descent() + scaled.line_gap()
 }
@@ -42,7 +47,9 @@ pub fn line_height(px: f32) -> f32 {
 /// Draws `text` with its top-left corner at `(x, y)` (the baseline one ascent below),
 /// blending `colour` over the image by glyph coverage; what falls outside is clipped.
 pub fn draw_text(image: &mut RgbaImage, x: f32, y: f32, px: f32, colour: [u8; 3], text: &str) {
-    let font = font();
+    let Some(font) = font() else {
+        return;
+    };
     let scaled = font.as_scaled(PxScale::from(px));
     let baseline = y + scaled.ascent();
     let mut caret = x;

@@ -76,7 +76,9 @@ fn scene(name: &str) -> Scene {
 #[test]
 fn every_panel_has_numbers_and_an_image() {
     let panels = reference_panels();
-    assert_eq!(panels.len(), gallery::PANELS.len());
+    let ready = gallery::PANELS.iter().filter(|p| p.needs.is_none()).count();
+    assert_eq!(panels.len(), ready);
+    assert_eq!(ready + pending_panels().len(), gallery::PANELS.len());
     for p in panels {
         assert!(!p.numbers.is_empty(), "{} has no number", p.id);
         assert!(
@@ -380,4 +382,29 @@ fn cli_writes_a_panel_and_rejects_unknown_ones() {
         .output()
         .expect("runs");
     assert_fails_naming(&out, &["--only 99-nothing", "01-ambient"], &bad);
+}
+
+/// The orientation panel's measurement (the panel waits for the scanline polygon mode)
+/// on the triangles-mode file, which renders today: turning the pentagon only turns its
+/// image, so the turned-back difference stays at the resampling level, while comparing
+/// the pentagon with a differently lit copy does not.
+#[test]
+fn orientation_measure_sees_no_change_in_triangles_mode() {
+    use tileshade::gallery::panels::{turn, turned_back_difference};
+    let mut renderer = ReferenceBackend;
+    let mut studio = Studio::new(&mut renderer, DEFAULT_SIZE);
+    let file = "scenes/gallery/19-orientation-triangles.toml";
+    let upright = studio.shoot_file(file, turn(0.0)).expect("renders");
+    for degrees in [30.0f32, 60.0, 90.0] {
+        let turned = studio.shoot_file(file, turn(degrees)).expect("renders");
+        let d = turned_back_difference(&upright, &turned, degrees as f64);
+        assert!(d < 0.02, "{degrees}°: {d}");
+    }
+    let relit = studio
+        .shoot_file(file, |s| {
+            turn(30.0)(s);
+            s.lights[0].intensity = Vec3::splat(0.6);
+        })
+        .expect("renders");
+    assert!(turned_back_difference(&upright, &relit, 30.0) > 0.1);
 }

@@ -4,7 +4,7 @@
 use super::args::{parse_size, Backend as BackendArg};
 use crate::backend::{self, BackendKind};
 use crate::error::{Error, Result};
-use crate::gallery::{self, panels::pending_panels, Studio};
+use crate::gallery::{self, pending_panels, Studio};
 use std::path::PathBuf;
 
 #[derive(Debug, clap::Args)]

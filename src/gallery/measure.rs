@@ -107,7 +107,7 @@ pub fn project(camera: &Camera, (width, height): (u32, u32), p_world: DVec3) -> 
 pub fn pixel_of(camera: &Camera, size: (u32, u32), p_world: DVec3) -> Option<(u32, u32)> {
     let p = project(camera, size, p_world);
     (p.x >= 0.0 && p.y >= 0.0 && p.x < size.0 as f64 && p.y < size.1 as f64)
-        .then(|| (p.x as u32, p.y as u32))
+        .then_some((p.x as u32, p.y as u32))
 }
 
 /// Unit direction (world space) of the ray from the eye through the centre of pixel

@@ -24,7 +24,7 @@ pub mod sheet;
 pub mod studio;
 
 pub use output::write_gallery;
-pub use panels::{render_panels, PANELS};
+pub use panels::{pending_panels, render_panels, PANELS};
 pub use studio::Studio;
 
 use image::RgbaImage;

@@ -34,6 +34,10 @@ gallery_scenes!(
     "16-corrugated.toml",
     "16-corrugated-crease.toml",
     "17-ellipsoid.toml",
+    "18-perspective.toml",
+    "18-perspective-subdivided.toml",
+    "19-orientation.toml",
+    "19-orientation-triangles.toml",
 );
 
 /// The text of the embedded scene `path` (`scenes/gallery/NAME.toml`).

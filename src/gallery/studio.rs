@@ -92,8 +92,18 @@ impl<'a> Studio<'a> {
 
     /// [`shoot_file`](Self::shoot_file) at [`wide_size`](Self::wide_size).
     pub fn shoot_file_wide(&mut self, path: &str, edit: impl FnOnce(&mut Scene)) -> Result<Shot> {
+        self.shoot_file_at(path, edit, self.wide_size())
+    }
+
+    /// [`shoot_file`](Self::shoot_file) at another size.
+    pub fn shoot_file_at(
+        &mut self,
+        path: &str,
+        edit: impl FnOnce(&mut Scene),
+        size: (u32, u32),
+    ) -> Result<Shot> {
         let (width, height) = (self.width, self.height);
-        (self.width, self.height) = self.wide_size();
+        (self.width, self.height) = size;
         let shot = self.shoot_file(path, edit);
         (self.width, self.height) = (width, height);
         shot
