@@ -80,12 +80,16 @@ impl Number {
     pub fn caption(&self) -> String {
         match self.expected {
             Some(e) => format!(
-                "{} {} (closed form {})",
+                "{}: {} (closed form {})",
                 self.name,
                 short(self.measured),
                 short(e)
             ),
-            None => format!("{} {}", self.name, short(self.measured)),
+            None => format!(
+                "{}: {} (vs the f64 reference)",
+                self.name,
+                short(self.measured)
+            ),
         }
     }
 }

@@ -70,7 +70,7 @@ pub fn write_gallery(
     }
     let sheet = contact_sheet(panels, size.0);
     let path = dir.join("gallery.png");
-    write_png_atomically(&path, sheet.width(), sheet.height(), sheet.as_raw())?;
+    write_compact_png(&path, &sheet)?;
     written.push(path);
     let json = gallery_json(panels, pending, backend, size);
     let text = serde_json::to_string_pretty(&json)
@@ -79,4 +79,25 @@ pub fn write_gallery(
     write_atomically(&path, format!("{text}\n").as_bytes())?;
     written.push(path);
     Ok(written)
+}
+
+/// Writes `image` as an RGB PNG with the best compression (the sheet is meant to be
+/// committed and shown in the README), atomically.
+fn write_compact_png(path: &Path, image: &image::RgbaImage) -> Result<()> {
+    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+    use image::ImageEncoder;
+    let rgb = image::DynamicImage::ImageRgba8(image.clone()).into_rgb8();
+    let mut encoded = Vec::new();
+    PngEncoder::new_with_quality(&mut encoded, CompressionType::Best, FilterType::Adaptive)
+        .write_image(
+            rgb.as_raw(),
+            rgb.width(),
+            rgb.height(),
+            image::ExtendedColorType::Rgb8,
+        )
+        .map_err(|e| Error::Encode {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+    write_atomically(path, &encoded)
 }

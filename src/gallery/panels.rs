@@ -835,11 +835,11 @@ fn mach_bands(st: &mut Studio) -> Result<Panel> {
     let image = side_by_side(&[
         stacked(&[
             mark_row(&flat, "flat"),
-            plot(&p_flat, "flat, red on the marked row", [200, 80, 20]),
+            plot(&p_flat, "flat profile", [200, 80, 20]),
         ]),
         stacked(&[
             mark_row(&gouraud, "Gouraud"),
-            plot(&p_gouraud, "Gouraud, red on the marked row", [20, 90, 200]),
+            plot(&p_gouraud, "Gouraud profile", [20, 90, 200]),
         ]),
     ]);
     Ok(panel("12-mach-bands", "A 12-facet tube, flat and Gouraud, with the intensity along the marked scan line: flat steps at every edge; Gouraud is continuous but its slope breaks at every edge (dashed), where the eye sees Mach bands.", vec![format!("{file} with shading = flat, gouraud")], numbers, image))
