@@ -353,7 +353,7 @@ fn cli_writes_a_panel_and_rejects_unknown_ones() {
             "--only",
             "01-ambient,14-silhouette",
             "--size",
-            "160x120",
+            "240x180",
             "-o",
         ])
         .arg(&dir)
@@ -374,7 +374,7 @@ fn cli_writes_a_panel_and_rejects_unknown_ones() {
         assert!(dir.join(f).is_file(), "{f}");
     }
     let image = image::open(dir.join("14-silhouette.png")).expect("png");
-    assert_eq!(image.height(), 120);
+    assert_eq!(image.height(), 180);
     let bad = dir.join("bad");
     let out = tileshade()
         .args(["gallery", "--only", "99-nothing", "-o"])
@@ -382,6 +382,12 @@ fn cli_writes_a_panel_and_rejects_unknown_ones() {
         .output()
         .expect("runs");
     assert_fails_naming(&out, &["--only 99-nothing", "01-ambient"], &bad);
+    let out = tileshade()
+        .args(["gallery", "--size", "40x30", "-o"])
+        .arg(&bad)
+        .output()
+        .expect("runs");
+    assert_fails_naming(&out, &["--size 40x30", "240x180"], &bad);
 }
 
 /// The orientation panel's measurement (the panel waits for the scanline polygon mode)

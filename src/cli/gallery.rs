@@ -48,6 +48,13 @@ pub fn run(args: &GalleryArgs) -> Result<()> {
             )));
         }
     }
+    let (w, h) = args.size;
+    let (min_w, min_h) = gallery::MIN_SIZE;
+    if w < min_w || h < min_h {
+        return Err(Error::invalid(format!(
+            "--size {w}x{h}: the gallery's renders need at least {min_w}x{min_h}"
+        )));
+    }
     let kind = match args.backend {
         BackendArg::Compute => BackendKind::Compute,
         BackendArg::VkGraphics => BackendKind::VkGraphics,

@@ -32,6 +32,9 @@ use image::RgbaImage;
 /// Size of each render in a panel when the command gives none.
 pub const DEFAULT_SIZE: (u32, u32) = (320, 240);
 
+/// The smallest render size the panels' measurements are made for.
+pub const MIN_SIZE: (u32, u32) = (240, 180);
+
 /// One measured number of a panel.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Number {

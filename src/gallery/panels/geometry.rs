@@ -104,11 +104,11 @@ pub(super) fn t_junction(st: &mut Studio) -> Result<Panel> {
         .collect();
     let (x0, x1) = (
         corners[0].x.ceil() as u32 + 1,
-        corners[1].x.floor() as u32 - 1,
+        (corners[1].x.floor() as u32).saturating_sub(1),
     );
     let (y0, y1) = (
         corners[2].y.ceil() as u32 + 1,
-        corners[0].y.floor() as u32 - 1,
+        (corners[0].y.floor() as u32).saturating_sub(1),
     );
     let crack = pixels_where(f, |x, y| {
         (x0..=x1).contains(&x) && (y0..=y1).contains(&y) && !covered(f, x, y)

@@ -133,21 +133,31 @@ pub(super) fn mach_bands(st: &mut Studio) -> Result<Panel> {
     let interior = |v: &[f64], x: usize| {
         x >= 2 && x + 2 < v.len() && v[x - 2..=x + 2].iter().all(|c| c.is_finite())
     };
-    // Gouraud: slope breaks (second differences), clustered.
+    // Gouraud: slope breaks. The second difference over two pixels on either side is the
+    // full change of slope within two pixels of a break (wherever it falls between pixel
+    // centres) and ~0 inside a facet; a run of flagged pixels is one break, at its largest. A
+    // slope in intensity per pixel scales with 1 / image height, so does the threshold.
+    let threshold = 0.2 / sz.1 as f64;
+    let bend = |x: usize| (p_gouraud[x + 2] - 2.0 * p_gouraud[x] + p_gouraud[x - 2]).abs();
     let mut breaks: Vec<f64> = Vec::new();
-    let mut cluster: Vec<usize> = Vec::new();
+    // The strongest pixel of the current cluster: (column, second difference).
+    let mut strongest: Option<(usize, f64)> = None;
     for x in 0..p_gouraud.len() {
-        let flagged = interior(&p_gouraud, x)
-            && (p_gouraud[x + 1] - 2.0 * p_gouraud[x] + p_gouraud[x - 1]).abs() > 1e-3;
-        if flagged {
-            cluster.push(x);
-        } else if !cluster.is_empty() {
-            breaks.push(cluster.iter().sum::<usize>() as f64 / cluster.len() as f64 + 0.5);
-            cluster.clear();
+        if interior(&p_gouraud, x) && bend(x) > threshold {
+            if strongest.is_none_or(|(_, b)| bend(x) > b) {
+                strongest = Some((x, bend(x)));
+            }
+        } else if let Some((at, _)) = strongest.take() {
+            breaks.push(at as f64 + 0.5);
         }
     }
-    let steps: Vec<f64> = (0..p_flat.len())
-        .filter(|&x| interior(&p_flat, x) && (p_flat[x + 1] - p_flat[x]).abs() > 0.01)
+    // Flat: steps between two covered neighbours.
+    let steps: Vec<f64> = (0..p_flat.len().saturating_sub(1))
+        .filter(|&x| {
+            p_flat[x].is_finite()
+                && p_flat[x + 1].is_finite()
+                && (p_flat[x + 1] - p_flat[x]).abs() > 0.01
+        })
         .map(|x| x as f64 + 1.0)
         .collect();
     let worst = |found: &[f64]| {
