@@ -4,6 +4,7 @@ pub mod args;
 mod batch;
 pub mod batch_args;
 pub mod bench;
+pub mod gallery;
 mod inputs;
 mod plan;
 mod progress;
