@@ -31,6 +31,10 @@ pub enum Error {
     /// No usable Vulkan loader or device.
     #[error("{0}")]
     NoDevice(String),
+    /// The chosen backend does not implement what the scene or the options use (another
+    /// backend does); the message names the feature and the backends that have it.
+    #[error("{0}")]
+    Unsupported(String),
     /// An invariant of the program itself failed (a bug, not a bad input).
     #[error("internal error: {0}")]
     Internal(String),
@@ -43,6 +47,11 @@ impl Error {
     /// Shorthand for [`Error::Invalid`].
     pub fn invalid(message: impl Into<String>) -> Self {
         Error::Invalid(message.into())
+    }
+
+    /// Shorthand for [`Error::Unsupported`].
+    pub fn unsupported(message: impl Into<String>) -> Self {
+        Error::Unsupported(message.into())
     }
 
     /// Shorthand for [`Error::Internal`].

@@ -81,7 +81,7 @@ impl VkGraphicsBackend {
         let start = std::time::Instant::now();
         options.check_size(self.ctx.info.max_image_dimension)?;
         if options.keep_geometry || options.region.is_some() {
-            return Err(crate::Error::invalid(
+            return Err(crate::Error::unsupported(
                 "the vk-graphics backend produces no depth or normal outputs and no screen \
                  tiles (use the compute or reference backend)",
             ));
@@ -94,7 +94,7 @@ impl VkGraphicsBackend {
         let data = SceneData::new(scene, &producible)?;
         if data.features.polygons() {
             // Its shaders light and interpolate triangle by triangle only.
-            return Err(Error::invalid(
+            return Err(Error::unsupported(
                 "the vk-graphics backend does not render polygons of more than three corners \
                  with flat shading or in the scanline polygon mode (docs/RULES.md §7, §8); \
                  use the compute or reference backend, or smooth shading in triangles mode",
@@ -102,7 +102,7 @@ impl VkGraphicsBackend {
         }
         if data.features.textured || data.features.checker {
             // A documented limitation (README): the graphics baseline has no colour maps.
-            return Err(Error::invalid(
+            return Err(Error::unsupported(
                 "the vk-graphics backend does not render textures or checker materials; \
                  use --backend compute or --backend reference",
             ));

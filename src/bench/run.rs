@@ -304,6 +304,11 @@ pub fn run(config: &RunConfig) -> Result<Report> {
                     r.graphics = Some(res);
                     Some(frame)
                 }
+                Err(crate::Error::Unsupported(why)) => {
+                    // Not a failure: the baseline lacks a feature the case uses.
+                    notes.push(format!("{}: no vk-graphics baseline: {why}", case.id()));
+                    None
+                }
                 Err(e) => {
                     r.errors.push(format!("graphics: {e}"));
                     None
