@@ -305,6 +305,33 @@ mod tests {
     }
 
     #[test]
+    fn scanline_polygons_with_a_checker_are_refused_by_name() {
+        let text = r#"
+            [[mesh]]
+            vertices = [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]]
+            faces = [[0, 1, 2, 3]]
+            shading = "gouraud"
+            material = { checker = { size = 0.5, colors = [[1, 1, 1], [0, 0, 0]] } }
+            [[light]]
+            kind = "directional"
+            direction = [0, 0, -1]
+        "#;
+        let path = std::path::Path::new("quad.toml");
+        let mut scene = crate::scene::parse_scene(text, path, std::path::Path::new("."))
+            .expect("the quad parses")
+            .scene;
+        check_supported(&scene).expect("triangles mode renders a checker");
+        let polygons = scene.instances[0].mesh.polygons.as_mut().expect("a quad");
+        polygons.mode = PolygonMode::Scanline;
+        let e = check_supported(&scene)
+            .expect_err("scanline + checker")
+            .to_string();
+        assert!(e.contains("mesh 'inline'") && e.contains("scanline"), "{e}");
+        scene.instances[0].shading = ShadingModel::Flat;
+        check_supported(&scene).expect("flat polygons are the same in both modes");
+    }
+
+    #[test]
     fn demo_scene_is_valid() {
         validate(&demo_scene()).expect("demo scene");
     }
