@@ -37,13 +37,23 @@ impl ComputeBackend {
         scene: &Scene,
         options: &RenderOptions,
     ) -> Result<(Frame, FrameStats)> {
+        let data = self.prepare(scene, options)?;
+        self.run(&data, options)
+    }
+
+    /// The arrays of `scene` for `options`, once its size and region are checked.
+    fn prepare(&self, scene: &Scene, options: &RenderOptions) -> Result<SceneData> {
         options.check_size(self.ctx.info.max_image_dimension)?;
         options.check_region()?;
-        let data = SceneData::new(scene, options)?;
+        SceneData::new(scene, options)
+    }
+
+    /// One frame of `data` on this backend's device, kernels and kept buffers.
+    fn run(&mut self, data: &SceneData, options: &RenderOptions) -> Result<(Frame, FrameStats)> {
         run_frame(
             &self.ctx,
             &mut self.kernels,
-            &data,
+            data,
             options,
             self.max_chunk_triangles,
             &mut self.buffers,
@@ -80,10 +90,7 @@ impl Backend for ComputeBackend {
         if cameras.is_empty() {
             return Ok(());
         }
-        let prepared = options
-            .check_size(self.ctx.info.max_image_dimension)
-            .and_then(|()| SceneData::new(scene, options));
-        let mut data = match prepared {
+        let mut data = match self.prepare(scene, options) {
             Ok(data) => data,
             Err(e) => {
                 // Every view fails the same way.
@@ -106,16 +113,7 @@ impl Backend for ComputeBackend {
             let seen = self.ctx.validation_messages().len();
             let result = data
                 .set_camera(scene, camera, options)
-                .and_then(|()| {
-                    run_frame(
-                        &self.ctx,
-                        &mut self.kernels,
-                        &data,
-                        options,
-                        self.max_chunk_triangles,
-                        &mut self.buffers,
-                    )
-                })
+                .and_then(|()| self.run(&data, options))
                 .map(|(frame, stats)| (frame, common_stats(stats)));
             let validation = self.ctx.validation_messages().split_off(seen);
             sink(ViewOutcome {
