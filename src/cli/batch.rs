@@ -1,18 +1,24 @@
 //! The render loop of `tileshade render`: one backend (device and kernels) for the whole
 //! run, a loader thread that parses the next input while the device renders the current
 //! one (a channel of one), every view of an input rendered from one upload of its
-//! geometry ([`Backend::render_views`]); a failed input or image is reported with its
-//! reason and the run goes on, then fails at the end.
+//! geometry ([`Backend::render_views`]) when each image is one frame, every image made
+//! by [`outputs::render_image`] (supersampling, screen tiles, ids) and written by
+//! [`outputs::write_all`]; a failed input or image is reported with its reason and the
+//! run goes on, then fails at the end; `--stats-json` is written at the end.
 
 use super::args::RenderArgs;
 use super::plan::{Job, Plan};
 use super::progress::Progress;
-use super::render::{
-    assemble, backend_kind, render_options, requested_outputs, write_image, Assembled,
-};
-use crate::backend::{self, ViewOutcome};
+use super::render::{assemble, backend_kind, image_request, write_options, Assembled};
+use super::stats_json;
+use crate::atomic_file::parent_dir;
+use crate::backend::{self, Backend, RenderStats};
 use crate::error::{Error, Result};
-use crate::scene::{frame_camera, Camera};
+use crate::frame::{Frame, RenderOptions};
+use crate::gpu::GpuContext;
+use crate::outputs::{self, Image, ImageStats};
+use crate::scene::{frame_camera, Camera, Scene};
+use serde_json::{json, Value};
 use std::sync::mpsc::{sync_channel, SyncSender};
 
 /// An input ready to render: its scene and one camera per job of its group.
@@ -74,30 +80,212 @@ fn load_all(
     }
 }
 
-/// Checks one rendered view and writes its outputs.
-fn finish_view(
-    args: &RenderArgs,
-    single: bool,
-    job: &Job,
-    outcome: ViewOutcome,
-) -> Result<(u32, u32)> {
-    let (frame, stats) = outcome.result?;
-    if !outcome.validation.is_empty() {
-        return Err(Error::invalid(format!(
-            "the validation layer reported {} problem(s):\n{}",
-            outcome.validation.len(),
-            outcome.validation.join("\n")
-        )));
-    }
-    if args.stats {
-        if single {
-            println!("{}", stats.detail);
-        } else {
-            println!("{}:\n{}", job.outputs[0].1.display(), stats.detail);
+/// A backend that hands back the frame [`Backend::render_views`] already rendered for
+/// one view, so that [`outputs::render_image`] turns it into the image: asked for any
+/// other options (which [`outputs::ImageRequest::whole_frame_options`] rules out) it is an
+/// internal error, never a different image.
+struct Rendered {
+    frame: Option<(Frame, RenderStats)>,
+    options: RenderOptions,
+    name: &'static str,
+    device: String,
+    max_frame_pixels: u64,
+    max_image_side: u32,
+}
+
+impl Rendered {
+    fn new(backend: &dyn Backend, options: RenderOptions) -> Rendered {
+        Rendered {
+            frame: None,
+            options,
+            name: backend.name(),
+            device: backend.device().to_string(),
+            max_frame_pixels: backend.max_frame_pixels(),
+            max_image_side: backend.max_image_side(),
         }
     }
-    write_image(&job.outputs, &frame)?;
-    Ok((frame.width, frame.height))
+}
+
+impl Backend for Rendered {
+    fn name(&self) -> &'static str {
+        self.name
+    }
+
+    fn render(&mut self, _scene: &Scene, options: &RenderOptions) -> Result<(Frame, RenderStats)> {
+        if *options != self.options {
+            return Err(Error::internal(
+                "the image needs another frame than the one rendered for its view",
+            ));
+        }
+        self.frame
+            .take()
+            .ok_or_else(|| Error::internal("the view's frame was used twice"))
+    }
+
+    fn gpu(&self) -> Option<&GpuContext> {
+        None
+    }
+
+    fn device(&self) -> &str {
+        &self.device
+    }
+
+    fn max_frame_pixels(&self) -> u64 {
+        self.max_frame_pixels
+    }
+
+    fn max_image_side(&self) -> u32 {
+        self.max_image_side
+    }
+}
+
+/// An error for what the validation layer reported while an image rendered.
+fn check_validation(messages: &[String]) -> Result<()> {
+    if messages.is_empty() {
+        return Ok(());
+    }
+    Err(Error::invalid(format!(
+        "the validation layer reported {} problem(s):\n{}",
+        messages.len(),
+        messages.join("\n")
+    )))
+}
+
+/// Where finished images go: their files, the progress, the `--stats-json` entries.
+struct Finish<'a> {
+    args: &'a RenderArgs,
+    plan: &'a Plan,
+    single: bool,
+    progress: Progress,
+    /// One per image, in order, when --stats-json asks.
+    entries: Vec<Value>,
+}
+
+impl Finish<'_> {
+    /// Writes the files of one rendered image (or reports why it failed); errors only for
+    /// a single image, whose error is the run's.
+    fn image(
+        &mut self,
+        job: &Job,
+        backend: &dyn Backend,
+        warnings: &[String],
+        rendered: Result<(Image, ImageStats)>,
+    ) -> Result<()> {
+        match self.write(job, backend, warnings, rendered) {
+            Ok(()) => Ok(()),
+            Err(e) if self.single => Err(e),
+            Err(e) => {
+                self.failed(std::slice::from_ref(job), &e.to_string());
+                Ok(())
+            }
+        }
+    }
+
+    fn write(
+        &mut self,
+        job: &Job,
+        backend: &dyn Backend,
+        warnings: &[String],
+        rendered: Result<(Image, ImageStats)>,
+    ) -> Result<()> {
+        let (image, mut stats) = rendered?;
+        if self.args.stats {
+            if let Some(frame) = &stats.last_frame {
+                if self.single {
+                    println!("{}", frame.detail);
+                } else {
+                    println!("{}:\n{}", job.shown().display(), frame.detail);
+                }
+            }
+        }
+        let options = write_options(self.args, job.color)?;
+        let written = outputs::write_all(&image, &options, |file| job.path_of(file))?;
+        self.progress
+            .wrote(job.shown(), (image.width, image.height));
+        if self.args.stats_json.is_some() {
+            stats.warnings.splice(0..0, warnings.iter().cloned());
+            let mut entry = stats_json::image_entry(backend, &stats, &written);
+            self.describe(&mut entry, job);
+            self.entries.push(entry);
+        }
+        Ok(())
+    }
+
+    /// Reports `jobs` (of one input) as failed for `reason`.
+    fn failed(&mut self, jobs: &[Job], reason: &str) {
+        let Some(first) = jobs.first() else {
+            return;
+        };
+        let shown = self.plan.inputs[first.input].shown();
+        if jobs.len() == 1 && self.plan.views.len() > 1 {
+            let view = &self.plan.views[first.view].label;
+            self.progress
+                .failed(&format!("{shown} (view {view})"), 1, reason);
+        } else {
+            self.progress.failed(&shown, jobs.len(), reason);
+        }
+        if self.args.stats_json.is_some() {
+            for job in jobs {
+                let files: Vec<String> = job
+                    .files
+                    .iter()
+                    .map(|(_, p)| p.display().to_string())
+                    .collect();
+                let mut entry = json!({ "files": files, "error": reason });
+                self.describe(&mut entry, job);
+                self.entries.push(entry);
+            }
+        }
+    }
+
+    /// Adds the input and view of `job` to its JSON entry.
+    fn describe(&self, entry: &mut Value, job: &Job) {
+        if let Some(object) = entry.as_object_mut() {
+            object.insert("input".into(), json!(self.plan.inputs[job.input].shown()));
+            object.insert("view".into(), json!(self.plan.views[job.view].label));
+        }
+    }
+}
+
+/// Renders every image of one input: from one upload of its geometry for all its views
+/// when each image is one frame of the backend, else image by image (screen tiles).
+fn render_group(
+    renderer: &mut dyn Backend,
+    finish: &mut Finish<'_>,
+    group: &Group<'_>,
+    prepared: Prepared,
+) -> Result<()> {
+    let Prepared { assembled, cameras } = prepared;
+    for w in &assembled.warnings {
+        finish.progress.warning(w);
+    }
+    let request = image_request(finish.args, assembled.size);
+    let warnings = &assembled.warnings;
+    let mut scene = assembled.scene;
+    if let Some(options) = request.whole_frame_options(renderer) {
+        let mut view = scene.clone();
+        let mut replay = Rendered::new(renderer, options.clone());
+        return renderer.render_views(&scene, &cameras, &options, &mut |outcome| {
+            let job = &group.jobs[outcome.index];
+            view.camera = cameras[outcome.index];
+            let rendered = check_validation(&outcome.validation)
+                .and(outcome.result)
+                .and_then(|frame| {
+                    replay.frame = Some(frame);
+                    outputs::render_image(&mut replay, &view, &request)
+                });
+            finish.image(job, &replay, warnings, rendered)
+        });
+    }
+    for (job, camera) in group.jobs.iter().zip(&cameras) {
+        scene.camera = *camera;
+        let seen = renderer.validation_messages().len();
+        let rendered = outputs::render_image(renderer, &scene, &request);
+        let rendered =
+            check_validation(&renderer.validation_messages().split_off(seen)).and(rendered);
+        finish.image(job, renderer, warnings, rendered)?;
+    }
+    Ok(())
 }
 
 /// How the summary names the part of the batch this run did.
@@ -116,13 +304,29 @@ fn scope(args: &RenderArgs, plan: &Plan) -> String {
 
 /// Runs `tileshade render`: every view of every input of `args`.
 pub fn run(args: &RenderArgs) -> Result<()> {
-    let plan = Plan::new(args, &requested_outputs(args))?;
+    let plan = Plan::new(args)?;
+    if let Some(path) = &args.stats_json {
+        let dir = parent_dir(path);
+        if !dir.is_dir() {
+            return Err(Error::invalid(format!(
+                "--stats-json {}: the folder {} does not exist",
+                path.display(),
+                dir.display()
+            )));
+        }
+    }
     // One image, as before batches: its error is the run's error, no summary.
     let single = plan.total == 1 && plan.jobs.len() == 1;
-    let mut progress = Progress::new(single, plan.jobs.len());
+    let mut finish = Finish {
+        args,
+        plan: &plan,
+        single,
+        progress: Progress::new(single, plan.jobs.len()),
+        entries: Vec::new(),
+    };
     if plan.jobs.is_empty() {
-        progress.summary(plan.skipped, &scope(args, &plan));
-        return Ok(());
+        finish.progress.summary(plan.skipped, &scope(args, &plan));
+        return write_stats(args, &finish.entries);
     }
     let config = super::backend_config(args.device.as_deref(), args.validation);
     let mut renderer = backend::open(backend_kind(args.backend), &config)?;
@@ -136,42 +340,31 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             scope.spawn(move || load_all(args, plan, groups, &tx))
         };
         for (group, prepared) in groups.iter().zip(rx.iter()) {
-            let shown = plan.inputs[group.input].shown();
-            let Prepared { assembled, cameras } = match prepared {
-                Ok(p) => p,
+            match prepared {
+                Ok(p) => render_group(renderer.as_mut(), &mut finish, group, p)?,
                 Err(e) if single => return Err(e),
-                Err(e) => {
-                    progress.failed(&shown, group.jobs.len(), &e.to_string());
-                    continue;
-                }
-            };
-            for w in &assembled.warnings {
-                progress.warning(w);
+                Err(e) => finish.failed(group.jobs, &e.to_string()),
             }
-            let options = render_options(args, assembled.size);
-            renderer.render_views(&assembled.scene, &cameras, &options, &mut |outcome| {
-                let job = &group.jobs[outcome.index];
-                match finish_view(args, single, job, outcome) {
-                    Ok(size) => progress.wrote(&job.outputs[0].1, size),
-                    Err(e) if single => return Err(e),
-                    Err(e) => {
-                        let view = &plan.views[job.view].label;
-                        progress.failed(&format!("{shown} (view {view})"), 1, &e.to_string());
-                    }
-                }
-                Ok(())
-            })?;
         }
         loader
             .join()
             .map_err(|_| Error::internal("the loader thread panicked"))
     })?;
-    progress.summary(plan.skipped, &scope(args, &plan));
-    match progress.failures() {
+    finish.progress.summary(plan.skipped, &scope(args, &plan));
+    write_stats(args, &finish.entries)?;
+    match finish.progress.failures() {
         0 => Ok(()),
         n => Err(Error::invalid(format!(
             "{n} of {} images failed (each named above)",
             plan.jobs.len()
         ))),
+    }
+}
+
+/// Writes the `--stats-json` file (atomically) when asked.
+fn write_stats(args: &RenderArgs, entries: &[Value]) -> Result<()> {
+    match &args.stats_json {
+        Some(path) => stats_json::write(path, entries),
+        None => Ok(()),
     }
 }

@@ -1,14 +1,17 @@
 //! What one `tileshade render` run will write, decided before anything renders: the
-//! inputs, the views of each, every image's output paths from the `-o` template (two
-//! images with one path are an error), the `--shard` slice and what `--skip-existing`
-//! leaves out.
+//! inputs, the views of each, every file of every image from the `-o` template and
+//! `--outputs` (two files with one path are an error), the `--shard` slice and what
+//! `--skip-existing` leaves out.
 
 use super::args::RenderArgs;
 use super::batch_args::Shard;
 use super::inputs::expand_inputs;
 use super::template::{Fields, Template};
+use crate::atomic_file::parent_dir;
 use crate::error::{Error, Result};
-use crate::png_file::check_png_path;
+use crate::outputs::{
+    color_format, planned_files, suffixed_path, FileFormat, OutputFile, OutputKind,
+};
 use crate::scene::framing::DEFAULT_ELEVATION_DEGREES;
 use crate::scene::{turntable_azimuth, Framing};
 use std::collections::BTreeMap;
@@ -44,13 +47,53 @@ pub struct ViewSpec {
     pub framing: Option<Framing>,
 }
 
-/// One image: an input seen from one view, and where each of its outputs goes.
+/// One image: an input seen from one view, and where each of its files goes.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Job {
     pub input: usize,
     pub view: usize,
-    /// `(output name, path)`, one per output asked for.
-    pub outputs: Vec<(&'static str, PathBuf)>,
+    /// The colour image's encoding (from its path's extension).
+    pub color: FileFormat,
+    /// `(file, path)`, one per file of `planned_files(--outputs, color)`, in that order.
+    pub files: Vec<(OutputFile, PathBuf)>,
+}
+
+impl Job {
+    /// The path of `file` (empty when the job does not write it).
+    pub fn path_of(&self, file: OutputFile) -> PathBuf {
+        self.files
+            .iter()
+            .find(|(f, _)| *f == file)
+            .map_or_else(PathBuf::new, |(_, p)| p.clone())
+    }
+
+    /// The path that names the image in messages: its first file's.
+    pub fn shown(&self) -> &Path {
+        self.files
+            .first()
+            .map_or(Path::new(""), |(_, p)| p.as_path())
+    }
+}
+
+/// The path of `file` of the image `fields` names: with `{output}` in the template, the
+/// template expanded with the output's name; without it, the outputs' own suffix rule on
+/// the expanded path ([`suffixed_path`], as `outputs::output_path`: `out.png` → `out-depth.png`, `out-depth.npy`).
+/// Either way every file but the colour one takes its format's extension.
+fn file_path(template: &Template, fields: &Fields<'_>, file: OutputFile) -> PathBuf {
+    let fields = Fields {
+        output: file.kind.name(),
+        ..*fields
+    };
+    let expanded = template.expand(&fields);
+    if !template.has_output() {
+        // Braces left in `expanded` came from `{{`/`}}`: taken literally.
+        return suffixed_path(&expanded, file);
+    }
+    if file.kind == OutputKind::Color {
+        expanded
+    } else {
+        expanded.with_extension(file.format.extension())
+    }
 }
 
 /// Everything a run renders, in order: jobs of one input are consecutive.
@@ -147,10 +190,11 @@ pub fn shard_range(shard: Shard, total: usize) -> std::ops::Range<usize> {
 }
 
 impl Plan {
-    /// The plan of `args` writing the outputs named in `outputs` of every image. Errors
-    /// (before anything renders) on a bad template, two images with one path, a path
-    /// that is not a .png in an existing folder, or inputs that expand to nothing.
-    pub fn new(args: &RenderArgs, outputs: &[&'static str]) -> Result<Plan> {
+    /// The plan of `args`: every file of `--outputs` of every image. Errors (before
+    /// anything renders) on a bad template, two files with one path, a colour path that
+    /// is not .png/.jpg/.jpeg, a file in a folder that does not exist, JPEG with
+    /// --transparent or --png-bits 16, or inputs that expand to nothing.
+    pub fn new(args: &RenderArgs) -> Result<Plan> {
         let template = Template::parse(&args.output)?;
         let inputs = inputs(args)?;
         let views = view_specs(args);
@@ -158,40 +202,50 @@ impl Plan {
         let mut owners: BTreeMap<PathBuf, Owner> = BTreeMap::new();
         for (i, input) in inputs.iter().enumerate() {
             for (v, view) in views.iter().enumerate() {
-                let mut paths = Vec::with_capacity(outputs.len());
-                for &output in outputs {
-                    let path = template.expand(&Fields {
-                        name: &input.name,
-                        ext: &input.ext,
-                        view: &view.label,
-                        index: v,
-                        output,
-                    });
+                let fields = Fields {
+                    name: &input.name,
+                    ext: &input.ext,
+                    view: &view.label,
+                    index: v,
+                    output: OutputKind::Color.name(),
+                };
+                let color = color_format(&template.expand(&fields))?;
+                super::render::write_options(args, color)?;
+                let planned = planned_files(args.outputs, color);
+                let mut files = Vec::with_capacity(planned.len());
+                for file in planned {
+                    let path = file_path(&template, &fields, file);
                     let owner = Owner {
                         input: i,
                         view: v,
-                        output,
+                        output: file.kind.name(),
                     };
                     if let Some(first) = owners.insert(normalized(&path), owner) {
                         let names = Names {
                             inputs: &inputs,
                             views: &views,
-                            outputs: outputs.len(),
+                            outputs: args.outputs.kinds().count(),
                         };
                         return Err(collision(&template, &path, &names, first, owner));
                     }
-                    paths.push((output, path));
+                    files.push((file, path));
                 }
                 jobs.push(Job {
                     input: i,
                     view: v,
-                    outputs: paths,
+                    color,
+                    files,
                 });
             }
         }
-        for job in &jobs {
-            for (_, path) in &job.outputs {
-                check_png_path(path)?;
+        for (_, path) in jobs.iter().flat_map(|job| &job.files) {
+            let dir = parent_dir(path);
+            if !dir.is_dir() {
+                return Err(Error::invalid(format!(
+                    "--output {}: the folder {} does not exist",
+                    path.display(),
+                    dir.display()
+                )));
             }
         }
         let total = jobs.len();
@@ -201,7 +255,8 @@ impl Plan {
         }
         let before = jobs.len();
         if args.skip_existing {
-            jobs.retain(|job| !job.outputs.iter().all(|(_, p)| p.exists()));
+            // An image is left out only when every one of its files is there.
+            jobs.retain(|job| !job.files.iter().all(|(_, p)| p.exists()));
         }
         let skipped = before - jobs.len();
         Ok(Plan {
@@ -308,7 +363,7 @@ mod tests {
     }
 
     #[test]
-    fn jobs_are_inputs_times_views_in_order_and_outputs_must_differ() {
+    fn jobs_are_inputs_times_views_in_order_with_every_file() {
         let teapot = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/teapot.obj");
         let ship = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/ship.obj");
         let dir = std::env::temp_dir();
@@ -318,29 +373,28 @@ mod tests {
             teapot,
             "--views",
             "top,iso",
+            "--outputs",
+            "depth,color",
             "-o",
             template.to_str().unwrap(),
         ]);
-        let plan = Plan::new(&a, &["color", "depth"]).expect("plan");
-        let got: Vec<String> = plan
-            .jobs
-            .iter()
-            .map(|j| {
-                let names: Vec<String> = j
-                    .outputs
-                    .iter()
-                    .map(|(_, p)| p.file_name().unwrap().to_string_lossy().into_owned())
-                    .collect();
-                names.join(",")
-            })
-            .collect();
+        let names = |job: &Job| {
+            let names: Vec<String> = job
+                .files
+                .iter()
+                .map(|(_, p)| p.file_name().unwrap().to_string_lossy().into_owned())
+                .collect();
+            names.join(",")
+        };
+        let plan = Plan::new(&a).expect("plan");
+        let got: Vec<String> = plan.jobs.iter().map(names).collect();
         assert_eq!(
             got,
             [
-                "ship-top-color.png,ship-top-depth.png",
-                "ship-iso-color.png,ship-iso-depth.png",
-                "teapot-top-color.png,teapot-top-depth.png",
-                "teapot-iso-color.png,teapot-iso-depth.png",
+                "ship-top-color.png,ship-top-depth.png,ship-top-depth.npy",
+                "ship-iso-color.png,ship-iso-depth.png,ship-iso-depth.npy",
+                "teapot-top-color.png,teapot-top-depth.png,teapot-top-depth.npy",
+                "teapot-iso-color.png,teapot-iso-depth.png,teapot-iso-depth.npy",
             ]
         );
         assert_eq!((plan.total, plan.skipped, plan.in_shard()), (4, 0, 4));
@@ -354,18 +408,54 @@ mod tests {
             "-o",
             template.to_str().unwrap(),
         ]);
-        let plan = Plan::new(&shard, &["color"]).expect("plan");
+        let plan = Plan::new(&shard).expect("plan");
         assert_eq!(plan.jobs.len(), 1);
         assert_eq!((plan.jobs[0].input, plan.jobs[0].view), (0, 1));
-        // Without {output}, two outputs of one image collide.
-        let plain = dir.join("{name}-{view}.png");
-        let a = args(&[teapot, "-o", plain.to_str().unwrap()]);
-        let e = Plan::new(&a, &["color", "depth"]).unwrap_err().to_string();
+        // Without {output}, the other outputs are named by the suffix rule of
+        // outputs::output_path, applied to the expanded path.
+        let plain = dir.join("{name}-{view}.v2.png");
+        let a = args(&[
+            teapot,
+            "--outputs",
+            "color,id,mask",
+            "-o",
+            plain.to_str().unwrap(),
+        ]);
+        let plan = Plan::new(&a).expect("plan");
+        assert_eq!(
+            names(&plan.jobs[0]),
+            "teapot-default.v2.png,teapot-default.v2-id.png,teapot-default.v2-id.npy,\
+             teapot-default.v2-mask.png"
+        );
+        for (file, path) in &plan.jobs[0].files {
+            let expanded = dir.join("teapot-default.v2.png");
+            assert_eq!(*path, crate::outputs::output_path(&expanded, *file));
+        }
+        // Two views into one set of files collide, naming the output.
+        let a = args(&[
+            teapot,
+            "--views",
+            "top,iso",
+            "--outputs",
+            "color,depth",
+            "-o",
+            dir.join("{name}-{output}.png").to_str().unwrap(),
+        ]);
+        let e = Plan::new(&a).unwrap_err().to_string();
         assert!(
-            e.contains("output color") && e.contains("output depth"),
+            e.contains("view top, output color") && e.contains("view iso, output color"),
             "{e}"
         );
-        assert!(e.contains("{output}"), "{e}");
+        assert!(e.contains("{view}"), "{e}");
+        // JPEG colour with alpha is refused before anything renders.
+        let a = args(&[
+            teapot,
+            "--transparent",
+            "-o",
+            dir.join("{name}.jpg").to_str().unwrap(),
+        ]);
+        let e = Plan::new(&a).unwrap_err().to_string();
+        assert!(e.contains("JPEG") && e.contains("{name}.jpg"), "{e}");
     }
 
     #[test]

@@ -1,15 +1,13 @@
-//! `tileshade render`: assemble the scene from the mesh / scene file / flags and write
-//! an image's outputs; the batch of inputs × views around them is `batch.rs`.
+//! `tileshade render`: assemble the scene from the mesh / scene file / flags, and what
+//! image and files the flags ask for; the batch of inputs × views is `batch.rs`.
 
 use super::args::{Backend as BackendArg, InterpolationArg, PolygonsArg, RenderArgs, ShadingArg};
 use crate::backend::BackendKind;
 use crate::error::Result;
-use crate::frame::{Frame, RenderOptions};
-use crate::outputs::{self, FileFormat, ImageRequest, OutputKind, PngBits, WriteOptions};
-use crate::png_file::write_png_atomically;
+use crate::outputs::{FileFormat, ImageRequest, OutputKind, PngBits, WriteOptions};
 use crate::scene::{self, Interpolation, PolygonMode, Scene, ShadingModel};
 use glam::Vec3;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// Default size for a mesh given on the command line.
 const MESH_DEFAULT_SIZE: (u32, u32) = scene::DEFAULT_IMAGE_SIZE;
@@ -143,35 +141,6 @@ pub(super) fn assemble(args: &RenderArgs, mesh: Option<&Path>) -> Result<Assembl
     })
 }
 
-/// The name `{output}` stands for in the `-o` template for the colour image.
-pub(super) const COLOR_OUTPUT: &str = "color";
-
-/// The outputs every image writes, by name.
-pub(super) fn requested_outputs(_args: &RenderArgs) -> Vec<&'static str> {
-    vec![COLOR_OUTPUT]
-}
-
-/// The options every image of `args` renders with, for an image of `size`.
-pub(super) fn render_options(_args: &RenderArgs, size: (u32, u32)) -> RenderOptions {
-    RenderOptions::new(size.0, size.1)
-}
-
-/// Writes the outputs of one image to their paths (atomically, each through a temporary
-/// file): the one place where a frame becomes files.
-pub(super) fn write_image(outputs: &[(&'static str, PathBuf)], frame: &Frame) -> Result<()> {
-    for (output, path) in outputs {
-        match *output {
-            COLOR_OUTPUT => write_png_atomically(path, frame.width, frame.height, &frame.rgba8)?,
-            other => {
-                return Err(crate::Error::internal(format!(
-                    "no writer for the output '{other}'"
-                )))
-            }
-        }
-    }
-    Ok(())
-}
-
 /// The backend `--backend` names.
 pub(super) fn backend_kind(arg: BackendArg) -> BackendKind {
     match arg {
@@ -182,7 +151,7 @@ pub(super) fn backend_kind(arg: BackendArg) -> BackendKind {
 }
 
 /// The image `args` ask for at `size`.
-fn image_request(args: &RenderArgs, (width, height): (u32, u32)) -> ImageRequest {
+pub(super) fn image_request(args: &RenderArgs, (width, height): (u32, u32)) -> ImageRequest {
     ImageRequest {
         ssaa: args.ssaa,
         outputs: args.outputs,
@@ -192,18 +161,9 @@ fn image_request(args: &RenderArgs, (width, height): (u32, u32)) -> ImageRequest
     }
 }
 
-/// How the files of `args` are encoded; errors (before anything renders) for a colour
-/// path that is not .png/.jpg/.jpeg, a missing folder, or JPEG with 16 bits or alpha.
-fn write_options(args: &RenderArgs) -> Result<WriteOptions> {
-    let color = outputs::color_format(&args.output)?;
-    let dir = crate::atomic_file::parent_dir(&args.output);
-    if !dir.is_dir() {
-        return Err(crate::Error::invalid(format!(
-            "--output {}: the folder {} does not exist",
-            args.output.display(),
-            dir.display()
-        )));
-    }
+/// How the files of `args` are encoded when the colour image is `color`; errors (before
+/// anything renders) for JPEG with 16 bits or alpha.
+pub(super) fn write_options(args: &RenderArgs, color: FileFormat) -> Result<WriteOptions> {
     let jpeg_colour = color == FileFormat::Jpeg && args.outputs.contains(OutputKind::Color);
     if jpeg_colour && (args.transparent || args.png_bits == 16) {
         return Err(crate::Error::invalid(format!(

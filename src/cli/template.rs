@@ -111,6 +111,11 @@ impl Template {
         self.parts.iter().any(|p| !matches!(p, Part::Text(_)))
     }
 
+    /// True when the template has an `{output}` placeholder.
+    pub fn has_output(&self) -> bool {
+        self.parts.contains(&Part::Output)
+    }
+
     /// The value as the user gave it, for messages.
     pub fn given(&self) -> &Path {
         &self.given

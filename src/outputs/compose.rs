@@ -66,6 +66,31 @@ impl ImageRequest {
         self.wants(OutputKind::Depth) || self.wants(OutputKind::Normal)
     }
 
+    /// The options of the frame (or, with `region`, the screen tile in samples) that
+    /// [`render_image`] renders for this request.
+    fn frame_options(&self, region: Option<Region>) -> RenderOptions {
+        RenderOptions {
+            keep_linear: self.keep_linear || self.ssaa > 1,
+            keep_visibility: self.needs_ids(),
+            keep_geometry: self.needs_geometry(),
+            region,
+            ..RenderOptions::new(self.width * self.ssaa, self.height * self.ssaa)
+        }
+    }
+
+    /// The options of the one frame [`render_image`] renders this request in when one
+    /// frame of `backend` holds it (no screen tiles); `None` when it needs tiles or the
+    /// request is invalid for `backend` (then [`render_image`] says why). A backend that
+    /// renders these options for a camera gives the frame `render_image` would render.
+    pub fn whole_frame_options(&self, backend: &dyn Backend) -> Option<RenderOptions> {
+        let side = |s: u32| u64::from(s) * u64::from(self.ssaa);
+        let max_side = u64::from(backend.max_image_side());
+        let fits =
+            self.check().is_ok() && side(self.width) <= max_side && side(self.height) <= max_side;
+        let tiles = plan_tiles(self, backend.max_frame_pixels(), backend.max_image_side());
+        (fits && tiles.len() == 1).then(|| self.frame_options(None))
+    }
+
     fn check(&self) -> Result<()> {
         if !(1..=MAX_SSAA).contains(&self.ssaa) {
             return Err(Error::invalid(format!(
@@ -342,18 +367,12 @@ pub fn render_image(
     };
     let single = tiles.len() == 1;
     for tile in &tiles {
-        let options = RenderOptions {
-            keep_linear: request.keep_linear || k > 1,
-            keep_visibility: request.needs_ids(),
-            keep_geometry: request.needs_geometry(),
-            region: (!single).then_some(Region {
-                x: tile.x * k,
-                y: tile.y * k,
-                width: tile.width * k,
-                height: tile.height * k,
-            }),
-            ..RenderOptions::new(sw, sh)
-        };
+        let options = request.frame_options((!single).then_some(Region {
+            x: tile.x * k,
+            y: tile.y * k,
+            width: tile.width * k,
+            height: tile.height * k,
+        }));
         let (frame, frame_stats) = backend.render(scene, &options)?;
         resolve_tile(&mut image, &frame, *tile, k, &order);
         stats.add(frame_stats);

@@ -163,31 +163,35 @@ pub fn planned_files(outputs: OutputSet, color: FileFormat) -> Vec<OutputFile> {
 
 /// The path of `file` for the output path or template `template`: `{output}` in it is
 /// replaced by the output's name; without `{output}` the colour image is `template`
-/// itself and the others get `-NAME` after the stem (`out.png` → `out-depth.png`,
-/// `out-depth.npy`). Every file but the colour one takes its format's extension.
+/// itself and the others get `-NAME` after the stem ([`suffixed_path`]: `out.png` →
+/// `out-depth.png`, `out-depth.npy`). Every file but the colour one takes its format's
+/// extension.
 pub fn output_path(template: &Path, file: OutputFile) -> PathBuf {
     let text = template.to_string_lossy();
-    let named = if text.contains("{output}") {
-        PathBuf::from(text.replace("{output}", file.kind.name()))
-    } else if file.kind == OutputKind::Color {
-        template.to_path_buf()
-    } else {
-        let stem = template
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        let name = format!("{stem}-{}", file.kind.name());
-        let mut path = template.with_file_name(name);
-        if let Some(ext) = template.extension() {
-            path.set_extension(ext);
-        }
-        path
-    };
+    if !text.contains("{output}") {
+        return suffixed_path(template, file);
+    }
+    let named = PathBuf::from(text.replace("{output}", file.kind.name()));
     if file.kind == OutputKind::Color {
         named
     } else {
         named.with_extension(file.format.extension())
     }
+}
+
+/// The path of `file` next to the colour image `color`: `color` itself for the colour
+/// file, else `STEM-NAME.EXT` with the output's name and the format's extension
+/// (`dir/out.v2.png` → `dir/out.v2-depth.npy`). Braces in `color` are taken literally.
+pub fn suffixed_path(color: &Path, file: OutputFile) -> PathBuf {
+    if file.kind == OutputKind::Color {
+        return color.to_path_buf();
+    }
+    let stem = color.file_stem().unwrap_or_default().to_string_lossy();
+    color.with_file_name(format!(
+        "{stem}-{}.{}",
+        file.kind.name(),
+        file.format.extension()
+    ))
 }
 
 #[cfg(test)]
@@ -219,6 +223,11 @@ mod tests {
         assert_eq!(
             output_path(Path::new("dir/out.png"), depth_npy),
             PathBuf::from("dir/out-depth.npy")
+        );
+        // A dot in the stem stays (the extension is the last one only).
+        assert_eq!(
+            output_path(Path::new("dir/out.v2.png"), depth_npy),
+            PathBuf::from("dir/out.v2-depth.npy")
         );
         assert_eq!(
             output_path(Path::new("dir/out.png"), color),

@@ -15,7 +15,8 @@ pub use encode::{encode, PngBits};
 pub use false_colour::id_colour;
 pub use image::Image;
 pub use kind::{
-    color_format, output_path, planned_files, FileFormat, OutputFile, OutputKind, OutputSet,
+    color_format, output_path, planned_files, suffixed_path, FileFormat, OutputFile, OutputKind,
+    OutputSet,
 };
 
 use crate::atomic_file::write_atomically;
