@@ -320,3 +320,135 @@ fn views_are_the_images_of_separate_single_runs() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The u32 words of a little-endian `.npy` file (after its header).
+fn npy_words(path: &Path) -> Vec<u32> {
+    let bytes = std::fs::read(path).unwrap();
+    assert_eq!(&bytes[..8], b"\x93NUMPY\x01\x00", "{}", path.display());
+    let start = 10 + u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
+    bytes[start..]
+        .chunks_exact(4)
+        .map(|w| u32::from_le_bytes([w[0], w[1], w[2], w[3]]))
+        .collect()
+}
+
+/// The "done when", on two small meshes: a turntable of each with supersampled
+/// transparent colour, depth and ids in one process, a broken input among them.
+#[test]
+fn turntable_with_every_output_of_two_meshes_and_a_broken_one() {
+    if !have_vulkan() {
+        return;
+    }
+    let root = scratch_dir("turntable-outputs");
+    let meshes = root.join("meshes");
+    std::fs::create_dir_all(&meshes).unwrap();
+    std::fs::copy(data("teapot.obj"), meshes.join("pot.obj")).unwrap();
+    std::fs::copy(data("icosahedron.ply"), meshes.join("ico.ply")).unwrap();
+    std::fs::write(meshes.join("broken.obj"), "v 0 0 0\nv 1 0 0\nf 1 2 7\n").unwrap();
+    let out_dir = root.join("out");
+    std::fs::create_dir_all(&out_dir).unwrap();
+    let stats = root.join("stats.json");
+    let out = render(&[
+        s(&meshes),
+        "--turntable",
+        "2",
+        "--transparent",
+        "--ssaa",
+        "2",
+        "--outputs",
+        "color,depth,id",
+        "--validation",
+        "-o",
+        s(&out_dir.join("{name}-{n}-{output}.png")),
+        "--stats-json",
+        s(&stats),
+    ]);
+    let err = stderr(&out);
+    assert!(
+        !out.status.success(),
+        "the broken input fails the run: {err}"
+    );
+    assert!(
+        err.contains("broken.obj:3"),
+        "names the file and line: {err}"
+    );
+    assert!(err.contains("rendered 4, failed 2, skipped 0"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    let expected: BTreeSet<String> = ["ico", "pot"]
+        .iter()
+        .flat_map(|m| (0..2).map(move |n| format!("{m}-{n}")))
+        .flat_map(|image| {
+            ["color.png", "depth.png", "depth.npy", "id.png", "id.npy"]
+                .map(|file| format!("{image}-{file}"))
+        })
+        .collect();
+    assert_eq!(
+        files(&out_dir),
+        expected,
+        "every file, none of the broken input"
+    );
+
+    // The oracle of the alpha: the 2 × 2 samples of each pixel are the pixels of the
+    // same views rendered at twice the size with one sample (docs/RULES.md §9); the
+    // alpha is the covered share, floor(255 · count / 4 + 0.5).
+    let samples_dir = root.join("samples");
+    std::fs::create_dir_all(&samples_dir).unwrap();
+    let out = tileshade()
+        .arg("render")
+        .args(["--size", "96x80", "--turntable", "2", "--outputs", "mask"])
+        .arg(meshes.join("pot.obj"))
+        .arg(meshes.join("ico.ply"))
+        .arg("-o")
+        .arg(samples_dir.join("{name}-{n}.png"))
+        .env("LP_NUM_THREADS", "2")
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", stderr(&out));
+    for image in ["ico-0", "ico-1", "pot-0", "pot-1"] {
+        let colour = image::open(out_dir.join(format!("{image}-color.png")))
+            .unwrap()
+            .to_rgba8();
+        assert_eq!(colour.dimensions(), (48, 40));
+        let mask = image::open(samples_dir.join(format!("{image}-mask.png")))
+            .unwrap()
+            .to_luma8();
+        assert_eq!(mask.dimensions(), (96, 80));
+        let ids = npy_words(&out_dir.join(format!("{image}-id.npy")));
+        assert_eq!(ids.len(), 48 * 40 * 2);
+        let mut fractional = 0;
+        for (x, y, p) in colour.enumerate_pixels() {
+            let count = (0..4)
+                .filter(|s| mask.get_pixel(2 * x + s % 2, 2 * y + s / 2).0[0] == 255)
+                .count();
+            let alpha = (255.0 * count as f64 / 4.0 + 0.5).floor() as u8;
+            assert_eq!(p.0[3], alpha, "{image} alpha at ({x}, {y})");
+            fractional += usize::from(count % 4 != 0);
+            // The id of a pixel is that of a covered sample: present exactly where the
+            // alpha is not zero.
+            let triangle = ids[2 * (y as usize * 48 + x as usize)];
+            assert_eq!(triangle != u32::MAX, count > 0, "{image} id at ({x}, {y})");
+        }
+        assert!(fractional > 10, "{image}: {fractional} edge pixels");
+        let depth = image::open(out_dir.join(format!("{image}-depth.png"))).unwrap();
+        assert_eq!(depth.color(), image::ColorType::L16, "{image} depth");
+    }
+
+    // --stats-json: one entry per image, the failed ones with their reason.
+    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(&stats).unwrap()).unwrap();
+    let entries = json["images"].as_array().unwrap();
+    assert_eq!(entries.len(), 6, "{json}");
+    let failed: Vec<_> = entries
+        .iter()
+        .filter(|e| e.get("error").is_some())
+        .collect();
+    assert_eq!(failed.len(), 2, "{json}");
+    assert!(failed
+        .iter()
+        .all(|e| e["input"].as_str().unwrap().ends_with("broken.obj")));
+    for entry in entries.iter().filter(|e| e.get("error").is_none()) {
+        assert_eq!(entry["ssaa"], 2, "{entry}");
+        assert_eq!(entry["samples"], serde_json::json!([96, 80]), "{entry}");
+        assert_eq!(entry["files"].as_array().unwrap().len(), 5, "{entry}");
+    }
+    std::fs::remove_dir_all(&root).unwrap();
+}

@@ -83,9 +83,11 @@ pub struct RenderArgs {
     /// Colour image path (.png, or .jpg/.jpeg for JPEG), or a template for many images:
     /// {name} (the mesh file's stem), {ext} (its extension), {view} (the view's name),
     /// {index} (the view's index from 0, also written as n in braces), {output} (the
-    /// output's name), {{ and }} for braces. The other --outputs are named from it. Written
-    /// only when the render succeeds (no partial files); two images with one path are an
-    /// error before anything renders.
+    /// output's name: color, depth, ...), {{ and }} for braces. Every file of --outputs is
+    /// named from it: with {output}, the template with the output's name; without, the
+    /// colour image is the path and the others get -NAME after its stem (out.png ->
+    /// out-depth.png, out-depth.npy). Written only when the render succeeds (no partial
+    /// files); two files with one path are an error before anything renders.
     #[arg(short, long, value_name = "OUT.png", default_value = "tileshade.png")]
     pub output: PathBuf,
 
