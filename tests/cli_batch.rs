@@ -452,3 +452,51 @@ fn turntable_with_every_output_of_two_meshes_and_a_broken_one() {
     }
     std::fs::remove_dir_all(&root).unwrap();
 }
+
+/// Views whose supersampled image exceeds one frame (8 Mi samples on lavapipe) are
+/// rendered image by image in screen tiles, each from its own view: view 1 of a
+/// turntable is byte for byte a single `--azimuth 180` run (which tiles too).
+#[test]
+fn views_too_large_for_one_frame_are_tiled_from_their_own_camera() {
+    if !have_vulkan() {
+        return;
+    }
+    let dir = scratch_dir("tiled-views");
+    let teapot = data("teapot.obj");
+    let run = |extra: &[&str], output: &Path| {
+        let out = tileshade()
+            .arg("render")
+            .arg(&teapot)
+            .args(["--size", "1450x1450", "--ssaa", "2", "--transparent"])
+            .args(extra)
+            .arg("-o")
+            .arg(output)
+            .arg("--stats-json")
+            .arg(output.with_extension("json"))
+            .env("LP_NUM_THREADS", "2")
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", stderr(&out));
+        let json: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(output.with_extension("json")).unwrap()).unwrap();
+        json["images"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|e| e["tiles"].as_u64().unwrap())
+            .collect::<Vec<_>>()
+    };
+    let tiles = run(&["--turntable", "2"], &dir.join("turn-{n}.png"));
+    assert_eq!(tiles.len(), 2);
+    assert!(tiles.iter().all(|&t| t > 1), "screen tiles: {tiles:?}");
+    let single = dir.join("single.png");
+    run(&["--azimuth", "180"], &single);
+    let views = [0, 1].map(|n| std::fs::read(dir.join(format!("turn-{n}.png"))).unwrap());
+    assert_eq!(
+        views[1],
+        std::fs::read(&single).unwrap(),
+        "view 1 = --azimuth 180"
+    );
+    assert_ne!(views[0], views[1], "the views differ");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
