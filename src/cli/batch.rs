@@ -271,8 +271,12 @@ fn render_group(
             let rendered = check_validation(&outcome.validation)
                 .and(outcome.result)
                 .and_then(|frame| {
+                    let frame_seconds = frame.1.wall_seconds;
                     replay.frame = Some(frame);
-                    outputs::render_image(&mut replay, &view, &request)
+                    let (image, mut stats) = outputs::render_image(&mut replay, &view, &request)?;
+                    // The frame was rendered before render_image started its clock.
+                    stats.wall_seconds += frame_seconds;
+                    Ok((image, stats))
                 });
             finish.image(job, &replay, warnings, rendered)
         });

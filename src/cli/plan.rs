@@ -76,9 +76,10 @@ impl Job {
 }
 
 /// The path of `file` of the image `fields` names: with `{output}` in the template, the
-/// template expanded with the output's name; without it, the outputs' own suffix rule on
-/// the expanded path ([`suffixed_path`], as `outputs::output_path`: `out.png` → `out-depth.png`, `out-depth.npy`).
-/// Either way every file but the colour one takes its format's extension.
+/// template expanded with the output's name; without it, the outputs' own suffix rule
+/// (`outputs::output_path`, [`suffixed_path`]) on the expanded path: `out.png` →
+/// `out-depth.png`, `out-depth.npy`. Either way every file but the colour one takes its
+/// format's extension.
 fn file_path(template: &Template, fields: &Fields<'_>, file: OutputFile) -> PathBuf {
     let fields = Fields {
         output: file.kind.name(),
