@@ -279,6 +279,7 @@ fn gallery_files_are_written() {
     let written = gallery::write_gallery(&dir, &panels, &pending, "reference", DEFAULT_SIZE)
         .expect("written");
     assert_eq!(written.len(), 3 + 2);
+    assert!(pending.is_empty(), "every panel is drawn: {pending:?}");
     for p in &panels {
         let image = image::open(dir.join(format!("{}.png", p.id)))
             .expect("panel png")
@@ -301,7 +302,10 @@ fn gallery_files_are_written() {
             .map(|e| (e * 1e4).round()),
         Some(5400.0)
     );
-    assert_eq!(json["pending"].as_array().map(Vec::len), Some(2));
+    assert_eq!(
+        json["pending"].as_array().map(Vec::len),
+        Some(pending.len())
+    );
     for p in json["panels"].as_array().into_iter().flatten() {
         for s in p["scenes"].as_array().into_iter().flatten() {
             let file = s.as_str().unwrap().split(' ').next().unwrap();
@@ -390,10 +394,116 @@ fn cli_writes_a_panel_and_rejects_unknown_ones() {
     assert_fails_naming(&out, &["--size 40x30", "240x180"], &bad);
 }
 
-/// The orientation panel's measurement (the panel waits for the scanline polygon mode)
-/// on the triangles-mode file, which renders today: turning the pentagon only turns its
-/// image, so the turned-back difference stays at the resampling level, while comparing
-/// the pentagon with a differently lit copy does not.
+/// Perspective distortion: affine interpolation moves the checker by a mean of more than
+/// 2/255 on the one-quad floor, and subdividing the floor into 8 × 8 quads more than
+/// halves that; the perspective-correct checker is the square the pixel ray hits.
+#[test]
+fn perspective_panel_affine_error_falls_with_subdivision() {
+    let panels = reference_panels();
+    let one = number(
+        panels,
+        "18-perspective",
+        "mean |affine − perspective|, 1 quad",
+    )
+    .measured;
+    let many = number(
+        panels,
+        "18-perspective",
+        "mean |affine − perspective|, 8 × 8 quads",
+    )
+    .measured;
+    assert!(one > 2.0 / 255.0, "{one}");
+    assert!(many < 0.5 * one, "{many} vs {one}");
+    let checked = ["near", "middle", "far"]
+        .iter()
+        .filter(|row| {
+            let n = number(
+                panels,
+                "18-perspective",
+                &format!("perspective checker red, {row} pixel"),
+            );
+            n.expected.is_some()
+        })
+        .count();
+    assert_eq!(checked, 3);
+    // The two checker colours lit by the scene's light, recomputed from the file: the
+    // measured pixels take one of them.
+    let s = scene("18-perspective");
+    let m = &s.materials[0];
+    let checker = m.maps.checker.as_ref().expect("a checker floor");
+    let LightKind::Directional { direction_world } = s.lights[0].kind else {
+        panic!("directional")
+    };
+    let n_dot_l = (-direction_world.normalize()).dot(Vec3::Y) as f64;
+    let lit = |c: Vec3| {
+        ((s.ambient.x * m.ambient.x) as f64
+            + (s.lights[0].intensity.x * m.diffuse.x) as f64 * n_dot_l)
+            * c.x as f64
+    };
+    for row in ["near", "middle", "far"] {
+        let got = number(
+            panels,
+            "18-perspective",
+            &format!("perspective checker red, {row} pixel"),
+        )
+        .measured;
+        assert!(
+            checker
+                .colors
+                .iter()
+                .any(|&c| (got - lit(c).min(1.0)).abs() < 0.004),
+            "{row}: {got}"
+        );
+    }
+}
+
+/// Orientation dependence: in scanline mode the centre's colour changes as the pentagon
+/// turns, in triangles mode the turned image is the upright one turned (within a level).
+#[test]
+fn orientation_panel_scanline_changes_triangles_turn() {
+    let panels = reference_panels();
+    let centre = |mode: &str| -> Vec<f64> {
+        [0, 30, 60, 90]
+            .iter()
+            .map(|d| {
+                number(
+                    panels,
+                    "19-orientation",
+                    &format!("{mode}: centre red, {d}°"),
+                )
+                .measured
+            })
+            .collect()
+    };
+    let spread = |v: &[f64]| {
+        v.iter().cloned().fold(f64::MIN, f64::max) - v.iter().cloned().fold(f64::MAX, f64::min)
+    };
+    let scanline = centre("scanline");
+    assert!(spread(&scanline) > 0.02, "{scanline:?}");
+    for d in [30, 60, 90] {
+        let name = format!("{{}}: mean change when turned back, {d}°");
+        let tri = number(panels, "19-orientation", &name.replace("{}", "triangles")).measured;
+        let scan = number(panels, "19-orientation", &name.replace("{}", "scanline")).measured;
+        assert!(tri <= 1.0 / 255.0, "{d}°: {tri}");
+        assert!(
+            scan > 2.0 * tri && scan > 1.0 / 255.0,
+            "{d}°: {scan} vs {tri}"
+        );
+    }
+    assert!(
+        number(
+            panels,
+            "19-orientation",
+            "scanline strip: largest frame-to-frame change at the centre"
+        )
+        .measured
+            > 1.0 / 255.0
+    );
+}
+
+/// The orientation panel's measurement on the triangles-mode file: turning the pentagon
+/// only turns its image, so the turned-back difference stays within a level, while
+/// comparing the pentagon with a differently lit copy does not.
 #[test]
 fn orientation_measure_sees_no_change_in_triangles_mode() {
     use tileshade::gallery::panels::{turn, turned_back_difference};
@@ -404,7 +514,7 @@ fn orientation_measure_sees_no_change_in_triangles_mode() {
     for degrees in [30.0f32, 60.0, 90.0] {
         let turned = studio.shoot_file(file, turn(degrees)).expect("renders");
         let d = turned_back_difference(&upright, &turned, degrees as f64);
-        assert!(d < 0.02, "{degrees}°: {d}");
+        assert!(d < 1.0 / 255.0, "{degrees}°: {d}");
     }
     let relit = studio
         .shoot_file(file, |s| {

@@ -16,12 +16,12 @@ use glam::{DMat3, DVec2, DVec3, Vec3};
 use std::collections::BTreeSet;
 
 mod geometry;
+mod interpolation;
 mod lighting;
-mod pending;
 mod shading;
 
 pub use geometry::naive_normals;
-pub use pending::{turn, turned_back_difference};
+pub use interpolation::{turn, turned_back_difference};
 
 /// How a panel is made.
 pub struct PanelSpec {
@@ -140,14 +140,14 @@ pub static PANELS: &[PanelSpec] = &[
     PanelSpec {
         id: "18-perspective",
         title: "Perspective distortion",
-        build: pending::perspective,
-        needs: Some("the procedural checker material (issue 10, item 3)"),
+        build: interpolation::perspective,
+        needs: None,
     },
     PanelSpec {
         id: "19-orientation",
         title: "Orientation dependence",
-        build: pending::orientation,
-        needs: Some("the scanline polygon mode (issue 10, item 1)"),
+        build: interpolation::orientation,
+        needs: None,
     },
 ];
 
