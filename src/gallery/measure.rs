@@ -189,6 +189,7 @@ mod tests {
             fov_y_degrees: 30.0,
             near: 0.5,
             far: 20.0,
+            ortho_height: None,
         };
         let size = (320, 240);
         for (x, y) in [(0, 0), (160, 120), (319, 17)] {
