@@ -501,6 +501,68 @@ fn orientation_panel_scanline_changes_triangles_turn() {
     );
 }
 
+/// The scan-line value at the centre pixel of the upright pentagon, recomputed here from
+/// the scene file (docs/RULES.md §8): the pentagon faces the eye, so the pixel's scan line
+/// is a horizontal world line through the pixel's point on the plane z = 0.
+#[test]
+fn orientation_centre_is_the_scan_line_interpolation() {
+    let s = scene("19-orientation");
+    let (w, h) = DEFAULT_SIZE;
+    let eye = s.camera.eye_world.as_dvec3();
+    let tan = (0.5 * (s.camera.fov_y_degrees as f64).to_radians()).tan();
+    assert_eq!((s.camera.eye_world.x, s.camera.eye_world.y), (0.0, 0.0));
+    assert_eq!(s.camera.target_world, Vec3::ZERO);
+    // The centre pixel's ray (camera on the +Z axis looking at the origin, up +Y).
+    let ndc = |i: u32, n: u32| 2.0 * (i as f64 + 0.5) / n as f64 - 1.0;
+    let dir = DVec3::new(
+        ndc(w / 2, w) * tan * w as f64 / h as f64,
+        -ndc(h / 2, h) * tan,
+        -1.0,
+    );
+    let p = eye + dir * (eye.z / -dir.z);
+    let inst = &s.instances[0];
+    let m = &s.materials[0];
+    let l = DVec3::Z; // the light shines along −Z
+    let corners: Vec<(DVec3, f64)> = inst
+        .mesh
+        .positions_object
+        .iter()
+        .zip(&inst.mesh.normals_object)
+        .map(|(q, n)| {
+            let n_dot_l = n.normalize().as_dvec3().dot(l).max(0.0);
+            let red = (s.ambient.x * m.ambient.x) as f64
+                + (s.lights[0].intensity.x * m.diffuse.x) as f64 * n_dot_l;
+            (q.as_dvec3(), red)
+        })
+        .collect();
+    let mut crossings: Vec<(f64, f64)> = Vec::new();
+    for k in 0..corners.len() {
+        let ((a, ia), (b, ib)) = (corners[k], corners[(k + 1) % corners.len()]);
+        if (a.y <= p.y) != (b.y <= p.y) {
+            let t = (p.y - a.y) / (b.y - a.y);
+            crossings.push((a.x + t * (b.x - a.x), ia + t * (ib - ia)));
+        }
+    }
+    crossings.sort_by(|a, b| a.0.total_cmp(&b.0));
+    assert_eq!(crossings.len(), 2, "a convex pentagon: {crossings:?}");
+    let ((xl, il), (xr, ir)) = (crossings[0], crossings[1]);
+    let expected = (il + (p.x - xl) / (xr - xl) * (ir - il)).clamp(0.0, 1.0);
+    let got = number(
+        reference_panels(),
+        "19-orientation",
+        "scanline: centre red, 0°",
+    )
+    .measured;
+    assert!((got - expected).abs() < 1.0 / 255.0, "{got} vs {expected}");
+    if let Some(panels) = compute_panels() {
+        let got = number(panels, "19-orientation", "scanline: centre red, 0°").measured;
+        assert!(
+            (got - expected).abs() < 1.0 / 255.0,
+            "compute {got} vs {expected}"
+        );
+    }
+}
+
 /// The orientation panel's measurement on the triangles-mode file: turning the pentagon
 /// only turns its image, so the turned-back difference stays within a level, while
 /// comparing the pentagon with a differently lit copy does not.

@@ -83,7 +83,7 @@ pub(super) fn perspective(st: &mut Studio) -> Result<Panel> {
                         format!("perspective checker red, {row} pixel"),
                         rgb(&correct.frame, px.0, px.1).x,
                         colour(s, &lit, p, DVec3::Y).x,
-                        0.004,
+                        1.0 / 255.0,
                         "the square the pixel ray hits on the floor, lit",
                     ));
                 }
@@ -227,7 +227,7 @@ pub(super) fn orientation(st: &mut Studio) -> Result<Panel> {
                 format!("{mode}: centre red, {degrees}°"),
                 rgb(&shot.frame, centre.0, centre.1).x,
                 orientation_closed_form(&shot, sz, centre, scanline),
-                0.004,
+                1.0 / 255.0,
                 if scanline {
                     "Gouraud along the crossed edges, then along the scan line"
                 } else {
@@ -286,7 +286,7 @@ pub(super) fn orientation(st: &mut Studio) -> Result<Panel> {
         "scanline strip: largest frame-to-frame change at the centre",
         jump(&measured),
         jump(&expected),
-        0.006,
+        2.0 / 255.0,
         "the scan-line closed form frame by frame",
     ));
     rows.push(side_by_side(&strip));
