@@ -211,7 +211,8 @@ pub(super) fn orientation(st: &mut Studio) -> Result<Panel> {
     let sz = size(st);
     let centre = (sz.0 / 2, sz.1 / 2);
     let mut numbers = Vec::new();
-    let mut rows = Vec::new();
+    // One column per mode, one row per angle.
+    let mut columns = Vec::new();
     let mut files = Vec::new();
     for (name, mode) in [
         ("19-orientation", "scanline"),
@@ -254,7 +255,7 @@ pub(super) fn orientation(st: &mut Studio) -> Result<Panel> {
                 }
             }
         }
-        rows.push(side_by_side(&images));
+        columns.push(images);
         files.push(format!(
             "{file} turned by 0°, 30°, 60°, 90°{}",
             if scanline {
@@ -289,6 +290,10 @@ pub(super) fn orientation(st: &mut Studio) -> Result<Panel> {
         2.0 / 255.0,
         "the scan-line closed form frame by frame",
     ));
-    rows.push(side_by_side(&strip));
-    Ok(panel("19-orientation", "A Gouraud pentagon turned about the view axis: interpolated along scan lines its shading changes with the orientation (top) and changes from frame to frame of a slow turn (bottom strip, 4° apart); over fixed triangles it only turns (middle).", files, numbers, stacked(&rows)))
+    let mut rows: Vec<image::RgbaImage> = (0..columns[0].len())
+        .map(|k| side_by_side(&[columns[0][k].clone(), columns[1][k].clone()]))
+        .collect();
+    rows.push(side_by_side(&strip[..4]));
+    rows.push(side_by_side(&strip[4..]));
+    Ok(panel("19-orientation", "A Gouraud pentagon turned about the view axis: interpolated along scan lines (left) its shading changes with the orientation, over fixed triangles (right) it only turns; the strip (bottom, 4° apart, scan lines) shows how a slow turn changes the shading from frame to frame.", files, numbers, stacked(&rows)))
 }
