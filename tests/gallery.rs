@@ -279,6 +279,7 @@ fn gallery_files_are_written() {
     let written = gallery::write_gallery(&dir, &panels, &pending, "reference", DEFAULT_SIZE)
         .expect("written");
     assert_eq!(written.len(), 3 + 2);
+    assert!(pending.is_empty(), "every panel is drawn: {pending:?}");
     for p in &panels {
         let image = image::open(dir.join(format!("{}.png", p.id)))
             .expect("panel png")
@@ -301,7 +302,10 @@ fn gallery_files_are_written() {
             .map(|e| (e * 1e4).round()),
         Some(5400.0)
     );
-    assert_eq!(json["pending"].as_array().map(Vec::len), Some(2));
+    assert_eq!(
+        json["pending"].as_array().map(Vec::len),
+        Some(pending.len())
+    );
     for p in json["panels"].as_array().into_iter().flatten() {
         for s in p["scenes"].as_array().into_iter().flatten() {
             let file = s.as_str().unwrap().split(' ').next().unwrap();
@@ -390,10 +394,178 @@ fn cli_writes_a_panel_and_rejects_unknown_ones() {
     assert_fails_naming(&out, &["--size 40x30", "240x180"], &bad);
 }
 
-/// The orientation panel's measurement (the panel waits for the scanline polygon mode)
-/// on the triangles-mode file, which renders today: turning the pentagon only turns its
-/// image, so the turned-back difference stays at the resampling level, while comparing
-/// the pentagon with a differently lit copy does not.
+/// Perspective distortion: affine interpolation moves the checker by a mean of more than
+/// 2/255 on the one-quad floor, and subdividing the floor into 8 × 8 quads more than
+/// halves that; the perspective-correct checker is the square the pixel ray hits.
+#[test]
+fn perspective_panel_affine_error_falls_with_subdivision() {
+    let panels = reference_panels();
+    let one = number(
+        panels,
+        "18-perspective",
+        "mean |affine − perspective|, 1 quad",
+    )
+    .measured;
+    let many = number(
+        panels,
+        "18-perspective",
+        "mean |affine − perspective|, 8 × 8 quads",
+    )
+    .measured;
+    assert!(one > 2.0 / 255.0, "{one}");
+    assert!(many < 0.5 * one, "{many} vs {one}");
+    let checked = ["near", "middle", "far"]
+        .iter()
+        .filter(|row| {
+            let n = number(
+                panels,
+                "18-perspective",
+                &format!("perspective checker red, {row} pixel"),
+            );
+            n.expected.is_some()
+        })
+        .count();
+    assert_eq!(checked, 3);
+    // The two checker colours lit by the scene's light, recomputed from the file: the
+    // measured pixels take one of them.
+    let s = scene("18-perspective");
+    let m = &s.materials[0];
+    let checker = m.maps.checker.as_ref().expect("a checker floor");
+    let LightKind::Directional { direction_world } = s.lights[0].kind else {
+        panic!("directional")
+    };
+    let n_dot_l = (-direction_world.normalize()).dot(Vec3::Y) as f64;
+    let lit = |c: Vec3| {
+        ((s.ambient.x * m.ambient.x) as f64
+            + (s.lights[0].intensity.x * m.diffuse.x) as f64 * n_dot_l)
+            * c.x as f64
+    };
+    for row in ["near", "middle", "far"] {
+        let got = number(
+            panels,
+            "18-perspective",
+            &format!("perspective checker red, {row} pixel"),
+        )
+        .measured;
+        assert!(
+            checker
+                .colors
+                .iter()
+                .any(|&c| (got - lit(c).min(1.0)).abs() < 0.004),
+            "{row}: {got}"
+        );
+    }
+}
+
+/// Orientation dependence: in scanline mode the centre's colour changes as the pentagon
+/// turns, in triangles mode the turned image is the upright one turned (within a level).
+#[test]
+fn orientation_panel_scanline_changes_triangles_turn() {
+    let panels = reference_panels();
+    let centre = |mode: &str| -> Vec<f64> {
+        [0, 30, 60, 90]
+            .iter()
+            .map(|d| {
+                number(
+                    panels,
+                    "19-orientation",
+                    &format!("{mode}: centre red, {d}°"),
+                )
+                .measured
+            })
+            .collect()
+    };
+    let spread = |v: &[f64]| {
+        v.iter().cloned().fold(f64::MIN, f64::max) - v.iter().cloned().fold(f64::MAX, f64::min)
+    };
+    let scanline = centre("scanline");
+    assert!(spread(&scanline) > 0.02, "{scanline:?}");
+    for d in [30, 60, 90] {
+        let name = format!("{{}}: mean change when turned back, {d}°");
+        let tri = number(panels, "19-orientation", &name.replace("{}", "triangles")).measured;
+        let scan = number(panels, "19-orientation", &name.replace("{}", "scanline")).measured;
+        assert!(tri <= 1.0 / 255.0, "{d}°: {tri}");
+        assert!(
+            scan > 2.0 * tri && scan > 1.0 / 255.0,
+            "{d}°: {scan} vs {tri}"
+        );
+    }
+    assert!(
+        number(
+            panels,
+            "19-orientation",
+            "scanline strip: largest frame-to-frame change at the centre"
+        )
+        .measured
+            > 1.0 / 255.0
+    );
+}
+
+/// The scan-line value at the centre pixel of the upright pentagon, recomputed here from
+/// the scene file (docs/RULES.md §8): the pentagon faces the eye, so the pixel's scan line
+/// is a horizontal world line through the pixel's point on the plane z = 0.
+#[test]
+fn orientation_centre_is_the_scan_line_interpolation() {
+    let s = scene("19-orientation");
+    let (w, h) = DEFAULT_SIZE;
+    let eye = s.camera.eye_world.as_dvec3();
+    let tan = (0.5 * (s.camera.fov_y_degrees as f64).to_radians()).tan();
+    assert_eq!((s.camera.eye_world.x, s.camera.eye_world.y), (0.0, 0.0));
+    assert_eq!(s.camera.target_world, Vec3::ZERO);
+    // The centre pixel's ray (camera on the +Z axis looking at the origin, up +Y).
+    let ndc = |i: u32, n: u32| 2.0 * (i as f64 + 0.5) / n as f64 - 1.0;
+    let dir = DVec3::new(
+        ndc(w / 2, w) * tan * w as f64 / h as f64,
+        -ndc(h / 2, h) * tan,
+        -1.0,
+    );
+    let p = eye + dir * (eye.z / -dir.z);
+    let inst = &s.instances[0];
+    let m = &s.materials[0];
+    let l = DVec3::Z; // the light shines along −Z
+    let corners: Vec<(DVec3, f64)> = inst
+        .mesh
+        .positions_object
+        .iter()
+        .zip(&inst.mesh.normals_object)
+        .map(|(q, n)| {
+            let n_dot_l = n.normalize().as_dvec3().dot(l).max(0.0);
+            let red = (s.ambient.x * m.ambient.x) as f64
+                + (s.lights[0].intensity.x * m.diffuse.x) as f64 * n_dot_l;
+            (q.as_dvec3(), red)
+        })
+        .collect();
+    let mut crossings: Vec<(f64, f64)> = Vec::new();
+    for k in 0..corners.len() {
+        let ((a, ia), (b, ib)) = (corners[k], corners[(k + 1) % corners.len()]);
+        if (a.y <= p.y) != (b.y <= p.y) {
+            let t = (p.y - a.y) / (b.y - a.y);
+            crossings.push((a.x + t * (b.x - a.x), ia + t * (ib - ia)));
+        }
+    }
+    crossings.sort_by(|a, b| a.0.total_cmp(&b.0));
+    assert_eq!(crossings.len(), 2, "a convex pentagon: {crossings:?}");
+    let ((xl, il), (xr, ir)) = (crossings[0], crossings[1]);
+    let expected = (il + (p.x - xl) / (xr - xl) * (ir - il)).clamp(0.0, 1.0);
+    let got = number(
+        reference_panels(),
+        "19-orientation",
+        "scanline: centre red, 0°",
+    )
+    .measured;
+    assert!((got - expected).abs() < 1.0 / 255.0, "{got} vs {expected}");
+    if let Some(panels) = compute_panels() {
+        let got = number(panels, "19-orientation", "scanline: centre red, 0°").measured;
+        assert!(
+            (got - expected).abs() < 1.0 / 255.0,
+            "compute {got} vs {expected}"
+        );
+    }
+}
+
+/// The orientation panel's measurement on the triangles-mode file: turning the pentagon
+/// only turns its image, so the turned-back difference stays within a level, while
+/// comparing the pentagon with a differently lit copy does not.
 #[test]
 fn orientation_measure_sees_no_change_in_triangles_mode() {
     use tileshade::gallery::panels::{turn, turned_back_difference};
@@ -404,7 +576,7 @@ fn orientation_measure_sees_no_change_in_triangles_mode() {
     for degrees in [30.0f32, 60.0, 90.0] {
         let turned = studio.shoot_file(file, turn(degrees)).expect("renders");
         let d = turned_back_difference(&upright, &turned, degrees as f64);
-        assert!(d < 0.02, "{degrees}°: {d}");
+        assert!(d < 1.0 / 255.0, "{degrees}°: {d}");
     }
     let relit = studio
         .shoot_file(file, |s| {
