@@ -28,6 +28,21 @@ fn bad_flags_are_named_and_leave_no_file() {
         &out_png,
     );
     assert_fails_naming(&out(&["--size", "100000x10"]), &["--size"], &out_png);
+    // Framing flags place the automatic camera of a mesh; a scene file has its own.
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/example.toml");
+    for flag in [
+        ["--view", "iso"],
+        ["--azimuth", "30"],
+        ["--elevation", "10"],
+        ["--fill", "0.5"],
+        ["--up", "+z"],
+    ] {
+        assert_fails_naming(
+            &out(&["--scene", scene, flag[0], flag[1]]),
+            &["--scene", flag[0]],
+            &out_png,
+        );
+    }
     let missing = dir.join("missing.obj");
     assert_fails_naming(
         &out(&[missing.to_str().unwrap()]),

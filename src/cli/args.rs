@@ -159,24 +159,24 @@ pub struct RenderArgs {
 
     /// Share of the image (width or height, whichever limits) that the model's
     /// projected bounding box fills, in (0, 1] [default: 0.9].
-    #[arg(long, value_name = "SHARE", value_parser = parse_fill, requires = "mesh", conflicts_with = "eye")]
+    #[arg(long, value_name = "SHARE", value_parser = parse_fill, requires = "mesh", conflicts_with_all = ["eye", "scene"])]
     pub fill: Option<f32>,
 
     /// Model axis that points up [default: +z for STL, +y otherwise].
-    #[arg(long, value_name = "+x|-x|+y|-y|+z|-z", value_parser = UpAxis::parse, requires = "mesh", allow_hyphen_values = true)]
+    #[arg(long, value_name = "+x|-x|+y|-y|+z|-z", value_parser = UpAxis::parse, requires = "mesh", conflicts_with = "scene", allow_hyphen_values = true)]
     pub up: Option<UpAxis>,
 
     /// Named view of the automatic camera [default: a little right of and above the front].
-    #[arg(long, value_name = "front|back|left|right|top|bottom|iso", value_parser = View::parse, requires = "mesh", conflicts_with = "eye")]
+    #[arg(long, value_name = "front|back|left|right|top|bottom|iso", value_parser = View::parse, requires = "mesh", conflicts_with_all = ["eye", "scene"])]
     pub view: Option<View>,
 
     /// Camera azimuth around the up axis, degrees from the front towards the right
     /// (replaces the --view's).
-    #[arg(long, value_name = "DEG", value_parser = parse_azimuth, requires = "mesh", conflicts_with = "eye", allow_hyphen_values = true)]
+    #[arg(long, value_name = "DEG", value_parser = parse_azimuth, requires = "mesh", conflicts_with_all = ["eye", "scene"], allow_hyphen_values = true)]
     pub azimuth: Option<f32>,
 
     /// Camera elevation above the horizon, degrees in [-90, 90] (replaces the --view's).
-    #[arg(long, value_name = "DEG", value_parser = parse_elevation, requires = "mesh", conflicts_with = "eye", allow_hyphen_values = true)]
+    #[arg(long, value_name = "DEG", value_parser = parse_elevation, requires = "mesh", conflicts_with_all = ["eye", "scene"], allow_hyphen_values = true)]
     pub elevation: Option<f32>,
 
     /// Several named views of each mesh, e.g. iso,front,top ({view} is the name).
