@@ -511,12 +511,15 @@ fn prescan(text: &str) -> std::result::Result<Prescan, (usize, String)> {
                             index < 0 && index.unsigned_abs() <= seen as u64
                         };
                         if !valid {
-                            let available = if index < 0 { seen } else { total };
+                            let valid = if index < 0 {
+                                format!("-1 to -{seen} on this line")
+                            } else {
+                                format!("1 to {total}")
+                            };
                             return Err((
                                 number,
                                 format!(
-                                    "face {what} index {index} is out of range \
-                                     (there are {available} {what}s)"
+                                    "face {what} index {index} is out of range (valid: {valid})"
                                 ),
                             ));
                         }
