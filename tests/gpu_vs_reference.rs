@@ -8,12 +8,6 @@ use common::*;
 use glam::{Mat4, Vec3};
 use tileshade::{DepthCue, Interpolation, RenderOptions, Scene, ShadingModel};
 
-const MODELS: [ShadingModel; 3] = [
-    ShadingModel::Flat,
-    ShadingModel::Gouraud,
-    ShadingModel::Phong,
-];
-
 fn options(w: u32, h: u32) -> RenderOptions {
     RenderOptions {
         keep_visibility: true,

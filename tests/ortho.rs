@@ -18,14 +18,6 @@ fn ortho_camera(eye: Vec3, target: Vec3, height: f32) -> tileshade::Camera {
     }
 }
 
-fn options(w: u32, h: u32) -> RenderOptions {
-    RenderOptions {
-        keep_visibility: true,
-        keep_linear: true,
-        ..RenderOptions::new(w, h)
-    }
-}
-
 fn square(half: f32, z: f32) -> tileshade::Mesh {
     mesh(
         &[
@@ -90,7 +82,7 @@ fn ortho_scene_matches_the_reference() {
             scale_back: 0.4,
             color: Vec3::new(0.1, 0.1, 0.2),
         });
-        let o = options(128, 96);
+        let o = ids_and_linear(128, 96);
         let g = render(&mut r, &s, &o);
         let c = reference(&s, &o);
         let what = format!("{shading:?}");
@@ -121,7 +113,7 @@ fn projected_size_is_world_size_times_pixels_per_unit() {
             vec![],
             ortho_camera(Vec3::new(0.0, 0.0, 3.0), Vec3::new(0.0, 0.0, z), 4.0),
         );
-        let o = options(64, 64);
+        let o = ids_and_linear(64, 64);
         let g = render(&mut r, &s, &o);
         assert_eq!(covered(&g), 32 * 32, "z = {z}: GPU");
         let c = reference(&s, &o);
@@ -157,7 +149,7 @@ fn highlight_uses_the_view_direction_and_is_uniform() {
         ortho_camera(Vec3::new(0.0, 0.0, 2.0), Vec3::ZERO, 4.0),
     );
     s.ambient = Vec3::splat(0.5);
-    let o = options(48, 48);
+    let o = ids_and_linear(48, 48);
     let g = render(&mut r, &s, &o);
     // I = I_a k_a + k_d NL + k_s RV^n with NL = RV = 1/√2.
     let h = std::f64::consts::FRAC_1_SQRT_2;
@@ -200,7 +192,7 @@ fn depth_cue_uses_the_distance_along_the_view_axis() {
         scale_back: 0.0,
         color: Vec3::new(0.0, 0.0, 1.0),
     });
-    let o = options(32, 32);
+    let o = ids_and_linear(32, 32);
     let g = render(&mut r, &s, &o);
     let want = DVec3::new(0.4, 0.4, 0.9);
     for p in [(0, 0), (16, 16), (31, 31)] {

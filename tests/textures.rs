@@ -13,20 +13,6 @@ use std::sync::Arc;
 use tileshade::scene::{Checker, MaterialMaps, Texture};
 use tileshade::{Interpolation, Mesh, RenderOptions, Scene, ShadingModel, NO_TRIANGLE};
 
-const MODELS: [ShadingModel; 3] = [
-    ShadingModel::Flat,
-    ShadingModel::Gouraud,
-    ShadingModel::Phong,
-];
-
-fn options(w: u32, h: u32) -> RenderOptions {
-    RenderOptions {
-        keep_visibility: true,
-        keep_linear: true,
-        ..RenderOptions::new(w, h)
-    }
-}
-
 /// A 4 × 4 texture whose texels all differ: red grows to the right, green downwards, blue
 /// alternates.
 fn four_by_four() -> Arc<Texture> {
@@ -72,6 +58,20 @@ fn quad(corners: [Vec3; 4], normal: Vec3, uvs: [Vec2; 4]) -> Mesh {
     m
 }
 
+/// The square -1..1 in the z = 0 plane, facing +z, UVs 0..1 from its lower-left corner.
+fn unit_quad() -> Mesh {
+    quad(
+        [
+            Vec3::new(-1.0, -1.0, 0.0),
+            Vec3::new(1.0, -1.0, 0.0),
+            Vec3::new(1.0, 1.0, 0.0),
+            Vec3::new(-1.0, 1.0, 0.0),
+        ],
+        Vec3::Z,
+        [Vec2::ZERO, Vec2::X, Vec2::ONE, Vec2::Y],
+    )
+}
+
 /// Ambient light only (I_a = 1, k_a = 1, nothing else): every shading model's colour is
 /// then the texture factor itself (flat and Gouraud: 1 × T_d; Phong: I_a k_a T_a).
 fn ambient_only(
@@ -107,16 +107,7 @@ fn textured(t: &Arc<Texture>) -> MaterialMaps {
 fn screen_facing_textured_quad_is_the_bilinear_texture_at_each_pixel() {
     let mut r = gpu_or_skip!();
     let t = four_by_four();
-    let q = quad(
-        [
-            Vec3::new(-1.0, -1.0, 0.0),
-            Vec3::new(1.0, -1.0, 0.0),
-            Vec3::new(1.0, 1.0, 0.0),
-            Vec3::new(-1.0, 1.0, 0.0),
-        ],
-        Vec3::Z,
-        [Vec2::ZERO, Vec2::X, Vec2::ONE, Vec2::Y],
-    );
+    let q = unit_quad();
     let (w, h) = (64, 48);
     for shading in MODELS {
         let s = ambient_only(
@@ -126,7 +117,7 @@ fn screen_facing_textured_quad_is_the_bilinear_texture_at_each_pixel() {
             Vec3::new(0.0, 0.0, 3.2),
             Vec3::ZERO,
         );
-        let o = options(w, h);
+        let o = ids_and_linear(w, h);
         let g = render(&mut r, &s, &o);
         let c = reference(&s, &o);
         let what = format!("{shading:?}");
@@ -198,7 +189,7 @@ fn chosen_pixels_show_texel_centres_and_wrapping() {
     );
     let mut s = s0;
     s.instances.push(instance(q, ShadingModel::Phong));
-    let o = options(w, h);
+    let o = ids_and_linear(w, h);
     let g = render(&mut r, &s, &o);
     let texel = |i: usize, j: usize| {
         let c = t.texels[j * 4 + i];
@@ -265,7 +256,7 @@ fn textured_floor_matches_the_reference_and_the_perspective_closed_form() {
             );
             s.ambient = Vec3::splat(0.4);
             s.interpolation = interpolation;
-            let o = options(w, h);
+            let o = ids_and_linear(w, h);
             let g = render(&mut r, &s, &o);
             let c = reference(&s, &o);
             let what = format!("{shading:?}/{interpolation:?}");
@@ -295,7 +286,7 @@ fn textured_floor_matches_the_reference_and_the_perspective_closed_form() {
     let s = ambient_only(textured(&t), vec![floor], ShadingModel::Phong, eye, target);
     let mut s = s;
     s.camera.fov_y_degrees = 50.0;
-    let o = options(w, h);
+    let o = ids_and_linear(w, h);
     let g = render(&mut r, &s, &o);
     let vis = g.visibility.as_ref().expect("visibility");
     let mut checked = 0;
@@ -380,7 +371,7 @@ fn world_checker_floor_has_the_closed_form_colours() {
                 target,
             );
             s.interpolation = interpolation;
-            let o = options(w, h);
+            let o = ids_and_linear(w, h);
             let g = render(&mut r, &s, &o);
             let c = reference(&s, &o);
             let what = format!("{shading:?}/{interpolation:?}");
@@ -458,16 +449,7 @@ fn world_checker_floor_has_the_closed_form_colours() {
 #[test]
 fn uv_checker_follows_the_texture_coordinates() {
     let mut r = gpu_or_skip!();
-    let q = quad(
-        [
-            Vec3::new(-1.0, -1.0, 0.0),
-            Vec3::new(1.0, -1.0, 0.0),
-            Vec3::new(1.0, 1.0, 0.0),
-            Vec3::new(-1.0, 1.0, 0.0),
-        ],
-        Vec3::Z,
-        [Vec2::ZERO, Vec2::X, Vec2::ONE, Vec2::Y],
-    );
+    let q = unit_quad();
     let (w, h) = (64, 48);
     let s = ambient_only(
         checker_maps(0.25),
@@ -476,7 +458,7 @@ fn uv_checker_follows_the_texture_coordinates() {
         Vec3::new(0.0, 0.0, 3.2),
         Vec3::ZERO,
     );
-    let o = options(w, h);
+    let o = ids_and_linear(w, h);
     let g = render(&mut r, &s, &o);
     let mut checked = 0;
     for py in 0..h {
@@ -517,17 +499,8 @@ fn uv_checker_follows_the_texture_coordinates() {
 #[test]
 fn textures_need_uvs_and_cost_nothing_when_absent() {
     let t = four_by_four();
-    let mut q = quad(
-        [
-            Vec3::new(-1.0, -1.0, 0.0),
-            Vec3::new(1.0, -1.0, 0.0),
-            Vec3::new(1.0, 1.0, 0.0),
-            Vec3::new(-1.0, 1.0, 0.0),
-        ],
-        Vec3::Z,
-        [Vec2::ZERO, Vec2::X, Vec2::ONE, Vec2::Y],
-    );
-    let o = options(32, 24);
+    let mut q = unit_quad();
+    let o = ids_and_linear(32, 24);
     let plain = ambient_only(
         MaterialMaps::default(),
         vec![q.clone()],
@@ -559,16 +532,7 @@ fn textures_need_uvs_and_cost_nothing_when_absent() {
 #[test]
 fn vk_graphics_says_it_has_no_textures() {
     let Some(mut r) = graphics_gpu() else { return };
-    let q = quad(
-        [
-            Vec3::new(-1.0, -1.0, 0.0),
-            Vec3::new(1.0, -1.0, 0.0),
-            Vec3::new(1.0, 1.0, 0.0),
-            Vec3::new(-1.0, 1.0, 0.0),
-        ],
-        Vec3::Z,
-        [Vec2::ZERO, Vec2::X, Vec2::ONE, Vec2::Y],
-    );
+    let q = unit_quad();
     let s = ambient_only(
         checker_maps(0.5),
         vec![q],
@@ -646,7 +610,7 @@ fn textured_files_render_their_textures() {
             s.instances.iter().any(|i| i.mesh.uvs_object.is_some()),
             "{rel}: no UVs"
         );
-        let o = options(w, h);
+        let o = ids_and_linear(w, h);
         let g = render(&mut r, &s, &o);
         let c = reference(&s, &o);
         assert_matches_reference(&s, &g, &c, rel);
@@ -680,16 +644,7 @@ fn textured_files_render_their_textures() {
 fn stats_count_texture_bytes() {
     let mut r = gpu_or_skip!();
     let t = four_by_four();
-    let q = quad(
-        [
-            Vec3::new(-1.0, -1.0, 0.0),
-            Vec3::new(1.0, -1.0, 0.0),
-            Vec3::new(1.0, 1.0, 0.0),
-            Vec3::new(-1.0, 1.0, 0.0),
-        ],
-        Vec3::Z,
-        [Vec2::ZERO, Vec2::X, Vec2::ONE, Vec2::Y],
-    );
+    let q = unit_quad();
     let s = ambient_only(
         textured(&t),
         vec![q],

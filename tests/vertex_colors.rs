@@ -8,21 +8,7 @@ mod common;
 
 use common::*;
 use glam::{Mat4, Vec3};
-use tileshade::{Interpolation, MeshInstance, RenderOptions, Scene, ShadingModel, NO_TRIANGLE};
-
-const MODELS: [ShadingModel; 3] = [
-    ShadingModel::Flat,
-    ShadingModel::Gouraud,
-    ShadingModel::Phong,
-];
-
-fn options(w: u32, h: u32) -> RenderOptions {
-    RenderOptions {
-        keep_visibility: true,
-        keep_linear: true,
-        ..RenderOptions::new(w, h)
-    }
-}
+use tileshade::{Interpolation, MeshInstance, Scene, ShadingModel, NO_TRIANGLE};
 
 /// The colour of a vertex at `p` on the unit sphere: red on the right (+x), blue on the
 /// left, green growing upwards.
@@ -85,7 +71,7 @@ fn coloured_spheres_match_the_reference_for_every_model() {
             let mut s = coloured_scene(shading);
             s.interpolation = interpolation;
             let what = format!("{shading:?}/{interpolation:?}");
-            let o = options(w, h);
+            let o = ids_and_linear(w, h);
             let g = render(&mut r, &s, &o);
             let c = reference(&s, &o);
             let (cmp, ties) = assert_matches_reference(&s, &g, &c, &what);
@@ -136,7 +122,7 @@ fn white_vertex_colours_change_nothing() {
         mesh.colors_object = Some(vec![Vec3::ONE; mesh.positions_object.len()]);
         let mut plain = plain;
         plain.instances[0].mesh.colors_object = None;
-        let o = options(96, 72);
+        let o = ids_and_linear(96, 72);
         let a = render(&mut r, &plain, &o);
         let b = render(&mut r, &white, &o);
         assert_eq!(a.visibility, b.visibility, "{shading:?}");
@@ -188,7 +174,7 @@ fn pure_corner_colours_interpolate_perspective_correctly_under_ambient_light() {
             cam,
         );
         s.ambient = ambient;
-        let o = options(w, h);
+        let o = ids_and_linear(w, h);
         let g = render(&mut r, &s, &o);
         let vis = g.visibility.as_ref().expect("visibility");
         for y in 0..h {
@@ -227,7 +213,7 @@ fn vk_graphics_agrees_with_the_reference_on_vertex_colours() {
             let mut s = coloured_scene(shading);
             s.interpolation = interpolation;
             let what = format!("vk-graphics {shading:?}/{interpolation:?}");
-            let o = options(w, h);
+            let o = ids_and_linear(w, h);
             let g = render_graphics(&mut gr, &s, &o);
             let c = reference(&s, &o);
             let cmp = compare(&g, &c);
@@ -296,7 +282,7 @@ fn check_file(rel_path: &str, crease: Option<f32>, hue: impl Fn([u8; 3]) -> bool
         let mut s = scene.clone();
         s.instances.iter_mut().for_each(|i| i.shading = shading);
         let what = format!("{rel_path} {shading:?} crease {crease:?}");
-        let o = options(w, h);
+        let o = ids_and_linear(w, h);
         let g = render(&mut r, &s, &o);
         let c = reference(&s, &o);
         assert_matches_reference(&s, &g, &c, &what);
@@ -360,7 +346,7 @@ fn a_wrong_number_of_vertex_colours_is_a_clear_error() {
         .as_mut()
         .expect("coloured")
         .pop();
-    let o = options(32, 24);
+    let o = ids_and_linear(32, 24);
     let e = tileshade::reference::render(&s, &o).expect_err("reference must refuse");
     assert!(e.to_string().contains("vertex colours"), "{e}");
     let e = tileshade::scene::validate(&s).expect_err("validation must refuse");

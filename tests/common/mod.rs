@@ -111,6 +111,23 @@ pub fn reference(scene: &Scene, options: &RenderOptions) -> Frame {
         .unwrap_or_else(|e| panic!("reference render failed: {e}"))
 }
 
+/// The three shading models, in `ShadingModel::index()` order.
+pub const MODELS: [ShadingModel; 3] = [
+    ShadingModel::Flat,
+    ShadingModel::Gouraud,
+    ShadingModel::Phong,
+];
+
+/// Options that also return the visible ids and the float colour (what comparisons with
+/// the reference and closed forms read).
+pub fn ids_and_linear(width: u32, height: u32) -> RenderOptions {
+    RenderOptions {
+        keep_visibility: true,
+        keep_linear: true,
+        ..RenderOptions::new(width, height)
+    }
+}
+
 /// Options with every extra output on.
 pub fn all_outputs(width: u32, height: u32) -> RenderOptions {
     RenderOptions {
