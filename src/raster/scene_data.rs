@@ -254,6 +254,13 @@ impl SceneData {
             windowed: options.region.is_some(),
         };
 
+        // Only a checker's world offsets depend on the eye (set_camera rebuilds the table
+        // then); textures alone are placed once for every view.
+        let (surfaces, texture_bytes) = if textured && !checker {
+            surface_words(scene, DVec3::ZERO)?
+        } else {
+            (Vec::new(), 0)
+        };
         let mut data = SceneData {
             params: bytemuck::Zeroable::zeroed(),
             vertices,
@@ -264,8 +271,8 @@ impl SceneData {
             vertex_colors,
             polygons,
             uvs,
-            surfaces: Vec::new(),
-            texture_bytes: 0,
+            surfaces,
+            texture_bytes,
             needs_uvs,
             features,
             geometry_id: NEXT_GEOMETRY_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
@@ -292,11 +299,9 @@ impl SceneData {
         let triangles = (self.indices.len() / 3) as u32;
         self.params = frame_params(scene, camera, options, vertices, triangles);
         self.features.orthographic = camera.ortho_height.is_some();
-        (self.surfaces, self.texture_bytes) = if self.features.textured || self.features.checker {
-            surface_words(scene, eye)?
-        } else {
-            (Vec::new(), 0)
-        };
+        if self.features.checker {
+            (self.surfaces, self.texture_bytes) = surface_words(scene, eye)?;
+        }
         Ok(())
     }
 
