@@ -4,12 +4,20 @@
 #ifndef LOAD_MATERIAL
 #define LOAD_MATERIAL(i) materials[i]
 #endif
+// SCENE_FIRST_MATERIAL, SCENE_LIGHT(i): where the scene's only material and light i are
+// read (the compute kernels: their uniform block, see scene_inputs.glsl).
+#ifndef SCENE_FIRST_MATERIAL
+#define SCENE_FIRST_MATERIAL materials[0]
+#endif
+#ifndef SCENE_LIGHT
+#define SCENE_LIGHT(i) lights[i]
+#endif
 
 // `factor_a`, `factor_d`: what scales k_a O_d and k_d O_d channel-wise at the point (the
 // vertex colour times the texture or checker factor, docs/RULES.md §7a; 1 without
 // VERTEX_COLORS, TEXTURED and CHECKER); k_s O_s is the material's.
 vec3 illuminate_terms(vec3 p_world_rel, vec3 n_world, uint material_index, vec3 factor_a, vec3 factor_d) {
-    Material m = ONE_MATERIAL ? materials[0] : LOAD_MATERIAL(material_index);
+    Material m = ONE_MATERIAL ? SCENE_FIRST_MATERIAL : LOAD_MATERIAL(material_index);
     if (VERTEX_COLORS || TEXTURED || CHECKER) {
         m.ambient.xyz *= factor_a;
         m.diffuse.xyz *= factor_d;
@@ -18,7 +26,7 @@ vec3 illuminate_terms(vec3 p_world_rel, vec3 n_world, uint material_index, vec3 
     vec3 v = ORTHOGRAPHIC ? -params.forward_world.xyz : normalize(-p_world_rel);
     vec3 intensity = params.ambient.xyz * m.ambient.xyz;
     for (uint i = 0u; i < NUM_LIGHTS; i++) {
-        Light light = lights[i];
+        Light light = SCENE_LIGHT(i);
         vec3 l;
         float f_att = 1.0;
         if (light.position.w != 0.0) {

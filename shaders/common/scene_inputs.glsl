@@ -2,7 +2,20 @@
 // transform of docs/RULES.md §1, shared by the compute kernels (through compute/common.glsl)
 // and the graphics shaders (through graphics/graphics_common.glsl). Needs types.glsl.
 
-layout(std430, set = 0, binding = BINDING_PARAMS) readonly buffer FrameParamsBuf { FrameParams params; };
+// The frame parameters are a uniform block (src/gpu/mod.rs, UNIFORM_BLOCK_BINDING): every
+// kernel reads them at offsets all lanes share. std140 lays FrameParams out as std430 does
+// (no arrays, every vec4 16-byte aligned).
+// The compute kernels' block also carries the first material and the first
+// MAX_UNIFORM_LIGHTS lights (SCENE_UNIFORM_TAIL; src/raster/layout.rs, GpuUniformBlock).
+#ifdef SCENE_UNIFORM_TAIL
+layout(std140, set = 0, binding = BINDING_PARAMS) uniform FrameParamsBuf {
+    FrameParams params;
+    Material uniform_first_material;
+    Light uniform_lights[MAX_UNIFORM_LIGHTS];
+};
+#else
+layout(std140, set = 0, binding = BINDING_PARAMS) uniform FrameParamsBuf { FrameParams params; };
+#endif
 layout(std430, set = 0, binding = BINDING_VERTICES_IN) readonly buffer VertexInBuf { VertexIn vertices_in[]; };
 layout(std430, set = 0, binding = BINDING_INSTANCES) readonly buffer InstanceBuf { Instance instances[]; };
 layout(std430, set = 0, binding = BINDING_MATERIALS) readonly buffer MaterialBuf { Material materials[]; };

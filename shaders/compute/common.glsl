@@ -138,6 +138,10 @@ Instance load_instance(uint i) {
 #define LOAD_INSTANCE(i) load_instance(i)
 #define LOAD_VERTEX_COLOR(i) texelFetch(vertex_colour_texels, int(i)).xyz
 
+// The uniform block carries the first material and lights (scene_inputs.glsl).
+#define SCENE_UNIFORM_TAIL 1
+#define SCENE_FIRST_MATERIAL uniform_first_material
+#define SCENE_LIGHT(i) ((NUM_LIGHTS <= MAX_UNIFORM_LIGHTS) ? uniform_lights[i] : lights[i])
 #include "scene_inputs.glsl"
 layout(std430, binding = BINDING_VERTICES_OUT) buffer VertexOutBuf { VertexOut vertices_out[]; };
 layout(std430, binding = BINDING_RECORDS) buffer RecordBuf { TriRecord records[]; };

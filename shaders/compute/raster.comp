@@ -176,6 +176,16 @@ void main() {
         }
     }
 
+    if ((params.frame_flags & FRAME_RASTER_COUNTS_PIXELS) != 0u) {
+        uint covered = 0u;
+        [[unroll]] for (uint ly = 0u; ly < TILE_SIZE; ly++) {
+            covered += (column_in_image && ly < rows && best_depth[ly] != 0xFFFFFFFFu) ? 1u : 0u;
+        }
+        uint tile_covered = subgroupAdd(covered);
+        if (subgroupElect() && tile_covered != 0u) {
+            atomicAdd(counters[COUNTER_PIXELS_COVERED], tile_covered);
+        }
+    }
     if (!column_in_image) {
         return;
     }

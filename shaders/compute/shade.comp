@@ -76,9 +76,11 @@ void main() {
     uvec2 key_words = texelFetch(visibility_texels, int(pixel)).xy;   // 32-bit tests only (see common.glsl)
     bool empty = key_words.y == 0xFFFFFFFFu;
     bool mine = !empty && key_words.x >= params.shade_begin && key_words.x < params.shade_end;
-    uint shaded = subgroupAdd(mine ? 1u : 0u);
-    if (subgroupElect() && shaded != 0u) {
-        atomicAdd(counters[COUNTER_PIXELS_COVERED], shaded);
+    if ((params.frame_flags & FRAME_RASTER_COUNTS_PIXELS) == 0u) {
+        uint shaded = subgroupAdd(mine ? 1u : 0u);
+        if (subgroupElect() && shaded != 0u) {
+            atomicAdd(counters[COUNTER_PIXELS_COVERED], shaded);
+        }
     }
     if (!mine && !(empty && (params.frame_flags & FRAME_WRITE_BACKGROUND) != 0u)) {
         return;   // another chunk of a chunked frame shades this pixel

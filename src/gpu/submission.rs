@@ -48,9 +48,17 @@ impl<'a> Submission<'a> {
             timestamp_slots,
             completed: false,
         };
+        let uniform_blocks = u32::from((super::UNIFORM_BLOCK_BINDING as usize) < buffers.len());
         let mut pool_sizes = vec![vk::DescriptorPoolSize::default()
             .ty(vk::DescriptorType::STORAGE_BUFFER)
-            .descriptor_count(buffers.len() as u32)];
+            .descriptor_count((buffers.len() as u32 - uniform_blocks).max(1))];
+        if uniform_blocks > 0 {
+            pool_sizes.push(
+                vk::DescriptorPoolSize::default()
+                    .ty(vk::DescriptorType::UNIFORM_BUFFER)
+                    .descriptor_count(uniform_blocks),
+            );
+        }
         if !texel_views.is_empty() {
             pool_sizes.push(
                 vk::DescriptorPoolSize::default()
@@ -91,7 +99,7 @@ impl<'a> Submission<'a> {
                 vk::WriteDescriptorSet::default()
                     .dst_set(this.descriptor_set)
                     .dst_binding(i as u32)
-                    .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
+                    .descriptor_type(super::buffer_descriptor_type(i as u32))
                     .buffer_info(info)
             })
             .collect();

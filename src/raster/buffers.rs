@@ -2,7 +2,9 @@
 //! `constants.rs`, allocated for the largest chunk of a frame.
 
 use super::constants::*;
-use super::layout::{GpuFrameParams, GpuVertexIn, TRI_RECORD_SIZE, VERTEX_OUT_SIZE};
+use super::layout::{
+    GpuFrameParams, GpuUniformBlock, GpuVertexIn, TRI_RECORD_SIZE, VERTEX_OUT_SIZE,
+};
 use super::scene_data::SceneData;
 use crate::error::Result;
 use crate::frame::RenderOptions;
@@ -190,7 +192,11 @@ impl FrameBuffers {
             }
         };
         Ok(FrameBuffers {
-            params: Buffer::checked_with_data(ctx, "the frame parameters", &[*p])?,
+            params: Buffer::checked_with_data(
+                ctx,
+                "the frame parameters",
+                &[GpuUniformBlock::new(p, &data.materials, &data.lights)],
+            )?,
             vertices_in: Buffer::checked(
                 ctx,
                 "the vertices",

@@ -17,6 +17,10 @@ pub const SUBPIXEL_BITS: u32 = 8;
 /// Guard band: clip-space `|x|, |y| <= GUARD_BAND * w` needs no clipping.
 pub const GUARD_BAND: u32 = 4;
 
+/// Lights the uniform block carries after the frame parameters (`GpuUniformBlock`): a
+/// scene with at most this many reads them from there, one load for every lane.
+pub const MAX_UNIFORM_LIGHTS: u32 = 16;
+
 /// Slots of the counters buffer (statistics and overflow detection).
 pub const COUNTER_PIECES: u32 = 0;
 pub const COUNTER_LIST_ENTRIES: u32 = 1;
@@ -40,6 +44,11 @@ pub const FRAME_SHADE_ALL_TILES: u32 = 2;
 /// Raster starts from the nearest triangle an earlier chunk left in the visibility buffer
 /// (otherwise from the empty key, and the buffer need not be cleared).
 pub const FRAME_MERGE_VISIBILITY: u32 = 4;
+/// Raster counts the covered pixels (`COUNTER_PIXELS_COVERED`), one atomic per tile, and
+/// shade does not (frames of one chunk); otherwise shade counts the pixels it lights, one
+/// atomic per subgroup. (On a CPU device the threads' atomics on that one counter bounce its
+/// cache line between cores: per tile is 8 times less often than per row of a tile.)
+pub const FRAME_RASTER_COUNTS_PIXELS: u32 = 8;
 
 /// Descriptor bindings of set 0 (`shaders/common/scene_inputs.glsl` declares the scene
 /// inputs 0..6, which the graphics shaders share; `shaders/compute/common.glsl` the rest).
@@ -156,6 +165,7 @@ pub const GLSL_DEFINES: &[(&str, u32)] = &[
     ("CLIP_GROUPS", CLIP_GROUPS),
     ("SUBPIXEL_BITS", SUBPIXEL_BITS),
     ("GUARD_BAND", GUARD_BAND),
+    ("MAX_UNIFORM_LIGHTS", MAX_UNIFORM_LIGHTS),
     ("COUNTER_PIECES", COUNTER_PIECES),
     ("COUNTER_LIST_ENTRIES", COUNTER_LIST_ENTRIES),
     ("COUNTER_CULLED_ZERO_AREA", COUNTER_CULLED_ZERO_AREA),
@@ -169,6 +179,7 @@ pub const GLSL_DEFINES: &[(&str, u32)] = &[
     ("FRAME_WRITE_BACKGROUND", FRAME_WRITE_BACKGROUND),
     ("FRAME_SHADE_ALL_TILES", FRAME_SHADE_ALL_TILES),
     ("FRAME_MERGE_VISIBILITY", FRAME_MERGE_VISIBILITY),
+    ("FRAME_RASTER_COUNTS_PIXELS", FRAME_RASTER_COUNTS_PIXELS),
     ("SURFACE_TEXELS_PER_MATERIAL", SURFACE_TEXELS_PER_MATERIAL),
 ];
 

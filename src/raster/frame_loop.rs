@@ -11,7 +11,9 @@ use super::buffers::{BufferCache, BufferKey};
 use super::chunks::{self, Chunk};
 use super::constants::*;
 use super::kernels::SpecValues;
-use super::layout::{GpuFrameParams, GpuVertexIn, TRI_RECORD_SIZE, VERTEX_OUT_SIZE};
+use super::layout::{
+    GpuFrameParams, GpuUniformBlock, GpuVertexIn, TRI_RECORD_SIZE, VERTEX_OUT_SIZE,
+};
 use super::passes::{self, shade::ShadeTiles};
 use super::scene_data::SceneData;
 use super::stats::FrameStats;
@@ -76,10 +78,12 @@ impl FrameBuffers {
     fn upload(
         &self,
         params: &GpuFrameParams,
+        data: &SceneData,
         chunk: &ChunkView<'_>,
         geometry_resident: bool,
     ) -> Result<()> {
-        self.params.write(bytemuck::bytes_of(params))?;
+        let block = GpuUniformBlock::new(params, &data.materials, &data.lights);
+        self.params.write(bytemuck::bytes_of(&block))?;
         if geometry_resident {
             return Ok(());
         }
@@ -232,11 +236,12 @@ fn begin_chunk<'a>(
     ctx: &'a GpuContext,
     kernels: &'a mut KernelCache,
     buffers: &FrameBuffers,
+    data: &SceneData,
     p: &GpuFrameParams,
     view: &ChunkView<'_>,
     geometry_resident: bool,
 ) -> Result<Recorder<'a>> {
-    buffers.upload(p, view, geometry_resident)?;
+    buffers.upload(p, data, view, geometry_resident)?;
     Recorder::begin(
         ctx,
         kernels,
@@ -269,6 +274,8 @@ fn run_attempt(
         }
         if views.len() > 1 {
             frame_flags |= FRAME_MERGE_VISIBILITY;
+        } else {
+            frame_flags |= FRAME_RASTER_COUNTS_PIXELS;
         }
         GpuFrameParams {
             triangle_base: view.triangle_base,
@@ -284,7 +291,7 @@ fn run_attempt(
         // One chunk: the whole frame is one command buffer.
         let p = chunk_params(view);
         let resident = buffers.resident_geometry == Some(data.geometry_id());
-        let mut rec = begin_chunk(ctx, kernels, buffers, &p, view, resident)?;
+        let mut rec = begin_chunk(ctx, kernels, buffers, data, &p, view, resident)?;
         record_clear(&mut rec, buffers, true, plan, options)?;
         record_geometry(&mut rec, spec, &p, buffers)?;
         passes::shade::record(&mut rec, spec, plan.shade_tiles(&p, buffers))?;
@@ -295,7 +302,7 @@ fn run_attempt(
     // Several chunks: rasterize them all into the visibility buffer ...
     for (k, view) in views.iter().enumerate() {
         let p = chunk_params(view);
-        let mut rec = begin_chunk(ctx, kernels, buffers, &p, view, false)?;
+        let mut rec = begin_chunk(ctx, kernels, buffers, data, &p, view, false)?;
         record_clear(&mut rec, buffers, k == 0, plan, options)?;
         record_geometry(&mut rec, spec, &p, buffers)?;
         add_timings(&mut attempt.timings, rec.submit_and_wait()?);
@@ -311,7 +318,7 @@ fn run_attempt(
     let flat = spec.get(SPEC_SHADING_MASK) & (1 << crate::scene::ShadingModel::Flat.index()) != 0;
     for view in views {
         let p = chunk_params(view);
-        let mut rec = begin_chunk(ctx, kernels, buffers, &p, view, false)?;
+        let mut rec = begin_chunk(ctx, kernels, buffers, data, &p, view, false)?;
         rec.fill(&buffers.counters, 0);
         rec.end_pass("clear")?;
         passes::vertex::record(&mut rec, spec, p.num_vertices)?;

@@ -2,6 +2,7 @@
 //! shaders/compute/common.glsl. Only 4-byte scalars,
 //! arrays of them and explicit padding; the size asserts below pin them to the GLSL layout.
 
+use super::constants::MAX_UNIFORM_LIGHTS;
 use bytemuck::{Pod, Zeroable};
 
 #[repr(C)]
@@ -77,6 +78,33 @@ pub struct GpuLight {
     pub attenuation: [f32; 4],
 }
 
+/// The uniform block of binding `BINDING_PARAMS` as the compute kernels declare it
+/// (`shaders/common/scene_inputs.glsl`, `SCENE_UNIFORM_TAIL`): the frame parameters, then the
+/// scene's first material and its first `MAX_UNIFORM_LIGHTS` lights, which shade reads at
+/// offsets every lane shares (the material when the scene has one, the lights when there
+/// are no more than that; otherwise from their storage buffers).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct GpuUniformBlock {
+    pub params: GpuFrameParams,
+    pub first_material: GpuMaterial,
+    pub lights: [GpuLight; MAX_UNIFORM_LIGHTS as usize],
+}
+
+impl GpuUniformBlock {
+    pub fn new(params: &GpuFrameParams, materials: &[GpuMaterial], lights: &[GpuLight]) -> Self {
+        let mut block = GpuUniformBlock {
+            params: *params,
+            first_material: materials.first().copied().unwrap_or_default(),
+            lights: [GpuLight::default(); MAX_UNIFORM_LIGHTS as usize],
+        };
+        for (slot, light) in block.lights.iter_mut().zip(lights) {
+            *slot = *light;
+        }
+        block
+    }
+}
+
 /// Size of `VertexOut` in GLSL (four vec4).
 pub const VERTEX_OUT_SIZE: u64 = 64;
 /// Size of `TriRecord` in GLSL.
@@ -87,5 +115,7 @@ const _: () = assert!(std::mem::size_of::<GpuVertexIn>() == 32);
 const _: () = assert!(std::mem::size_of::<GpuInstance>() == 144);
 const _: () = assert!(std::mem::size_of::<GpuMaterial>() == 48);
 const _: () = assert!(std::mem::size_of::<GpuLight>() == 48);
+const _: () = assert!(std::mem::offset_of!(GpuUniformBlock, first_material) == 256);
+const _: () = assert!(std::mem::offset_of!(GpuUniformBlock, lights) == 304);
 const _: () = assert!(std::mem::offset_of!(GpuFrameParams, width) == 144);
 const _: () = assert!(std::mem::offset_of!(GpuVertexIn, normal_object) == 16);
