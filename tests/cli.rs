@@ -181,7 +181,7 @@ fn demo_renders_a_png_of_the_requested_size() {
     for needle in [
         "vertex",
         "setup",
-        "bin_count",
+        "bin_scatter",
         "raster",
         "shade",
         "triangles:",

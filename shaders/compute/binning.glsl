@@ -1,4 +1,5 @@
-// Tile tests shared by the two binning kernels.
+// Tile tests shared by setup (which counts the records of each tile as it writes them) and
+// bin_scatter (which lists them).
 
 // True when some pixel centre of tile (tile_x, tile_y) may lie inside the record's triangle:
 // the tile must meet the pixel bounding box, and for each edge the largest edge value over
@@ -30,4 +31,21 @@ bool tile_overlaps(TriRecord rec, uint tile_x, uint tile_y) {
 ivec4 tile_range(TriRecord rec) {
     return ivec4(rec.bbox.x / int(TILE_SIZE), rec.bbox.y / int(TILE_SIZE),
         rec.bbox.z / int(TILE_SIZE), rec.bbox.w / int(TILE_SIZE));
+}
+
+// Adds the record to the count of every tile it overlaps (bin_scan turns the counts into
+// list offsets). Setup and the clip pass call it with the record they just wrote, still in
+// registers: counting there spares a pass that would reload every record.
+void count_tiles(TriRecord rec) {
+    if (rec.bbox.x > rec.bbox.z) {
+        return;
+    }
+    ivec4 tiles = tile_range(rec);
+    for (int ty = tiles.y; ty <= tiles.w; ty++) {
+        for (int tx = tiles.x; tx <= tiles.z; tx++) {
+            if (tile_overlaps(rec, uint(tx), uint(ty))) {
+                atomicAdd(tile_counts[uint(ty) * params.tiles_x + uint(tx)], 1u);
+            }
+        }
+    }
 }

@@ -2,7 +2,8 @@
 // Triangle setup: one invocation per triangle. Trivial reject; a triangle that crosses a
 // plane of the clip volume (near, far, or the guard band) is listed for setup_clip.comp and
 // leaves an empty record here; every other triangle is projected and snapped in f32 and set
-// up (setup_emit.glsl); and, for flat shading, the one colour of the triangle.
+// up (setup_emit.glsl) and counted in the tiles it overlaps (binning.glsl); and, for flat
+// shading, the one colour of the triangle.
 // Rules: docs/RULES.md §2–§5, §7. (Clipping is a kernel of its own because llvmpipe runs
 // both sides of a branch under a mask: inlined here, the rarely taken clipping loops cost
 // every triangle.)
@@ -16,6 +17,7 @@ layout(local_size_x = LINEAR_GROUP_SIZE) in;
 #define EMIT_FLOAT float
 #include "setup_emit.glsl"
 #include "polygon_flat.glsl"
+#include "binning.glsl"
 
 bool is_finite(vec4 v) {
     return !any(isnan(v)) && !any(isinf(v));
@@ -94,6 +96,7 @@ void main() {
         rec = empty_record(params.triangle_base + tri);
     }
     records[tri] = rec;
+    count_tiles(rec);
     if (reason != SETUP_KEPT) {
         uint slot = atomicAdd(counters[reason], 1u);
         if (reason == COUNTER_CLIPPED) {

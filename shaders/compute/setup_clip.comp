@@ -3,7 +3,8 @@
 // far, or the guard band |x|, |y| <= GUARD_BAND w), cut by Sutherland–Hodgman against the
 // six planes; the pieces (a fan of the clipped polygon) are set up after the original
 // triangles, up to the piece capacity. A fixed grid of CLIP_GROUPS workgroups strides over
-// the list, so a frame with nothing to clip pays only their launch.
+// the list, so a frame with nothing to clip pays only their launch. Each piece is counted in
+// the tiles it overlaps, as setup counts the triangles.
 // Built twice (build.rs): plain, and with CLIP_F64 for devices with shaderFloat64, where the
 // clip coordinates are recomputed, clipped, projected and snapped in f64: clip coordinates
 // of vertices ~1e7 away are only good to about ±0.5 in f32, too coarse to place a cut at the
@@ -25,6 +26,7 @@ layout(local_size_x = LINEAR_GROUP_SIZE) in;
 #define EMIT_VEC CLIP_VEC
 #define EMIT_FLOAT CLIP_FLOAT
 #include "setup_emit.glsl"
+#include "binning.glsl"
 
 const uint MAX_POLY = 9u;
 
@@ -78,6 +80,7 @@ void clip_and_emit(uint tri) {
         TriRecord rec;
         uint reason = set_up(params.triangle_base + tri, poly[0], poly[i], poly[i + 1u], rec);
         records[params.num_triangles + slot] = rec;
+        count_tiles(rec);
         if (reason != SETUP_KEPT) {
             atomicAdd(counters[reason], 1u);
         }

@@ -1082,13 +1082,12 @@ mod tests {
 
     #[test]
     fn every_compute_pass_has_its_own_colour() {
-        // The compute backend's nine passes.
+        // The compute backend's eight passes.
         let passes = [
             "clear",
             "vertex",
             "setup",
             "clip",
-            "bin_count",
             "bin_scan",
             "bin_scatter",
             "raster",

@@ -86,7 +86,7 @@ pub struct PassCost {
 
 /// What a compute pass's time is divided by: vertices for `vertex`; image pixels for
 /// `clear`, `raster` and `shade`; input triangles for the others (`setup`, `clip`,
-/// `bin_count`, `bin_scan`, `bin_scatter`).
+/// `bin_scan`, `bin_scatter`).
 pub fn pass_unit(name: &str) -> &'static str {
     match name {
         "vertex" => "vertex",

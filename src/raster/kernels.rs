@@ -11,7 +11,6 @@ pub enum KernelId {
     Vertex,
     Setup,
     SetupClip,
-    BinCount,
     BinScan,
     BinScatter,
     Raster,
@@ -57,7 +56,7 @@ impl KernelId {
                 lighting || matches!(id, SPEC_CULL_BACK | SPEC_POLYGON_FLAT | SPEC_WINDOWED)
             }
             KernelId::SetupClip => matches!(id, SPEC_CULL_BACK | SPEC_WINDOWED),
-            KernelId::BinCount | KernelId::BinScan | KernelId::BinScatter => false,
+            KernelId::BinScan | KernelId::BinScatter => false,
             KernelId::Raster => id == SPEC_COUNT_COVERAGE,
             KernelId::Shade => {
                 lighting
@@ -86,7 +85,6 @@ impl Kernel for KernelId {
             KernelId::Setup => "setup.comp",
             KernelId::SetupClip if float64 => "setup_clip.comp.f64",
             KernelId::SetupClip => "setup_clip.comp",
-            KernelId::BinCount => "bin_count.comp",
             KernelId::BinScan => "bin_scan.comp",
             KernelId::BinScatter => "bin_scatter.comp",
             KernelId::Raster => "raster.comp",

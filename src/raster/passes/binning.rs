@@ -1,5 +1,6 @@
-//! Binning (shaders/compute/bin_count.comp, bin_scan.comp, bin_scatter.comp): count the records of
-//! each tile, prefix-sum the counts into offsets, scatter record indices into tile lists.
+//! Binning (shaders/compute/bin_scan.comp, bin_scatter.comp): prefix-sum the record counts of
+//! the tiles into list offsets, scatter record indices into the tile lists. (Setup and the
+//! clip pass count the records of each tile as they write them, binning.glsl `count_tiles`.)
 
 use super::linear_groups;
 use crate::error::Result;
@@ -8,8 +9,6 @@ use crate::raster::{KernelId, SpecValues};
 
 /// `record_slots` = triangles + piece capacity: every record a kernel may have to look at.
 pub fn record(rec: &mut Recorder<'_>, spec: SpecValues, record_slots: u32) -> Result<()> {
-    rec.dispatch(KernelId::BinCount, spec, linear_groups(record_slots))?;
-    rec.end_pass("bin_count")?;
     rec.dispatch(KernelId::BinScan, spec, [1, 1, 1])?;
     rec.end_pass("bin_scan")?;
     rec.dispatch(KernelId::BinScatter, spec, linear_groups(record_slots))?;
