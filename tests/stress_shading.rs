@@ -262,9 +262,11 @@ fn no_lights_at_all() {
 }
 
 #[test]
-fn sixty_four_and_a_hundred_lights() {
+fn sixteen_to_a_hundred_lights() {
+    // Up to 16 lights shade reads from the uniform block (MAX_UNIFORM_LIGHTS), more from
+    // the lights' storage buffer: both sides of the boundary against the reference.
     let mut r = gpu_or_skip!();
-    for count in [64usize, 100] {
+    for count in [16usize, 17, 64, 100] {
         let mut rng = SplitMix64(count as u64);
         let lights = (0..count)
             .map(|i| {
