@@ -51,6 +51,19 @@ layout(binding = TEXEL_INSTANCES) uniform samplerBuffer instance_texels;      //
 layout(binding = TEXEL_FLAT_COLORS) uniform samplerBuffer flat_colour_texels;
 layout(binding = TEXEL_VERTEX_COLORS) uniform samplerBuffer vertex_colour_texels;   // 1 texel a vertex
 layout(binding = TEXEL_POLYGONS) uniform usamplerBuffer polygon_texels;   // see load_polygon
+// Binning results read once per workgroup (constants.rs, TEXEL_ACTIVE_TILES).
+layout(binding = TEXEL_ACTIVE_TILES) uniform usamplerBuffer active_tile_texels;
+layout(binding = TEXEL_TILE_COUNTS) uniform usamplerBuffer tile_count_texels;
+layout(binding = TEXEL_TILE_OFFSETS) uniform usamplerBuffer tile_offset_texels;
+layout(binding = TEXEL_RASTER_DISPATCH) uniform usamplerBuffer raster_dispatch_texels;
+
+// The active tile of workgroup `group` of raster's indirect dispatch (and shade's, which
+// uses the same), or false past the list: a dispatch split over y has a last row longer
+// than the list.
+bool active_tile_of_group(uint group, out uint tile) {
+    tile = texelFetch(active_tile_texels, int(group)).x;
+    return group < texelFetch(raster_dispatch_texels, 3).x;
+}
 
 // Polygons of more than three corners (docs/RULES.md §7, §8): some flat mesh has them (setup
 // lights each once), some Gouraud / Phong mesh in scanline mode has them (shade).

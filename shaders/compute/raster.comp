@@ -56,11 +56,10 @@ uint front_hits[TILE_SIZE];
 uint back_hits[TILE_SIZE];
 
 void main() {
-    uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
-    if (group >= raster_dispatch[3]) {
-        return;   // the last row of a dispatch split over y
+    uint tile;
+    if (!active_tile_of_group(gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x, tile)) {
+        return;
     }
-    uint tile = active_tiles[group];
     uint tile_x = tile % params.tiles_x;
     uint tile_y = tile / params.tiles_x;
     int lx = int(gl_LocalInvocationID.x);
@@ -98,8 +97,8 @@ void main() {
         }
     }
 
-    uint offset = tile_offsets[tile];
-    uint count = tile_counts[tile];
+    uint offset = texelFetch(tile_offset_texels, int(tile)).x;
+    uint count = texelFetch(tile_count_texels, int(tile)).x;
     count = (offset < params.list_capacity) ? min(count, params.list_capacity - offset) : 0u;
 
     // The columns of this subgroup, for the ballot; its width (a subgroup may be wider than

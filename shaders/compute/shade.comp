@@ -61,11 +61,9 @@ void main() {
     if ((params.frame_flags & FRAME_SHADE_ALL_TILES) != 0u) {
         tile = gl_WorkGroupID.y * params.tiles_x + gl_WorkGroupID.x;
     } else {
-        uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
-        if (group >= raster_dispatch[3]) {
-            return;   // the last row of a dispatch split over y
+        if (!active_tile_of_group(gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x, tile)) {
+            return;
         }
-        tile = active_tiles[group];
     }
     uint px = (tile % params.tiles_x) * TILE_SIZE + gl_LocalInvocationID.x;
     uint py = (tile / params.tiles_x) * TILE_SIZE + gl_LocalInvocationID.y;

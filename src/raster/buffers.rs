@@ -382,6 +382,14 @@ impl FrameBuffers {
             view(TEXEL_UVS, &self.uvs, TexelFormat::Rg32Float),
             view(TEXEL_SURFACE_TABLE, &self.surfaces, TexelFormat::Rgba32Uint),
             view(TEXEL_TEXTURE_TEXELS, &self.surfaces, TexelFormat::R32Uint),
+            view(TEXEL_ACTIVE_TILES, &self.active_tiles, TexelFormat::R32Uint),
+            view(TEXEL_TILE_COUNTS, &self.tile_counts, TexelFormat::R32Uint),
+            view(TEXEL_TILE_OFFSETS, &self.tile_offsets, TexelFormat::R32Uint),
+            view(
+                TEXEL_RASTER_DISPATCH,
+                &self.raster_dispatch,
+                TexelFormat::R32Uint,
+            ),
         ];
         debug_assert!(views
             .iter()

@@ -114,8 +114,15 @@ pub const TEXEL_TEXTURE_TEXELS: u32 = 37;
 /// than three corners — then the corner lists (vertex indices), when
 /// `SPEC_POLYGON_FLAT` or `SPEC_SCANLINE`; otherwise a 16-byte placeholder.
 pub const TEXEL_POLYGONS: u32 = 38;
+/// The binning results raster and shade read once per workgroup, at an address every lane
+/// shares (on llvmpipe a storage-buffer load is a loop over the lanes even then): the
+/// active tiles, the tile counts and offsets, and `BINDING_RASTER_DISPATCH`.
+pub const TEXEL_ACTIVE_TILES: u32 = 39;
+pub const TEXEL_TILE_COUNTS: u32 = 40;
+pub const TEXEL_TILE_OFFSETS: u32 = 41;
+pub const TEXEL_RASTER_DISPATCH: u32 = 42;
 /// Number of texel-view bindings (numbered from `BINDING_COUNT`).
-pub const TEXEL_BINDING_COUNT: u32 = 14;
+pub const TEXEL_BINDING_COUNT: u32 = 18;
 /// Bindings of the graphics shaders: the scene inputs only.
 pub const SCENE_INPUT_BINDING_COUNT: u32 = 7;
 
@@ -221,6 +228,10 @@ pub const GLSL_LAYOUT_IDS: &[(&str, u32)] = &[
     ("TEXEL_FLAT_COLORS", TEXEL_FLAT_COLORS),
     ("TEXEL_VERTEX_COLORS", TEXEL_VERTEX_COLORS),
     ("TEXEL_POLYGONS", TEXEL_POLYGONS),
+    ("TEXEL_ACTIVE_TILES", TEXEL_ACTIVE_TILES),
+    ("TEXEL_TILE_COUNTS", TEXEL_TILE_COUNTS),
+    ("TEXEL_TILE_OFFSETS", TEXEL_TILE_OFFSETS),
+    ("TEXEL_RASTER_DISPATCH", TEXEL_RASTER_DISPATCH),
     ("TEXEL_UVS", TEXEL_UVS),
     ("TEXEL_SURFACE_TABLE", TEXEL_SURFACE_TABLE),
     ("TEXEL_TEXTURE_TEXELS", TEXEL_TEXTURE_TEXELS),
