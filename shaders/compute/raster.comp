@@ -13,8 +13,9 @@
 // happen once per tile and keeps the inner loop to a few vector operations per row.)
 // For a pixel (lx, ly) of the tile
 //     E = 256 (A lx + B ly + q) + r,  0 <= r < 256,  so  E >= 0  <=>  A lx + B ly + q >= 0.
-// Depth is interpolated from the tile origin; the smallest (depth, triangle id) wins, so the
-// result does not depend on the order of the list.
+// The three edge tests alone decide coverage (the pixel box only drops records for a subgroup
+// narrower than the tile). Depth is interpolated from the tile origin; the smallest (depth,
+// triangle id) wins, so the result does not depend on the order of the list.
 //
 // Why 32 bits suffice: setup clips to the guard band (|x|, |y| <= GUARD_BAND w), so on
 // images up to 16384 pixels wide every vertex lies within 2^24 subpixel units of the image
@@ -139,11 +140,6 @@ void main() {
                 ivec4 e12 = subgroupShuffle(m_edge12, k);
                 ivec4 e2 = subgroupShuffle(m_edge2, k);
                 vec4 plane = subgroupShuffle(m_depth, k);
-                int box_x0 = e0.w & 0xFF;
-                int box_y0 = (e0.w >> 8) & 0xFF;
-                int box_x1 = (e0.w >> 16) & 0xFF;
-                int box_y1 = (e0.w >> 24) & 0xFF;
-                bool in_columns = lx >= box_x0 && lx <= box_x1;
                 // Edge values at (lx, 0), stepped down the column by B per row.
                 int v0 = e0.x * lx + e0.z;
                 int v1 = e12.x * lx + e12.z;
@@ -151,21 +147,19 @@ void main() {
                 uint id = uint(e2.z);
                 bool front = (uint(e2.w) & RECORD_FRONT_FACING) != 0u;
                 [[unroll]] for (int ly = 0; ly < int(TILE_SIZE); ly++) {
-                    bool covered = in_columns && ly >= box_y0 && ly <= box_y1 && (v0 | v1 | v2) >= 0;
-                    if (covered) {
-                        float depth = plane.x + plane.y * float(lx) + plane.z * float(ly);
-                        uint depth_bits = floatBitsToUint(clamp(depth, 0.0, 1.0)) & 0x7FFFFFFFu;
-                        if (depth_bits < best_depth[ly] || (depth_bits == best_depth[ly] && id < best_id[ly])) {
-                            best_depth[ly] = depth_bits;
-                            best_id[ly] = id;
-                        }
-                        if (COUNT_COVERAGE) {
-                            if (front) {
-                                front_hits[ly]++;
-                            } else {
-                                back_hits[ly]++;
-                            }
-                        }
+                    // The three edge tests alone decide coverage (a pixel centre inside all
+                    // three edges lies inside the pixel box), and selects instead of nested
+                    // branches: llvmpipe turns each branch into mask bookkeeping.
+                    bool covered = (v0 | v1 | v2) >= 0;
+                    float depth = plane.x + plane.y * float(lx) + plane.z * float(ly);
+                    uint depth_bits = floatBitsToUint(clamp(depth, 0.0, 1.0)) & 0x7FFFFFFFu;
+                    bool nearer = covered
+                        && (depth_bits < best_depth[ly] || (depth_bits == best_depth[ly] && id < best_id[ly]));
+                    best_depth[ly] = nearer ? depth_bits : best_depth[ly];
+                    best_id[ly] = nearer ? id : best_id[ly];
+                    if (COUNT_COVERAGE) {
+                        front_hits[ly] += (covered && front) ? 1u : 0u;
+                        back_hits[ly] += (covered && !front) ? 1u : 0u;
                     }
                     v0 += e0.y;
                     v1 += e12.y;
