@@ -333,7 +333,6 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         return write_stats(args, &finish.entries);
     }
     let config = super::backend_config(args.device.as_deref(), args.validation);
-    let mut renderer = backend::open(backend_kind(args.backend), &config)?;
     let groups = groups(&plan.jobs);
     let (tx, rx) = sync_channel::<Result<Prepared>>(1);
     std::thread::scope(|scope| -> Result<()> {
@@ -343,6 +342,9 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             let (plan, groups) = (&plan, &groups);
             scope.spawn(move || load_all(args, plan, groups, &tx))
         };
+        // The device opens while the first input loads (both take a while); a device
+        // that cannot open is still the run's error, whatever the loader finds.
+        let mut renderer = backend::open(backend_kind(args.backend), &config)?;
         for (group, prepared) in groups.iter().zip(rx.iter()) {
             match prepared {
                 Ok(p) => render_group(renderer.as_mut(), &mut finish, group, p)?,

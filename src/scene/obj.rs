@@ -1,9 +1,10 @@
 //! Wavefront OBJ (and MTL) loading through `tobj`, with line-numbered errors.
 //!
 //! The file is read as bytes and converted to text lossily (non-UTF-8 bytes in names
-//! become U+FFFD, never a failure). A cheap pre-scan of our own finds the first bad
-//! line (numbers that do not parse, non-finite coordinates, face indices out of range),
-//! because `tobj` reports errors without a line. Polygons are triangulated as fans and
+//! become U+FFFD, never a failure). Before `tobj` parses it, a one-pass scan of our own
+//! (`quick_scan`, allocation-free) accepts a valid file; when it does not, a line-numbered
+//! pre-scan finds the first bad line (numbers that do not parse, non-finite coordinates,
+//! face indices out of range), because `tobj` reports errors without a line. Polygons are triangulated as fans and
 //! also kept ([`Mesh::polygons`]); `l` (line) elements are ignored. `vt` texture
 //! coordinates and the `map_Kd` / `map_Ka` textures (PNG or JPEG) are rendered
 //! (docs/RULES.md §7a); a texture that is missing or cannot be decoded is a warning and
@@ -34,6 +35,8 @@ use std::cell::RefCell;
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+
+mod quick_scan;
 
 /// `diffuse` of an MTL material without `Kd`.
 pub const MTL_DEFAULT_DIFFUSE: Vec3 = Vec3::splat(0.8);
@@ -70,7 +73,11 @@ pub fn load_obj(path: &Path, crease_angle_degrees: Option<f32>) -> Result<Loaded
         path: shown.clone(),
         source,
     })?;
-    let text = String::from_utf8_lossy(&bytes);
+    // Valid UTF-8 (the usual case) is validated once and borrowed.
+    let (text, is_utf8) = match std::str::from_utf8(&bytes) {
+        Ok(text) => (std::borrow::Cow::Borrowed(text), true),
+        Err(_) => (String::from_utf8_lossy(&bytes), false),
+    };
     if text.trim().is_empty() {
         return Err(Error::load(
             &shown,
@@ -78,7 +85,11 @@ pub fn load_obj(path: &Path, crease_angle_degrees: Option<f32>) -> Result<Loaded
             "file is empty (no vertices or faces)",
         ));
     }
-    let scan = prescan(&text).map_err(|(line, msg)| Error::load(&shown, Some(line), msg))?;
+    // The one-pass scan accepts a valid file; anything else gets the line-numbered one.
+    let scan = match quick_scan::quick_scan(&text) {
+        Some(scan) => scan,
+        None => prescan(&text).map_err(|(line, msg)| Error::load(&shown, Some(line), msg))?,
+    };
     if scan.faces == 0 {
         return Err(Error::load(
             &shown,
@@ -91,7 +102,7 @@ pub fn load_obj(path: &Path, crease_angle_degrees: Option<f32>) -> Result<Loaded
     }
 
     let mut warnings = Vec::new();
-    if std::str::from_utf8(&bytes).is_err() {
+    if !is_utf8 {
         warnings.push(format!(
             "{shown}: contains bytes that are not UTF-8; they are shown as U+FFFD in names"
         ));
@@ -399,7 +410,7 @@ fn load_maps(
 }
 
 /// What the pre-scan learned about a file that has no errors it can find.
-#[derive(Debug, Default)]
+#[derive(Debug, Default, PartialEq)]
 struct Prescan {
     positions: usize,
     faces: usize,
