@@ -305,10 +305,31 @@ fn load_library(
         }
     };
     let text = String::from_utf8_lossy(&bytes);
+    if let Some((line, key, count)) = short_mtl_colour(&text) {
+        // tobj 4.0.5 panics on these (parse_float3 unwraps), so they never reach it.
+        warnings.borrow_mut().push(format!(
+            "{obj}: material library '{as_text}' cannot be parsed (line {line}: {key} has \
+             {count} number(s), 3 needed); using the default material"
+        ));
+        return Err(tobj::LoadError::MaterialParseError);
+    }
     tobj::load_mtl_buf(&mut std::io::Cursor::new(text.as_bytes())).inspect_err(|e| {
         warnings.borrow_mut().push(format!(
             "{obj}: material library '{as_text}' cannot be parsed ({e}); using the default material"
         ));
+    })
+}
+
+/// The first `Ka` / `Kd` / `Ks` / `Ke` line of an MTL text with fewer than three values:
+/// `(1-based line, key, values)`.
+fn short_mtl_colour(text: &str) -> Option<(usize, &str, usize)> {
+    text.lines().enumerate().find_map(|(number, line)| {
+        let mut words = line.split_whitespace();
+        let key = words
+            .next()
+            .filter(|k| matches!(*k, "Ka" | "Kd" | "Ks" | "Ke"))?;
+        let count = words.take(3).count();
+        (count < 3).then_some((number + 1, key, count))
     })
 }
 
@@ -818,6 +839,29 @@ mod tests {
         );
         let msg = load_error("lines.obj", b"v 0 0 0\nv 1 0 0\nl 1 2\nf 1 2\n");
         assert!(msg.contains("lines.obj:4:"), "{msg}");
+    }
+
+    #[test]
+    fn mtl_colour_with_two_numbers_is_a_warning_not_a_panic() {
+        temp_obj(
+            "short.mtl",
+            b"newmtl a\nKd 0.5 0.5 0.5\nnewmtl b\n Ks 1 0\n",
+        );
+        let obj = temp_obj(
+            "short.obj",
+            b"mtllib short.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl b\nf 1 2 3\n",
+        );
+        let loaded = load_obj(&obj, None).expect("loads with the default material");
+        assert_eq!(loaded.warnings.len(), 1, "{:?}", loaded.warnings);
+        let w = &loaded.warnings[0];
+        assert!(
+            w.contains("short.obj") && w.contains("'short.mtl' cannot be parsed (line 4: Ks"),
+            "{w}"
+        );
+        assert_eq!(
+            loaded.materials,
+            vec![Material::default_named(DEFAULT_MATERIAL_NAME)]
+        );
     }
 
     #[test]
