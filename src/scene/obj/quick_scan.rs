@@ -45,16 +45,12 @@ pub(super) fn quick_scan(text: &str) -> Option<Prescan> {
     let mut uses = [IndexUse::default(); 3];
     let mut start = 0usize;
     while start < bytes.len() {
-        let end = bytes[start..]
-            .iter()
-            .position(|&b| b == b'\n')
-            .map_or(bytes.len(), |i| start + i);
-        let mut words = Words::new(&bytes[start..end]);
+        let mut words = Words::new(bytes, start);
         if let Some(keyword) = words.next() {
             if !keyword.is_ascii() {
                 // Unicode whitespace may end the keyword earlier than this byte scan
                 // sees; the text's own split decides, and only ignored keywords pass.
-                let keyword = text[start..end].split_whitespace().next();
+                let keyword = text[start..words.line_end()].split_whitespace().next();
                 if matches!(
                     keyword,
                     Some("v" | "vt" | "vn" | "f" | "l" | "mtllib" | "usemtl")
@@ -88,7 +84,7 @@ pub(super) fn quick_scan(text: &str) -> Option<Prescan> {
                     b"mtllib" => scan.mtllibs += 1,
                     b"usemtl" => {
                         // Rare: the pre-scan's own reading of the name.
-                        let name = text[start..end]
+                        let name = text[start..words.line_end()]
                             .trim()
                             .split_once(char::is_whitespace)
                             .map(|(_, n)| n.trim())
@@ -101,28 +97,43 @@ pub(super) fn quick_scan(text: &str) -> Option<Prescan> {
                 }
             }
         }
-        start = end + 1;
+        start = words.line_end() + 1;
     }
     let [v, vt, vn] = uses;
     let accepted = v.valid(true) && vt.valid(vt.seen > 0) && vn.valid(vn.seen > 0);
     accepted.then_some(scan)
 }
 
-/// Whitespace as `str::split_whitespace` sees it, for ASCII bytes.
-fn is_space(b: u8) -> bool {
-    matches!(b, b' ' | b'\t' | b'\n' | b'\r' | 0x0b | 0x0c)
-}
+/// The ASCII bytes `str::split_whitespace` splits at, except the line end `\n`.
+const SPACE: [bool; 256] = {
+    let mut table = [false; 256];
+    table[b' ' as usize] = true;
+    table[b'\t' as usize] = true;
+    table[b'\r' as usize] = true;
+    table[0x0b] = true;
+    table[0x0c] = true;
+    table
+};
 
-/// The words of one line, split at ASCII whitespace. A word holding a non-ASCII byte
-/// may be several words to `split_whitespace`; the callers reject such words.
+/// The words of the line starting at `at`, split at ASCII whitespace, up to its `\n`.
+/// A word holding a non-ASCII byte may be several words to `split_whitespace`; the
+/// callers reject such words.
 struct Words<'a> {
-    line: &'a [u8],
+    bytes: &'a [u8],
     at: usize,
 }
 
 impl<'a> Words<'a> {
-    fn new(line: &'a [u8]) -> Self {
-        Words { line, at: 0 }
+    fn new(bytes: &'a [u8], at: usize) -> Self {
+        Words { bytes, at }
+    }
+
+    /// Where the line ends: the index of its `\n`, or the text's length.
+    fn line_end(&self) -> usize {
+        self.bytes[self.at..]
+            .iter()
+            .position(|&b| b == b'\n')
+            .map_or(self.bytes.len(), |i| self.at + i)
     }
 }
 
@@ -130,18 +141,17 @@ impl<'a> Iterator for Words<'a> {
     type Item = &'a [u8];
 
     fn next(&mut self) -> Option<&'a [u8]> {
-        let line = self.line;
-        while self.at < line.len() && is_space(line[self.at]) {
-            self.at += 1;
+        let bytes = self.bytes;
+        let mut at = self.at;
+        while at < bytes.len() && SPACE[usize::from(bytes[at])] {
+            at += 1;
         }
-        if self.at == line.len() {
-            return None;
+        let begin = at;
+        while at < bytes.len() && bytes[at] != b'\n' && !SPACE[usize::from(bytes[at])] {
+            at += 1;
         }
-        let begin = self.at;
-        while self.at < line.len() && !is_space(line[self.at]) {
-            self.at += 1;
-        }
-        Some(&line[begin..self.at])
+        self.at = at;
+        (at > begin).then(|| &bytes[begin..at])
     }
 }
 
