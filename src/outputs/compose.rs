@@ -250,6 +250,10 @@ fn empty_image(request: &ImageRequest, scene: &Scene) -> Image {
 /// first covered sample in [`centre_order`].
 fn resolve_tile(image: &mut Image, frame: &Frame, tile: Region, k: u32, order: &[(u32, u32)]) {
     let fw = frame.width as usize;
+    if k == 1 && frame.visibility.is_none() {
+        copy_colour_rows(image, frame, tile);
+        return;
+    }
     let samples = (k * k) as f32;
     let transparent = image.transparent;
     for ty in 0..tile.height {
@@ -319,6 +323,23 @@ fn resolve_tile(image: &mut Image, frame: &Frame, tile: Region, k: u32, order: &
             if let (Some(n), Some(src)) = (image.normal_world.as_mut(), &frame.normal_world) {
                 n[out] = src[s];
             }
+        }
+    }
+}
+
+/// [`resolve_tile`] of one sample a pixel and colour only (what a plain render asks
+/// for): the tile's rows of colour (and linear colour) copied as they are.
+fn copy_colour_rows(image: &mut Image, frame: &Frame, tile: Region) {
+    let (fw, w) = (frame.width as usize, tile.width as usize);
+    for ty in 0..tile.height as usize {
+        let src = ty * fw;
+        let dst = (tile.y as usize + ty) * image.width as usize + tile.x as usize;
+        let rgba = frame.rgba8[4 * src..4 * (src + w)].chunks_exact(4);
+        for (out, px) in image.rgb8[dst..dst + w].iter_mut().zip(rgba) {
+            *out = [px[0], px[1], px[2]];
+        }
+        if let (Some(linear), Some(out)) = (&frame.linear_rgb, image.rgb_linear.as_mut()) {
+            out[dst..dst + w].copy_from_slice(&linear[src..src + w]);
         }
     }
 }

@@ -65,12 +65,13 @@ fn alpha_of(image: &Image, i: usize) -> f32 {
 
 fn colour_png(image: &Image, bits: PngBits) -> Result<Vec<u8>> {
     let data = match bits {
-        PngBits::Eight => (0..image.pixels())
-            .flat_map(|i| {
-                let [r, g, b] = image.rgb8[i];
-                [r, g, b, unit_to(alpha_of(image, i), 255.0) as u8]
-            })
-            .collect(),
+        PngBits::Eight => {
+            let mut data = Vec::with_capacity(4 * image.pixels());
+            for (i, &[r, g, b]) in image.rgb8.iter().enumerate() {
+                data.extend_from_slice(&[r, g, b, unit_to(alpha_of(image, i), 255.0) as u8]);
+            }
+            data
+        }
         PngBits::Sixteen => {
             let linear = image
                 .rgb_linear
