@@ -376,6 +376,49 @@ mod tests {
     }
 
     #[test]
+    fn agrees_on_generated_texts() {
+        // Lines drawn from the keywords and spellings the scans treat differently; a
+        // fixed LCG, so the texts are the same every run.
+        const KEYWORDS: [&str; 11] = [
+            "v", "vt", "vn", "f", "l", "usemtl", "mtllib", "o", "#", "", "\u{a0}v",
+        ];
+        const VALUES: [&str; 28] = [
+            "0", "1", "2", "3", "-1", "-2", "-4", "0.5", "+1", "1.", ".5", ".", "-", "1e39",
+            "1e-3", "nan", "inf", "x", "1/1", "1//1", "1/1/1", "/1", "1/", "-1//-1", "1/0",
+            "1/2/3/4", "3\u{a0}", "00",
+        ];
+        const SPACES: [&str; 4] = [" ", "\t", " \r", "  "];
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut pick = |n: usize| {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (state >> 33) as usize % n
+        };
+        let (mut accepted, mut rejected) = (0, 0);
+        for _ in 0..3000 {
+            let mut text = String::new();
+            for _ in 0..1 + pick(6) {
+                text.push_str(KEYWORDS[pick(KEYWORDS.len())]);
+                for _ in 0..pick(7) {
+                    text.push_str(SPACES[pick(SPACES.len())]);
+                    text.push_str(VALUES[pick(VALUES.len())]);
+                }
+                text.push('\n');
+            }
+            // Mostly valid files, so that acceptance is exercised too.
+            if pick(2) == 0 {
+                text = format!("{TRI}{text}f 1 2 3\n");
+            }
+            match agrees(&text) {
+                Some(_) => accepted += 1,
+                None => rejected += 1,
+            }
+        }
+        assert!(accepted > 100 && rejected > 100, "{accepted} / {rejected}");
+    }
+
+    #[test]
     fn agrees_on_every_test_mesh() {
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data");
         for name in ["teapot.obj", "bunny-lowres.obj", "spider.obj", "ship.obj"] {
