@@ -1,9 +1,10 @@
 //! Wavefront OBJ (and MTL) loading through `tobj`, with line-numbered errors.
 //!
 //! The file is read as bytes and converted to text lossily (non-UTF-8 bytes in names
-//! become U+FFFD, never a failure). A cheap pre-scan of our own finds the first bad
-//! line (numbers that do not parse, non-finite coordinates, face indices out of range),
-//! because `tobj` reports errors without a line. Polygons are triangulated as fans and
+//! become U+FFFD, never a failure). Before `tobj` parses it, a one-pass scan of our own
+//! (`quick_scan`, allocation-free) accepts a valid file; when it does not, a line-numbered
+//! pre-scan finds the first bad line (numbers that do not parse, non-finite coordinates,
+//! face indices out of range), because `tobj` reports errors without a line. Polygons are triangulated as fans and
 //! also kept ([`Mesh::polygons`]); `l` (line) elements are ignored. `vt` texture
 //! coordinates and the `map_Kd` / `map_Ka` textures (PNG or JPEG) are rendered
 //! (docs/RULES.md §7a); a texture that is missing or cannot be decoded is a warning and
@@ -34,6 +35,8 @@ use std::cell::RefCell;
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+
+mod quick_scan;
 
 /// `diffuse` of an MTL material without `Kd`.
 pub const MTL_DEFAULT_DIFFUSE: Vec3 = Vec3::splat(0.8);
@@ -70,7 +73,11 @@ pub fn load_obj(path: &Path, crease_angle_degrees: Option<f32>) -> Result<Loaded
         path: shown.clone(),
         source,
     })?;
-    let text = String::from_utf8_lossy(&bytes);
+    // Valid UTF-8 (the usual case) is validated once and borrowed.
+    let (text, is_utf8) = match std::str::from_utf8(&bytes) {
+        Ok(text) => (std::borrow::Cow::Borrowed(text), true),
+        Err(_) => (String::from_utf8_lossy(&bytes), false),
+    };
     if text.trim().is_empty() {
         return Err(Error::load(
             &shown,
@@ -78,7 +85,11 @@ pub fn load_obj(path: &Path, crease_angle_degrees: Option<f32>) -> Result<Loaded
             "file is empty (no vertices or faces)",
         ));
     }
-    let scan = prescan(&text).map_err(|(line, msg)| Error::load(&shown, Some(line), msg))?;
+    // The one-pass scan accepts a valid file; anything else gets the line-numbered one.
+    let scan = match quick_scan::quick_scan(&text) {
+        Some(scan) => scan,
+        None => prescan(&text).map_err(|(line, msg)| Error::load(&shown, Some(line), msg))?,
+    };
     if scan.faces == 0 {
         return Err(Error::load(
             &shown,
@@ -91,7 +102,7 @@ pub fn load_obj(path: &Path, crease_angle_degrees: Option<f32>) -> Result<Loaded
     }
 
     let mut warnings = Vec::new();
-    if std::str::from_utf8(&bytes).is_err() {
+    if !is_utf8 {
         warnings.push(format!(
             "{shown}: contains bytes that are not UTF-8; they are shown as U+FFFD in names"
         ));
@@ -294,10 +305,31 @@ fn load_library(
         }
     };
     let text = String::from_utf8_lossy(&bytes);
+    if let Some((line, key, count)) = short_mtl_colour(&text) {
+        // tobj 4.0.5 panics on these (parse_float3 unwraps), so they never reach it.
+        warnings.borrow_mut().push(format!(
+            "{obj}: material library '{as_text}' cannot be parsed (line {line}: {key} has \
+             {count} number(s), 3 needed); using the default material"
+        ));
+        return Err(tobj::LoadError::MaterialParseError);
+    }
     tobj::load_mtl_buf(&mut std::io::Cursor::new(text.as_bytes())).inspect_err(|e| {
         warnings.borrow_mut().push(format!(
             "{obj}: material library '{as_text}' cannot be parsed ({e}); using the default material"
         ));
+    })
+}
+
+/// The first `Ka` / `Kd` / `Ks` / `Ke` line of an MTL text with fewer than three values:
+/// `(1-based line, key, values)`.
+fn short_mtl_colour(text: &str) -> Option<(usize, &str, usize)> {
+    text.lines().enumerate().find_map(|(number, line)| {
+        let mut words = line.split_whitespace();
+        let key = words
+            .next()
+            .filter(|k| matches!(*k, "Ka" | "Kd" | "Ks" | "Ke"))?;
+        let count = words.take(3).count();
+        (count < 3).then_some((number + 1, key, count))
     })
 }
 
@@ -399,7 +431,7 @@ fn load_maps(
 }
 
 /// What the pre-scan learned about a file that has no errors it can find.
-#[derive(Debug, Default)]
+#[derive(Debug, Default, PartialEq)]
 struct Prescan {
     positions: usize,
     faces: usize,
@@ -807,6 +839,29 @@ mod tests {
         );
         let msg = load_error("lines.obj", b"v 0 0 0\nv 1 0 0\nl 1 2\nf 1 2\n");
         assert!(msg.contains("lines.obj:4:"), "{msg}");
+    }
+
+    #[test]
+    fn mtl_colour_with_two_numbers_is_a_warning_not_a_panic() {
+        temp_obj(
+            "short.mtl",
+            b"newmtl a\nKd 0.5 0.5 0.5\nnewmtl b\n Ks 1 0\n",
+        );
+        let obj = temp_obj(
+            "short.obj",
+            b"mtllib short.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl b\nf 1 2 3\n",
+        );
+        let loaded = load_obj(&obj, None).expect("loads with the default material");
+        assert_eq!(loaded.warnings.len(), 1, "{:?}", loaded.warnings);
+        let w = &loaded.warnings[0];
+        assert!(
+            w.contains("short.obj") && w.contains("'short.mtl' cannot be parsed (line 4: Ks"),
+            "{w}"
+        );
+        assert_eq!(
+            loaded.materials,
+            vec![Material::default_named(DEFAULT_MATERIAL_NAME)]
+        );
     }
 
     #[test]
