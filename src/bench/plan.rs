@@ -256,6 +256,9 @@ pub struct Sweep {
     pub reference_max_pixels: u64,
     /// Scene files (`--scene`): when given, the sweep is exactly one case per file.
     pub scene_file_cases: Vec<Case>,
+    /// Scene-file cases run after the sweep's own (`--peers` without `--scene`: the peers'
+    /// scene files in `bench/peers/scenes/`).
+    pub appended_cases: Vec<Case>,
 }
 
 const ALL_SHADINGS: [ShadingModel; 3] = [
@@ -290,6 +293,7 @@ impl Sweep {
                 reference_max_triangles: 1_000_000,
                 reference_max_pixels: 1920 * 1080,
                 scene_file_cases: Vec::new(),
+                appended_cases: Vec::new(),
             },
             Preset::Full => Sweep {
                 preset,
@@ -327,6 +331,7 @@ impl Sweep {
                 reference_max_triangles: 500_000,
                 reference_max_pixels: 1920 * 1080,
                 scene_file_cases: Vec::new(),
+                appended_cases: Vec::new(),
             },
         }
     }
@@ -434,6 +439,7 @@ impl Sweep {
                 }
             }
         }
+        out.extend(self.appended_cases.iter().cloned());
         dedup(out)
     }
 

@@ -34,11 +34,13 @@ pub struct BenchArgs {
     #[arg(long, value_name = "FILE.toml,…", value_delimiter = ',', conflicts_with_all = ["scenes", "triangles", "shading", "sizes", "lights", "terms", "grid"])]
     pub scene: Option<Vec<PathBuf>>,
 
-    /// With --scene: also render each scene file with PyVista/VTK (bench/peers/
-    /// pyvista_frame.py, Python from TILESHADE_PEERS_PYTHON, default python3) and f3d
-    /// (bench/peers/f3d_frame.sh, when f3d and xvfb-run are on PATH), and time tileshade's
-    /// own `render --scene` process; a peer that is missing is a note. Files in OUT/peers.
-    #[arg(long, requires = "scene")]
+    /// Also render each scene file with PyVista/VTK (bench/peers/pyvista_frame.py, Python
+    /// from TILESHADE_PEERS_PYTHON, default python3) and f3d (bench/peers/f3d_frame.sh, when
+    /// f3d and xvfb-run are on PATH), and time tileshade's own `render --scene` process; a
+    /// peer that is missing is a note. Files in OUT/peers. Without --scene, the peers' own
+    /// scene files (bench/peers/scenes/*.toml next to the crate) run after the preset's
+    /// cases, so `--preset full --peers` is the whole comparison in one run
+    #[arg(long)]
     pub peers: bool,
 
     /// Triangle counts of the analytic shapes, e.g. 100,10k,2M.
@@ -189,8 +191,47 @@ pub fn sweep(args: &BenchArgs) -> Result<Sweep> {
             .iter()
             .map(|path| crate::bench::scenes::scene_file_case(path))
             .collect::<Result<_>>()?;
+    } else if args.peers {
+        sweep.appended_cases = peer_scene_files()?
+            .iter()
+            .map(|path| {
+                crate::bench::scenes::scene_file_case(path).map_err(|e| {
+                    Error::invalid(format!(
+                        "--peers: {e} (the torus mesh is made by `python3 \
+                         bench/peers/make_torus.py bench/peers/scenes/torus-200k.obj`)"
+                    ))
+                })
+            })
+            .collect::<Result<_>>()?;
     }
     Ok(sweep)
+}
+
+/// The peers' scene files, `bench/peers/scenes/*.toml` next to the crate (else from the
+/// working folder), sorted.
+fn peer_scene_files() -> Result<Vec<PathBuf>> {
+    let next_to_crate = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("bench/peers/scenes");
+    let dir = if next_to_crate.is_dir() {
+        next_to_crate
+    } else {
+        PathBuf::from("bench/peers/scenes")
+    };
+    let entries = std::fs::read_dir(&dir).map_err(|source| Error::Io {
+        path: dir.display().to_string(),
+        source,
+    })?;
+    let mut files: Vec<PathBuf> = entries
+        .filter_map(|entry| entry.ok().map(|e| e.path()))
+        .filter(|path| path.extension().is_some_and(|ext| ext == "toml"))
+        .collect();
+    files.sort();
+    if files.is_empty() {
+        return Err(Error::invalid(format!(
+            "--peers without --scene: no scene files (*.toml) in {}",
+            dir.display()
+        )));
+    }
+    Ok(files)
 }
 
 /// `../shared/meshes` next to the crate, else `../shared/meshes` from the working folder.
@@ -317,6 +358,31 @@ mod tests {
     use crate::cli::args::{Cli, Command};
     use clap::Parser;
 
+    #[test]
+    fn peers_without_scene_files_take_the_peers_own_scenes() {
+        // `--preset full --peers` parses; the scene files it appends are the six of
+        // bench/peers/scenes, sorted (loading them needs the generated torus mesh, which
+        // CI does not make, so only the list is checked here).
+        let args = parse(&["--preset", "full", "--peers"]).unwrap();
+        assert!(args.peers && args.scene.is_none());
+        let files = peer_scene_files().unwrap();
+        let names: Vec<String> = files
+            .iter()
+            .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+            .collect();
+        assert_eq!(
+            names,
+            [
+                "bunny-gouraud.toml",
+                "bunny.toml",
+                "dragon-200k-gouraud.toml",
+                "dragon-200k.toml",
+                "torus-200k-gouraud.toml",
+                "torus-200k.toml"
+            ]
+        );
+    }
+
     fn parse(args: &[&str]) -> std::result::Result<BenchArgs, String> {
         let mut argv = vec!["tileshade", "bench"];
         argv.extend_from_slice(args);
@@ -374,7 +440,6 @@ mod tests {
             (vec!["--triangles", "many"], "--triangles"),
             (vec!["--frames", "0"], "--frames"),
             (vec!["--shading", "toon"], "--shading"),
-            (vec!["--peers"], "--scene"),
         ] {
             let err = parse(&args).expect_err("invalid");
             assert!(err.contains(flag), "{err}");
