@@ -13,6 +13,9 @@
 
 layout(local_size_x = LINEAR_GROUP_SIZE) in;
 
+// Only the flat colours (src/raster/constants.rs, SPEC_FLAT_COLOURS_ONLY).
+layout(constant_id = SPEC_FLAT_COLOURS_ONLY) const bool FLAT_COLOURS_ONLY = false;
+
 #define EMIT_VEC vec4
 #define EMIT_FLOAT float
 #include "setup_emit.glsl"
@@ -60,6 +63,9 @@ void main() {
     uint i2 = corner.z;
     if (uses_shading(SHADING_FLAT) && shading_model_of_instance(instance_of_vertex(i0)) == SHADING_FLAT) {
         flat_colour(tri, i0, i1, i2);
+    }
+    if (FLAT_COLOURS_ONLY) {
+        return;   // the shade phase of a chunked frame: its records are already binned
     }
     vec4 c0 = load_clip(i0);
     vec4 c1 = load_clip(i1);

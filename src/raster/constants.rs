@@ -156,8 +156,11 @@ pub const SPEC_ORTHOGRAPHIC: u32 = 15;
 pub const SPEC_KEEP_GEOMETRY: u32 = 16;
 /// The frame is a window (screen tile) of a larger image (`GpuFrameParams::image_window`).
 pub const SPEC_WINDOWED: u32 = 17;
+/// Setup computes the flat colours and nothing else: the shade phase of a chunked frame,
+/// which needs a chunk's flat colours again but not its records or tile counts.
+pub const SPEC_FLAT_COLOURS_ONLY: u32 = 18;
 /// Number of specialization constants.
-pub const SPEC_COUNT: u32 = 18;
+pub const SPEC_COUNT: u32 = 19;
 
 /// `uvec4`s of one material's entry in `BINDING_SURFACES`: diffuse texture (texel offset,
 /// width, height, present), ambient texture (likewise), checker (present, size, world x and
@@ -253,4 +256,5 @@ pub const GLSL_LAYOUT_IDS: &[(&str, u32)] = &[
     ("SPEC_ORTHOGRAPHIC", SPEC_ORTHOGRAPHIC),
     ("SPEC_KEEP_GEOMETRY", SPEC_KEEP_GEOMETRY),
     ("SPEC_WINDOWED", SPEC_WINDOWED),
+    ("SPEC_FLAT_COLOURS_ONLY", SPEC_FLAT_COLOURS_ONLY),
 ];

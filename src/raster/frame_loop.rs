@@ -323,7 +323,9 @@ fn run_attempt(
         rec.end_pass("clear")?;
         passes::vertex::record(&mut rec, spec, p.num_vertices)?;
         if flat {
-            passes::setup::record(&mut rec, spec, p.num_triangles)?;
+            // The flat colours again, without the records and counts raster already used.
+            let colours_only = spec.with(SPEC_FLAT_COLOURS_ONLY, 1);
+            passes::setup::record(&mut rec, colours_only, p.num_triangles)?;
         }
         passes::shade::record(&mut rec, spec, plan.shade_tiles(&p, buffers))?;
         add_timings(&mut attempt.timings, rec.submit_and_wait()?);

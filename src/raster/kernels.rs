@@ -53,7 +53,11 @@ impl KernelId {
         match self {
             KernelId::Vertex => lighting,
             KernelId::Setup => {
-                lighting || matches!(id, SPEC_CULL_BACK | SPEC_POLYGON_FLAT | SPEC_WINDOWED)
+                lighting
+                    || matches!(
+                        id,
+                        SPEC_CULL_BACK | SPEC_POLYGON_FLAT | SPEC_WINDOWED | SPEC_FLAT_COLOURS_ONLY
+                    )
             }
             KernelId::SetupClip => matches!(id, SPEC_CULL_BACK | SPEC_WINDOWED),
             KernelId::BinScan | KernelId::BinScatter => false,
