@@ -10,7 +10,7 @@ samples, the instruction mix weighted by samples, and the hottest instruction wi
 
     python3 bench/profile/jit_hotspots.py --seconds 8 -- \
         ./target/release/tileshade bench --scene bench/peers/scenes/torus-200k.toml \
-        --frames 200 --no-reference --no-graphics --no-charts -o /tmp/prof-out
+        --frames 200 --no-reference --no-graphics --no-charts -o prof-out
 
 Needs `perf` (Debian `linux-perf`), `objdump` (binutils) and permission to read the
 process's memory (root, or ptrace_scope 0). The command must run longer than

@@ -210,12 +210,7 @@ pub fn sweep(args: &BenchArgs) -> Result<Sweep> {
 /// The peers' scene files, `bench/peers/scenes/*.toml` next to the crate (else from the
 /// working folder), sorted.
 fn peer_scene_files() -> Result<Vec<PathBuf>> {
-    let next_to_crate = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("bench/peers/scenes");
-    let dir = if next_to_crate.is_dir() {
-        next_to_crate
-    } else {
-        PathBuf::from("bench/peers/scenes")
-    };
+    let dir = next_to_crate("bench/peers/scenes");
     let entries = std::fs::read_dir(&dir).map_err(|source| Error::Io {
         path: dir.display().to_string(),
         source,
@@ -236,11 +231,17 @@ fn peer_scene_files() -> Result<Vec<PathBuf>> {
 
 /// `../shared/meshes` next to the crate, else `../shared/meshes` from the working folder.
 fn default_meshes_dir() -> PathBuf {
-    let next_to_crate = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/meshes");
-    if next_to_crate.is_dir() {
-        next_to_crate
+    next_to_crate("../shared/meshes")
+}
+
+/// The folder `relative` to the crate's source when it is there (a build run where it was
+/// made), else `relative` to the working folder.
+fn next_to_crate(relative: &str) -> PathBuf {
+    let beside_crate = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(relative);
+    if beside_crate.is_dir() {
+        beside_crate
     } else {
-        PathBuf::from("../shared/meshes")
+        PathBuf::from(relative)
     }
 }
 

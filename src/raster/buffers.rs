@@ -192,10 +192,12 @@ impl FrameBuffers {
             }
         };
         Ok(FrameBuffers {
-            params: Buffer::checked_with_data(
+            // Written by every chunk's upload (`frame_loop`), before any pass reads it.
+            params: Buffer::checked(
                 ctx,
                 "the frame parameters",
-                &[GpuUniformBlock::new(p, &data.materials, &data.lights)],
+                std::mem::size_of::<GpuUniformBlock>() as u64,
+                MemoryUse::Upload,
             )?,
             vertices_in: Buffer::checked(
                 ctx,
