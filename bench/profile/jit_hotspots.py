@@ -45,6 +45,9 @@ def main():
     parser.add_argument("--seconds", type=float, default=8.0, help="seconds sampled")
     parser.add_argument("--windows", type=int, default=3, help="hot windows shown per region")
     parser.add_argument("--regions", type=int, default=6, help="regions shown")
+    parser.add_argument("--listing", metavar="DIR",
+                        help="also write each shown region's whole listing, samples per "
+                             "instruction, to DIR/REGION.txt")
     parser.add_argument("command", nargs="+")
     args = parser.parse_args()
 
@@ -88,6 +91,11 @@ def main():
             if m and m.group(2):
                 ip = int(m.group(1), 16)
                 lines.append((ip, samples.get(ip, 0), m.group(2)))
+        if args.listing:
+            os.makedirs(args.listing, exist_ok=True)
+            with open(os.path.join(args.listing, f"{start:x}.txt"), "w") as out:
+                for ip, n_ip, text in lines:
+                    out.write(f"{ip:x} {n_ip:5d}  {text}\n")
         mix = collections.Counter()
         for _, n_ip, text in lines:
             mix[text.split()[0]] += n_ip

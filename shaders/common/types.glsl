@@ -10,6 +10,8 @@ layout(constant_id = SPEC_HAS_SPECULAR) const bool HAS_SPECULAR = true;
 layout(constant_id = SPEC_HAS_DEPTH_CUE) const bool HAS_DEPTH_CUE = false;
 layout(constant_id = SPEC_AFFINE) const bool AFFINE = false;
 layout(constant_id = SPEC_COUNT_COVERAGE) const bool COUNT_COVERAGE = false;
+// The frame is drawn in several chunks (src/raster/constants.rs, SPEC_CHUNKED).
+layout(constant_id = SPEC_CHUNKED) const bool CHUNKED = false;
 layout(constant_id = SPEC_KEEP_LINEAR) const bool KEEP_LINEAR = false;
 layout(constant_id = SPEC_CULL_BACK) const bool CULL_BACK = false;
 // The scene has exactly one material: it is read from a constant index (one load for every

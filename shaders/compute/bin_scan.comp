@@ -51,13 +51,22 @@ void main() {
     barrier();
     uint running = partial[lid];
     uint active_slot = partial_active[lid];
+    // The active list holds tile coordinates (x | y << 16), so that raster and shade need
+    // no division (a per-lane loop of scalar divides on a CPU device).
+    uint tile_x = begin % params.tiles_x;
+    uint tile_y = begin / params.tiles_x;
     for (uint t = begin; t < end; t++) {
         tile_offsets[t] = running;
         tile_cursors[t] = running;
         uint c = tile_counts[t];
         running += c;
         if (c != 0u) {
-            active_tiles[active_slot++] = t;
+            active_tiles[active_slot++] = tile_x | (tile_y << 16);
+        }
+        tile_x++;
+        if (tile_x == params.tiles_x) {
+            tile_x = 0u;
+            tile_y++;
         }
     }
 }

@@ -60,8 +60,10 @@ layout(binding = TEXEL_RASTER_DISPATCH) uniform usamplerBuffer raster_dispatch_t
 // The active tile of workgroup `group` of raster's indirect dispatch (and shade's, which
 // uses the same), or false past the list: a dispatch split over y has a last row longer
 // than the list.
-bool active_tile_of_group(uint group, out uint tile) {
-    tile = texelFetch(active_tile_texels, int(group)).x;
+// `tile_xy` is its column and row.
+bool active_tile_of_group(uint group, out uvec2 tile_xy) {
+    uint packed = texelFetch(active_tile_texels, int(group)).x;
+    tile_xy = uvec2(packed & 0xFFFFu, packed >> 16);
     return group < texelFetch(raster_dispatch_texels, 3).x;
 }
 
@@ -169,8 +171,8 @@ layout(std430, binding = BINDING_RGBA8) buffer Rgba8Buf { uint rgba8[]; };
 layout(std430, binding = BINDING_LINEAR) buffer LinearBuf { vec4 linear_rgb[]; };
 layout(std430, binding = BINDING_COVERAGE) buffer CoverageBuf { uvec2 coverage[]; };
 layout(std430, binding = BINDING_GEOMETRY) buffer GeometryBuf { vec4 geometry_out[]; };   // normal, view depth
-// Tiles with a non-empty list, in tile order, written by bin_scan; raster runs one
-// workgroup per entry (an indirect dispatch), so empty tiles cost nothing.
+// Tiles with a non-empty list, in tile order, as (column | row << 16), written by bin_scan;
+// raster runs one workgroup per entry (an indirect dispatch), so empty tiles cost nothing.
 layout(std430, binding = BINDING_ACTIVE_TILES) buffer ActiveTileBuf { uint active_tiles[]; };
 // vkCmdDispatchIndirect arguments of the raster pass (x, y, z) and the active tile count.
 layout(std430, binding = BINDING_RASTER_DISPATCH) buffer RasterDispatchBuf { uint raster_dispatch[4]; };

@@ -57,12 +57,13 @@ uint front_hits[TILE_SIZE];
 uint back_hits[TILE_SIZE];
 
 void main() {
-    uint tile;
-    if (!active_tile_of_group(gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x, tile)) {
+    uvec2 tile_xy;
+    if (!active_tile_of_group(gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x, tile_xy)) {
         return;
     }
-    uint tile_x = tile % params.tiles_x;
-    uint tile_y = tile / params.tiles_x;
+    uint tile_x = tile_xy.x;
+    uint tile_y = tile_xy.y;
+    uint tile = tile_y * params.tiles_x + tile_x;
     int lx = int(gl_LocalInvocationID.x);
     uint px = tile_x * TILE_SIZE + uint(lx);
     uint py0 = tile_y * TILE_SIZE;
@@ -76,13 +77,12 @@ void main() {
     float origin_fx = float(tile_x0) + 0.5;
     float origin_fy = float(tile_y0) + 0.5;
 
-    bool merge = (params.frame_flags & FRAME_MERGE_VISIBILITY) != 0u;
     [[unroll]] for (uint ly = 0u; ly < TILE_SIZE; ly++) {
         best_depth[ly] = 0xFFFFFFFFu;
         best_id[ly] = 0xFFFFFFFFu;
         front_hits[ly] = 0u;
         back_hits[ly] = 0u;
-        if (merge && column_in_image && ly < rows) {
+        if (CHUNKED && column_in_image && ly < rows) {
             // Earlier chunks of a chunked frame left their nearest triangle here (the
             // buffer starts cleared to the empty key). A frame of one chunk starts from the
             // empty key: its buffer is not cleared, and only tiles raster wrote are read.
@@ -169,7 +169,7 @@ void main() {
         }
     }
 
-    if ((params.frame_flags & FRAME_RASTER_COUNTS_PIXELS) != 0u) {
+    if (!CHUNKED) {
         uint covered = 0u;
         [[unroll]] for (uint ly = 0u; ly < TILE_SIZE; ly++) {
             covered += (column_in_image && ly < rows && best_depth[ly] != 0xFFFFFFFFu) ? 1u : 0u;

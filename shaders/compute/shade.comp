@@ -57,16 +57,16 @@ vec3 pixel_point(vec3 p_ndc, float z) {
 #include "scanline.glsl"
 
 void main() {
-    uint tile;
+    uvec2 tile_xy;
     if ((params.frame_flags & FRAME_SHADE_ALL_TILES) != 0u) {
-        tile = gl_WorkGroupID.y * params.tiles_x + gl_WorkGroupID.x;
+        tile_xy = gl_WorkGroupID.xy;
     } else {
-        if (!active_tile_of_group(gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x, tile)) {
+        if (!active_tile_of_group(gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x, tile_xy)) {
             return;
         }
     }
-    uint px = (tile % params.tiles_x) * TILE_SIZE + gl_LocalInvocationID.x;
-    uint py = (tile / params.tiles_x) * TILE_SIZE + gl_LocalInvocationID.y;
+    uint px = tile_xy.x * TILE_SIZE + gl_LocalInvocationID.x;
+    uint py = tile_xy.y * TILE_SIZE + gl_LocalInvocationID.y;
     if (px >= params.width || py >= params.height) {
         return;
     }
@@ -74,7 +74,7 @@ void main() {
     uvec2 key_words = texelFetch(visibility_texels, int(pixel)).xy;   // 32-bit tests only (see common.glsl)
     bool empty = key_words.y == 0xFFFFFFFFu;
     bool mine = !empty && key_words.x >= params.shade_begin && key_words.x < params.shade_end;
-    if ((params.frame_flags & FRAME_RASTER_COUNTS_PIXELS) == 0u) {
+    if (CHUNKED) {
         uint shaded = subgroupAdd(mine ? 1u : 0u);
         if (subgroupElect() && shaded != 0u) {
             atomicAdd(counters[COUNTER_PIXELS_COVERED], shaded);

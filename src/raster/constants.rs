@@ -41,14 +41,6 @@ pub const FRAME_WRITE_BACKGROUND: u32 = 1;
 /// last chunk's, and frames that keep the float image); otherwise only the tiles of the
 /// active list bin_scan wrote, and the host fills the rest of the image with the background.
 pub const FRAME_SHADE_ALL_TILES: u32 = 2;
-/// Raster starts from the nearest triangle an earlier chunk left in the visibility buffer
-/// (otherwise from the empty key, and the buffer need not be cleared).
-pub const FRAME_MERGE_VISIBILITY: u32 = 4;
-/// Raster counts the covered pixels (`COUNTER_PIXELS_COVERED`), one atomic per tile, and
-/// shade does not (frames of one chunk); otherwise shade counts the pixels it lights, one
-/// atomic per subgroup. (On a CPU device the threads' atomics on that one counter bounce its
-/// cache line between cores: per tile is 8 times less often than per row of a tile.)
-pub const FRAME_RASTER_COUNTS_PIXELS: u32 = 8;
 
 /// Descriptor bindings of set 0 (`shaders/common/scene_inputs.glsl` declares the scene
 /// inputs 0..6, which the graphics shaders share; `shaders/compute/common.glsl` the rest).
@@ -159,8 +151,17 @@ pub const SPEC_WINDOWED: u32 = 17;
 /// Setup computes the flat colours and nothing else: the shade phase of a chunked frame,
 /// which needs a chunk's flat colours again but not its records or tile counts.
 pub const SPEC_FLAT_COLOURS_ONLY: u32 = 18;
+/// The frame is drawn in several chunks (`SPEC_CHUNKED`): raster starts from the nearest
+/// triangle an earlier chunk left in the visibility buffer, and shade counts the pixels it
+/// lights (`COUNTER_PIXELS_COVERED`), one atomic per subgroup. In a frame of one chunk raster
+/// starts from the empty key (the buffer need not be cleared) and counts the covered pixels,
+/// one atomic per tile. (A constant, not a frame flag: llvmpipe runs a branch's body under a
+/// mask even when no lane takes it, so the merge's per-lane loads and shade's subgroup
+/// count cost every one-chunk frame; and on a CPU device the threads' atomics on that one
+/// counter bounce its cache line between cores, so per tile is 8 times cheaper than per row.)
+pub const SPEC_CHUNKED: u32 = 19;
 /// Number of specialization constants.
-pub const SPEC_COUNT: u32 = 19;
+pub const SPEC_COUNT: u32 = 20;
 
 /// `uvec4`s of one material's entry in `BINDING_SURFACES`: diffuse texture (texel offset,
 /// width, height, present), ambient texture (likewise), checker (present, size, world x and
@@ -188,8 +189,6 @@ pub const GLSL_DEFINES: &[(&str, u32)] = &[
     ("COUNTER_SLOTS", COUNTER_SLOTS),
     ("FRAME_WRITE_BACKGROUND", FRAME_WRITE_BACKGROUND),
     ("FRAME_SHADE_ALL_TILES", FRAME_SHADE_ALL_TILES),
-    ("FRAME_MERGE_VISIBILITY", FRAME_MERGE_VISIBILITY),
-    ("FRAME_RASTER_COUNTS_PIXELS", FRAME_RASTER_COUNTS_PIXELS),
     ("SURFACE_TEXELS_PER_MATERIAL", SURFACE_TEXELS_PER_MATERIAL),
 ];
 
@@ -257,4 +256,5 @@ pub const GLSL_LAYOUT_IDS: &[(&str, u32)] = &[
     ("SPEC_KEEP_GEOMETRY", SPEC_KEEP_GEOMETRY),
     ("SPEC_WINDOWED", SPEC_WINDOWED),
     ("SPEC_FLAT_COLOURS_ONLY", SPEC_FLAT_COLOURS_ONLY),
+    ("SPEC_CHUNKED", SPEC_CHUNKED),
 ];

@@ -272,11 +272,6 @@ fn run_attempt(
         if plan.shade_all_tiles {
             frame_flags |= FRAME_SHADE_ALL_TILES;
         }
-        if views.len() > 1 {
-            frame_flags |= FRAME_MERGE_VISIBILITY;
-        } else {
-            frame_flags |= FRAME_RASTER_COUNTS_PIXELS;
-        }
         GpuFrameParams {
             triangle_base: view.triangle_base,
             num_vertices: view.vertex_count(),
@@ -300,6 +295,7 @@ fn run_attempt(
         return Ok(attempt);
     }
     // Several chunks: rasterize them all into the visibility buffer ...
+    let spec = spec.with(SPEC_CHUNKED, 1);
     for (k, view) in views.iter().enumerate() {
         let p = chunk_params(view);
         let mut rec = begin_chunk(ctx, kernels, buffers, data, &p, view, false)?;
@@ -469,9 +465,10 @@ fn read_rgba8(buffers: &FrameBuffers, p: &GpuFrameParams, plan: ImagePlan) -> Re
         let active = buffers.raster_dispatch.read::<u32>(4)?[3] as usize;
         let tiles = buffers.active_tiles.read::<u32>(active)?;
         let tile = TILE_SIZE as usize;
-        for t in tiles {
-            let x0 = (t % p.tiles_x) as usize * tile;
-            let y0 = (t / p.tiles_x) as usize * tile;
+        for packed in tiles {
+            // bin_scan lists each tile as column | row << 16.
+            let x0 = (packed & 0xFFFF) as usize * tile;
+            let y0 = (packed >> 16) as usize * tile;
             let row_bytes = 4 * tile.min(width.saturating_sub(x0));
             for y in y0..(y0 + tile).min(height) {
                 let at = 4 * (y * width + x0);

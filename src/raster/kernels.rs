@@ -61,7 +61,7 @@ impl KernelId {
             }
             KernelId::SetupClip => matches!(id, SPEC_CULL_BACK | SPEC_WINDOWED),
             KernelId::BinScan | KernelId::BinScatter => false,
-            KernelId::Raster => id == SPEC_COUNT_COVERAGE,
+            KernelId::Raster => matches!(id, SPEC_COUNT_COVERAGE | SPEC_CHUNKED),
             KernelId::Shade => {
                 lighting
                     || matches!(
@@ -74,6 +74,7 @@ impl KernelId {
                             | SPEC_SCANLINE
                             | SPEC_KEEP_GEOMETRY
                             | SPEC_WINDOWED
+                            | SPEC_CHUNKED
                     )
             }
         }
