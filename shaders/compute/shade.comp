@@ -11,12 +11,39 @@
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
 #extension GL_KHR_shader_subgroup_basic : require
+#extension GL_EXT_control_flow_attributes : require
 #include "common.glsl"
+
+// What every pixel reads alike (the frame parameters, the first material, the lights of the
+// uniform block) is read once per tile into these copies, which the code below uses through
+// the macros: llvmpipe reads a uniform block as a gather with a bounds check per lane and
+// component, so reading it in every row of every tile cost more than the lighting itself.
+FrameParams uniform_params() { return params; }
+FrameParams tile_params;
+Material tile_material;
+Light tile_lights[MAX_UNIFORM_LIGHTS];
+#define params tile_params
+#undef SCENE_FIRST_MATERIAL
+#define SCENE_FIRST_MATERIAL tile_material
+#undef SCENE_LIGHT
+#define SCENE_LIGHT(i) ((NUM_LIGHTS <= MAX_UNIFORM_LIGHTS) ? tile_lights[i] : lights[i])
+
+void read_tile_uniforms() {
+    tile_params = uniform_params();
+    tile_material = uniform_first_material;
+    if (NUM_LIGHTS <= MAX_UNIFORM_LIGHTS) {
+        [[unroll]] for (uint i = 0u; i < NUM_LIGHTS; i++) {
+            tile_lights[i] = uniform_lights[i];
+        }
+    }
+}
+
 #include "lighting.glsl"
 #include "surface.glsl"
 #include "geometry_out.glsl"
 
-layout(local_size_x = TILE_SIZE, local_size_y = TILE_SIZE) in;
+// One invocation per column of the tile, walking its rows.
+layout(local_size_x = TILE_SIZE) in;
 
 uint pack_rgba8(vec3 colour) {
     uvec3 c = uvec3(floor(colour * 255.0 + 0.5));
@@ -57,6 +84,7 @@ vec3 pixel_point(vec3 p_ndc, float z) {
 #include "scanline.glsl"
 
 void main() {
+    read_tile_uniforms();
     uvec2 tile_xy;
     if ((params.frame_flags & FRAME_SHADE_ALL_TILES) != 0u) {
         tile_xy = gl_WorkGroupID.xy;
@@ -66,9 +94,10 @@ void main() {
         }
     }
     uint px = tile_xy.x * TILE_SIZE + gl_LocalInvocationID.x;
-    uint py = tile_xy.y * TILE_SIZE + gl_LocalInvocationID.y;
+    for (uint ly = 0u; ly < TILE_SIZE; ly++) {
+    uint py = tile_xy.y * TILE_SIZE + ly;
     if (px >= params.width || py >= params.height) {
-        return;
+        continue;
     }
     uint pixel = py * params.width + px;
     uvec2 key_words = texelFetch(visibility_texels, int(pixel)).xy;   // 32-bit tests only (see common.glsl)
@@ -81,7 +110,7 @@ void main() {
         }
     }
     if (!mine && !(empty && (params.frame_flags & FRAME_WRITE_BACKGROUND) != 0u)) {
-        return;   // another chunk of a chunked frame shades this pixel
+        continue;   // another chunk of a chunked frame shades this pixel
     }
     vec3 colour = params.background.xyz;
     if (mine) {
@@ -163,4 +192,5 @@ void main() {
     if (KEEP_LINEAR) {
         linear_rgb[pixel] = vec4(colour, 1.0);
     }
+}
 }
