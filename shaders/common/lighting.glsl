@@ -14,41 +14,6 @@
 #define SCENE_LIGHT(i) lights[i]
 #endif
 
-// What `light` adds at the camera-relative point `p_world_rel` with unit normal `n_world`,
-// towards-viewer direction `v` and material `m`: zero where it does not reach the surface.
-// (No early return: llvmpipe runs both sides of a branch under a mask anyway.)
-vec3 light_term(Light light, vec3 p_world_rel, vec3 n_world, vec3 v, Material m) {
-    vec3 l;
-    float f_att = 1.0;
-    bool reaches = true;
-    if (light.position.w != 0.0) {
-        vec3 to_light = light.position.xyz - p_world_rel;
-        float d = length(to_light);
-        reaches = d > 0.0;   // a point light on the surface itself has no direction: skipped
-        l = to_light / d;
-        if (HAS_ATTENUATION) {
-            vec3 c = light.attenuation.xyz;
-            f_att = min(1.0, 1.0 / (c.x + c.y * d + c.z * d * d));
-        }
-    } else {
-        l = light.position.xyz;
-    }
-    float n_dot_l = dot(n_world, l);
-    vec3 contribution = vec3(0.0);
-    if (reaches && n_dot_l > 0.0) {
-        vec3 term = m.diffuse.xyz * n_dot_l;
-        if (HAS_SPECULAR) {
-            vec3 r = 2.0 * n_world * n_dot_l - l;
-            float r_dot_v = max(dot(r, v), 0.0);
-            float n = m.specular.w;
-            float spec = (n == 0.0) ? 1.0 : ((r_dot_v > 0.0) ? pow(r_dot_v, n) : 0.0);
-            term += m.specular.xyz * spec;
-        }
-        contribution = f_att * light.intensity.xyz * term;
-    }
-    return contribution;
-}
-
 // `factor_a`, `factor_d`: what scales k_a O_d and k_d O_d channel-wise at the point (the
 // vertex colour times the texture or checker factor, docs/RULES.md §7a; 1 without
 // VERTEX_COLORS, TEXTURED and CHECKER); k_s O_s is the material's.
@@ -61,17 +26,39 @@ vec3 illuminate_terms(vec3 p_world_rel, vec3 n_world, uint material_index, vec3 
     // Towards the viewer: the eye, or along the view axis for an orthographic camera.
     vec3 v = ORTHOGRAPHIC ? -params.forward_world.xyz : normalize(-p_world_rel);
     vec3 intensity = params.ambient.xyz * m.ambient.xyz;
-    // Unrolled for the lights of the uniform block: llvmpipe reads a uniform block at a
-    // constant offset as one scalar load, but at a loop counter's offset as a gather with a
-    // bounds check per lane and component (its uniformity test does not see that a loop
-    // counter is the same in every lane).
-    if (NUM_LIGHTS <= MAX_UNIFORM_LIGHTS) {
-        [[unroll]] for (uint i = 0u; i < NUM_LIGHTS; i++) {
-            intensity += light_term(SCENE_LIGHT(i), p_world_rel, n_world, v, m);
+    // Unrolled, so that each light is read at constant offsets (and, in shade, from the copy
+    // read once per tile). (Moving this loop's body into a function taking the light and
+    // the material by value made Gouraud's vertex pass 10-20x slower on lavapipe and leaked
+    // memory every frame: tests/batch_memory.rs.)
+    [[unroll]] for (uint i = 0u; i < NUM_LIGHTS; i++) {
+        Light light = SCENE_LIGHT(i);
+        vec3 l;
+        float f_att = 1.0;
+        if (light.position.w != 0.0) {
+            vec3 to_light = light.position.xyz - p_world_rel;
+            float d = length(to_light);
+            if (!(d > 0.0)) {
+                continue;   // a point light on the surface itself has no direction: skipped
+            }
+            l = to_light / d;
+            if (HAS_ATTENUATION) {
+                vec3 c = light.attenuation.xyz;
+                f_att = min(1.0, 1.0 / (c.x + c.y * d + c.z * d * d));
+            }
+        } else {
+            l = light.position.xyz;
         }
-    } else {
-        for (uint i = 0u; i < NUM_LIGHTS; i++) {
-            intensity += light_term(SCENE_LIGHT(i), p_world_rel, n_world, v, m);
+        float n_dot_l = dot(n_world, l);
+        if (n_dot_l > 0.0) {
+            vec3 term = m.diffuse.xyz * n_dot_l;
+            if (HAS_SPECULAR) {
+                vec3 r = 2.0 * n_world * n_dot_l - l;
+                float r_dot_v = max(dot(r, v), 0.0);
+                float n = m.specular.w;
+                float spec = (n == 0.0) ? 1.0 : ((r_dot_v > 0.0) ? pow(r_dot_v, n) : 0.0);
+                term += m.specular.xyz * spec;
+            }
+            intensity += f_att * light.intensity.xyz * term;
         }
     }
     return intensity;
