@@ -13,6 +13,15 @@ shared uint partial_active[SCAN_GROUP_SIZE];
 // The most workgroups a dispatch may have along x on every device.
 const uint MAX_GROUPS_X = 65535u;
 
+// Indirect-dispatch arguments at word `at` for `groups` workgroups, split over y past the x
+// limit (raster and shade skip the last row's workgroups beyond the list).
+void write_dispatch(uint at, uint groups) {
+    uint groups_x = min(groups, MAX_GROUPS_X);
+    raster_dispatch[at] = groups_x;
+    raster_dispatch[at + 1u] = (groups_x == 0u) ? 1u : (groups + groups_x - 1u) / groups_x;
+    raster_dispatch[at + 2u] = 1u;
+}
+
 void main() {
     uint lid = gl_LocalInvocationIndex;
     uint tile_total = params.tiles_x * params.tiles_y;
@@ -42,11 +51,10 @@ void main() {
         }
         counters[COUNTER_LIST_ENTRIES] = running;
         counters[COUNTER_TILES_TOUCHED] = running_active;
-        uint groups_x = min(running_active, MAX_GROUPS_X);
-        raster_dispatch[0] = groups_x;
-        raster_dispatch[1] = (groups_x == 0u) ? 1u : (running_active + groups_x - 1u) / groups_x;
-        raster_dispatch[2] = 1u;
+        write_dispatch(0u, (running_active + RASTER_TILES_PER_GROUP - 1u) / RASTER_TILES_PER_GROUP);
+        write_dispatch(4u, running_active);
         raster_dispatch[3] = running_active;
+        raster_dispatch[7] = 0u;
     }
     barrier();
     uint running = partial[lid];

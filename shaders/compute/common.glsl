@@ -174,8 +174,9 @@ layout(std430, binding = BINDING_GEOMETRY) buffer GeometryBuf { vec4 geometry_ou
 // Tiles with a non-empty list, in tile order, as (column | row << 16), written by bin_scan;
 // raster runs one workgroup per entry (an indirect dispatch), so empty tiles cost nothing.
 layout(std430, binding = BINDING_ACTIVE_TILES) buffer ActiveTileBuf { uint active_tiles[]; };
-// vkCmdDispatchIndirect arguments of the raster pass (x, y, z) and the active tile count.
-layout(std430, binding = BINDING_RASTER_DISPATCH) buffer RasterDispatchBuf { uint raster_dispatch[4]; };
+// vkCmdDispatchIndirect arguments of the raster pass (x, y, z), the active tile count, then
+// those of shade (src/raster/constants.rs, DISPATCH_WORDS).
+layout(std430, binding = BINDING_RASTER_DISPATCH) buffer RasterDispatchBuf { uint raster_dispatch[DISPATCH_WORDS]; };
 // Triangles setup found crossing a clip plane, for setup_clip (COUNTER_CLIPPED of them).
 layout(std430, binding = BINDING_CLIP_LIST) buffer ClipListBuf { uint clip_list[]; };
 

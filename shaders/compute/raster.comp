@@ -57,19 +57,26 @@ uint front_hits[TILE_SIZE];
 uint back_hits[TILE_SIZE];
 
 void main() {
+    // Read once for the workgroup's tiles.
+    uint tiles_x = params.tiles_x;
+    uint image_width = params.width;
+    uint image_height = params.height;
+    uint list_capacity = params.list_capacity;
+    uint first_group = (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * RASTER_TILES_PER_GROUP;
+    for (uint slot = 0u; slot < RASTER_TILES_PER_GROUP; slot++) {
     uvec2 tile_xy;
-    if (!active_tile_of_group(gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x, tile_xy)) {
-        return;
+    if (!active_tile_of_group(first_group + slot, tile_xy)) {
+        break;
     }
     uint tile_x = tile_xy.x;
     uint tile_y = tile_xy.y;
-    uint tile = tile_y * params.tiles_x + tile_x;
+    uint tile = tile_y * tiles_x + tile_x;
     int lx = int(gl_LocalInvocationID.x);
     uint px = tile_x * TILE_SIZE + uint(lx);
     uint py0 = tile_y * TILE_SIZE;
     // Rows of the tile inside the image (the last tile row may be cut by the image edge).
-    uint rows = min(TILE_SIZE, params.height - py0);
-    bool column_in_image = px < params.width;
+    uint rows = min(TILE_SIZE, image_height - py0);
+    bool column_in_image = px < image_width;
     int tile_x0 = int(tile_x * TILE_SIZE);
     int tile_y0 = int(py0);
     int origin_x = tile_x0 * SCALE + SCALE / 2;
@@ -86,7 +93,7 @@ void main() {
             // Earlier chunks of a chunked frame left their nearest triangle here (the
             // buffer starts cleared to the empty key). A frame of one chunk starts from the
             // empty key: its buffer is not cleared, and only tiles raster wrote are read.
-            uint pixel = (py0 + ly) * params.width + px;
+            uint pixel = (py0 + ly) * image_width + px;
             uvec2 previous = unpackUint2x32(visibility[pixel]);
             best_id[ly] = previous.x;
             best_depth[ly] = previous.y;
@@ -100,17 +107,17 @@ void main() {
 
     uint offset = texelFetch(tile_offset_texels, int(tile)).x;
     uint count = texelFetch(tile_count_texels, int(tile)).x;
-    count = (offset < params.list_capacity) ? min(count, params.list_capacity - offset) : 0u;
+    count = (offset < list_capacity) ? min(count, list_capacity - offset) : 0u;
 
     // The columns of this subgroup, for the ballot; its width (a subgroup may be wider than
     // the workgroup on a GPU, or narrower on a 128-bit CPU).
     int group_x0 = subgroupMin(lx);
     int group_x1 = subgroupMax(lx);
     uint lane = gl_SubgroupInvocationID;
-    uint width = min(gl_SubgroupSize, TILE_SIZE);
+    uint lanes = min(gl_SubgroupSize, TILE_SIZE);
 
-    for (uint base = 0u; base < count; base += width) {
-        uint batch = min(width, count - base);
+    for (uint base = 0u; base < count; base += lanes) {
+        uint batch = min(lanes, count - base);
         ivec4 m_edge0 = ivec4(0);    // A, B, q of edge 0, packed local box (x0 | y0<<8 | x1<<16 | y1<<24)
         ivec4 m_edge12 = ivec4(0);   // A, B, q of edge 1, A of edge 2
         ivec4 m_edge2 = ivec4(0);    // B, q of edge 2, triangle id, flags
@@ -179,16 +186,14 @@ void main() {
             atomicAdd(counters[COUNTER_PIXELS_COVERED], tile_covered);
         }
     }
-    if (!column_in_image) {
-        return;
-    }
     [[unroll]] for (uint ly = 0u; ly < TILE_SIZE; ly++) {
-        if (ly < rows) {
-            uint pixel = (py0 + ly) * params.width + px;
+        if (column_in_image && ly < rows) {
+            uint pixel = (py0 + ly) * image_width + px;
             visibility[pixel] = packUint2x32(uvec2(best_id[ly], best_depth[ly]));
             if (COUNT_COVERAGE) {
                 coverage[pixel] = uvec2(front_hits[ly], back_hits[ly]);
             }
         }
+    }
     }
 }

@@ -116,6 +116,7 @@ impl<'a> Recorder<'a> {
         kernel: K,
         spec: K::Spec,
         args: &Buffer,
+        offset: u64,
     ) -> Result<()> {
         let pipeline = self.kernels.pipeline(kernel, spec)?;
         self.bind_pipeline(pipeline);
@@ -125,7 +126,7 @@ impl<'a> Recorder<'a> {
             self.ctx
                 .owner
                 .device
-                .cmd_dispatch_indirect(self.command_buffer, args.buffer, 0)
+                .cmd_dispatch_indirect(self.command_buffer, args.buffer, offset)
         };
         Ok(())
     }

@@ -280,8 +280,8 @@ impl FrameBuffers {
             )?,
             raster_dispatch: Buffer::checked(
                 ctx,
-                "the raster dispatch arguments",
-                16,
+                "the raster and shade dispatch arguments",
+                u64::from(DISPATCH_WORDS) * 4,
                 MemoryUse::Readback,
             )?,
             clip_list: device_only(

@@ -10,6 +10,15 @@ pub const TILE_SIZE: u32 = 8;
 pub const LINEAR_GROUP_SIZE: u32 = 64;
 /// Workgroups of the clipping kernel, which stride over the list of triangles to clip.
 pub const CLIP_GROUPS: u32 = 32;
+/// Active tiles one raster workgroup rasterizes one after another: what a workgroup reads
+/// alike (its frame parameters from the uniform block, which llvmpipe reads as a gather per
+/// lane) and the cost of starting it are paid once for that many tiles.
+pub const RASTER_TILES_PER_GROUP: u32 = 4;
+/// Words of bin_scan's indirect-dispatch buffer: raster's workgroup counts (x, y, z), the
+/// number of active tiles, then shade's (x, y, z, one tile each) and a word of padding.
+pub const DISPATCH_WORDS: u32 = 8;
+/// Byte offset of shade's dispatch arguments in that buffer.
+pub const SHADE_DISPATCH_OFFSET: u64 = 16;
 /// Invocations of the single prefix-sum workgroup.
 pub const SCAN_GROUP_SIZE: u32 = 1024;
 /// Subpixel bits of the snapped vertex positions (lavapipe's `subPixelPrecisionBits`).
@@ -173,6 +182,8 @@ pub const GLSL_DEFINES: &[(&str, u32)] = &[
     ("TILE_SIZE", TILE_SIZE),
     ("LINEAR_GROUP_SIZE", LINEAR_GROUP_SIZE),
     ("SCAN_GROUP_SIZE", SCAN_GROUP_SIZE),
+    ("RASTER_TILES_PER_GROUP", RASTER_TILES_PER_GROUP),
+    ("DISPATCH_WORDS", DISPATCH_WORDS),
     ("CLIP_GROUPS", CLIP_GROUPS),
     ("SUBPIXEL_BITS", SUBPIXEL_BITS),
     ("GUARD_BAND", GUARD_BAND),

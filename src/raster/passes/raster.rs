@@ -7,6 +7,6 @@ use crate::gpu::{Buffer, Recorder};
 use crate::raster::{KernelId, SpecValues};
 
 pub fn record(rec: &mut Recorder<'_>, spec: SpecValues, dispatch_args: &Buffer) -> Result<()> {
-    rec.dispatch_indirect(KernelId::Raster, spec, dispatch_args)?;
+    rec.dispatch_indirect(KernelId::Raster, spec, dispatch_args, 0)?;
     rec.end_pass("raster")
 }

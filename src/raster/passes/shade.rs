@@ -4,6 +4,7 @@
 
 use crate::error::Result;
 use crate::gpu::{Buffer, Recorder};
+use crate::raster::constants::SHADE_DISPATCH_OFFSET;
 use crate::raster::{KernelId, SpecValues};
 
 /// Which tiles the shade workgroups visit.
@@ -17,7 +18,7 @@ pub enum ShadeTiles<'a> {
 pub fn record(rec: &mut Recorder<'_>, spec: SpecValues, tiles: ShadeTiles<'_>) -> Result<()> {
     match tiles {
         ShadeTiles::Active(dispatch_args) => {
-            rec.dispatch_indirect(KernelId::Shade, spec, dispatch_args)?
+            rec.dispatch_indirect(KernelId::Shade, spec, dispatch_args, SHADE_DISPATCH_OFFSET)?
         }
         ShadeTiles::All { tiles_x, tiles_y } => {
             rec.dispatch(KernelId::Shade, spec, [tiles_x, tiles_y, 1])?
