@@ -18,11 +18,13 @@ void main() {
         return;
     }
     ivec4 tiles = tile_range(rec);
+    uint tiles_x = params.tiles_x;             // read once (binning.glsl)
+    uint list_capacity = params.list_capacity;
     for (int ty = tiles.y; ty <= tiles.w; ty++) {
         for (int tx = tiles.x; tx <= tiles.z; tx++) {
             if (tile_overlaps(rec, uint(tx), uint(ty))) {
-                uint slot = atomicAdd(tile_cursors[uint(ty) * params.tiles_x + uint(tx)], 1u);
-                if (slot < params.list_capacity) {
+                uint slot = atomicAdd(tile_cursors[uint(ty) * tiles_x + uint(tx)], 1u);
+                if (slot < list_capacity) {
                     tile_lists[slot] = r;
                 }
             }

@@ -1,5 +1,8 @@
 // Tile tests shared by setup (which counts the records of each tile as it writes them) and
-// bin_scatter (which lists them).
+// bin_scatter (which lists them). What the tile loops read from the uniform block is read
+// before them: llvmpipe reads a uniform block as a gather with a bounds check per lane, and
+// inside a loop that also stores to memory it reads it again in every iteration.
+#extension GL_EXT_control_flow_attributes : require
 
 // True when some pixel centre of tile (tile_x, tile_y) may lie inside the record's triangle:
 // the tile must meet the pixel bounding box, and for each edge the largest edge value over
@@ -15,7 +18,7 @@ bool tile_overlaps(TriRecord rec, uint tile_x, uint tile_y) {
     const int scale = int(1u << SUBPIXEL_BITS);
     const int half_px = scale / 2;
     bool overlaps = true;
-    for (int e = 0; e < 3; e++) {
+    [[unroll]] for (int e = 0; e < 3; e++) {
         int a = rec.edge_a[e];
         int b = rec.edge_b[e];
         // Subpixel corner coordinates of the tile fit in 32 bits (images up to 16384 pixels),
@@ -41,10 +44,11 @@ void count_tiles(TriRecord rec) {
         return;
     }
     ivec4 tiles = tile_range(rec);
+    uint tiles_x = params.tiles_x;
     for (int ty = tiles.y; ty <= tiles.w; ty++) {
         for (int tx = tiles.x; tx <= tiles.z; tx++) {
             if (tile_overlaps(rec, uint(tx), uint(ty))) {
-                atomicAdd(tile_counts[uint(ty) * params.tiles_x + uint(tx)], 1u);
+                atomicAdd(tile_counts[uint(ty) * tiles_x + uint(tx)], 1u);
             }
         }
     }
