@@ -14,30 +14,7 @@
 #extension GL_EXT_control_flow_attributes : require
 #include "common.glsl"
 
-// What every pixel reads alike (the frame parameters, the first material, the lights of the
-// uniform block) is read once per tile into these copies, which the code below uses through
-// the macros: llvmpipe reads a uniform block as a gather with a bounds check per lane and
-// component, so reading it in every row of every tile cost more than the lighting itself.
-FrameParams uniform_params() { return params; }
-FrameParams tile_params;
-Material tile_material;
-Light tile_lights[MAX_UNIFORM_LIGHTS];
-#define params tile_params
-#undef SCENE_FIRST_MATERIAL
-#define SCENE_FIRST_MATERIAL tile_material
-#undef SCENE_LIGHT
-#define SCENE_LIGHT(i) ((NUM_LIGHTS <= MAX_UNIFORM_LIGHTS) ? tile_lights[i] : lights[i])
-
-void read_tile_uniforms() {
-    tile_params = uniform_params();
-    tile_material = uniform_first_material;
-    if (NUM_LIGHTS <= MAX_UNIFORM_LIGHTS) {
-        [[unroll]] for (uint i = 0u; i < NUM_LIGHTS; i++) {
-            tile_lights[i] = uniform_lights[i];
-        }
-    }
-}
-
+#include "group_uniforms.glsl"   // what every pixel reads alike, read once per tile
 #include "lighting.glsl"
 #include "surface.glsl"
 #include "geometry_out.glsl"
@@ -84,7 +61,7 @@ vec3 pixel_point(vec3 p_ndc, float z) {
 #include "scanline.glsl"
 
 void main() {
-    read_tile_uniforms();
+    read_group_uniforms();
     uvec2 tile_xy;
     if ((params.frame_flags & FRAME_SHADE_ALL_TILES) != 0u) {
         tile_xy = gl_WorkGroupID.xy;
