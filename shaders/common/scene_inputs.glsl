@@ -53,7 +53,9 @@ vec3 vertex_colour(uint index) {
     return VERTEX_COLORS ? LOAD_VERTEX_COLOR(index) : vec3(1.0);
 }
 
-TransformedVertex transform_vertex(uint index) {
+// Vertex `index` under the camera's forward axis and world-to-clip transform (passed in, so a
+// kernel may read them once for many vertices: shaders/compute/group_uniforms.glsl).
+TransformedVertex transform_vertex_with(uint index, vec3 forward_world, mat4 world_rel_to_clip) {
     VertexIn vin = LOAD_VERTEX_IN(index);
     Instance inst = LOAD_INSTANCE(vin.instance);
     TransformedVertex v;
@@ -61,10 +63,14 @@ TransformedVertex transform_vertex(uint index) {
     vec3 n_world = mat3(inst.normal_to_world) * vin.normal_object;
     float n_len = length(n_world);
     v.n_world = (n_len > 0.0) ? n_world / n_len : vec3(0.0);
-    v.view_depth = dot(v.p_world_rel, params.forward_world.xyz);
-    v.clip = params.world_rel_to_clip * vec4(v.p_world_rel, 1.0);
+    v.view_depth = dot(v.p_world_rel, forward_world);
+    v.clip = world_rel_to_clip * vec4(v.p_world_rel, 1.0);
     v.material = vin.material;
     v.instance = vin.instance;
     v.colour = vertex_colour(index);
     return v;
+}
+
+TransformedVertex transform_vertex(uint index) {
+    return transform_vertex_with(index, params.forward_world.xyz, params.world_rel_to_clip);
 }
