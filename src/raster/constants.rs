@@ -13,7 +13,7 @@ pub const CLIP_GROUPS: u32 = 32;
 /// Active tiles one raster workgroup rasterizes one after another: what a workgroup reads
 /// alike (its frame parameters from the uniform block, which llvmpipe reads as a gather per
 /// lane) and the cost of starting it are paid once for that many tiles.
-pub const RASTER_TILES_PER_GROUP: u32 = 4;
+pub const RASTER_TILES_PER_GROUP: u32 = 8;
 /// Words of bin_scan's indirect-dispatch buffer: raster's workgroup counts (x, y, z), the
 /// number of active tiles, then shade's (x, y, z, one tile each) and a word of padding.
 pub const DISPATCH_WORDS: u32 = 8;
