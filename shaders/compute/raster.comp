@@ -1,5 +1,6 @@
 #version 460
-// Raster: one workgroup per non-empty TILE_SIZE² tile (an indirect dispatch over the list
+// Raster: one workgroup per RASTER_TILES_PER_GROUP non-empty TILE_SIZE² tiles, rasterized one
+// after another with the frame parameters read once (an indirect dispatch over the list
 // bin_scan wrote; empty tiles cost nothing), TILE_SIZE invocations: invocation lx owns the
 // column x = lx of the tile and keeps its TILE_SIZE pixels' nearest (depth, id) in registers.
 //

@@ -1,5 +1,6 @@
 #version 460
-// Shade: one workgroup per tile, one invocation per pixel, doing work only where the
+// Shade: one workgroup per tile, one invocation per column of it walking the tile's rows
+// (with what every pixel reads alike read once, group_uniforms.glsl), doing work only where the
 // visibility buffer holds a triangle. By default the workgroups are the active tiles of
 // bin_scan's list (the same indirect dispatch as raster; the host has filled the image with
 // the background, so empty tiles cost nothing); with FRAME_SHADE_ALL_TILES every tile of the

@@ -27,7 +27,8 @@ pub const SUBPIXEL_BITS: u32 = 8;
 pub const GUARD_BAND: u32 = 4;
 
 /// Lights the uniform block carries after the frame parameters (`GpuUniformBlock`): a
-/// scene with at most this many reads them from there, one load for every lane.
+/// scene with at most this many reads them from there (a gather without branches on
+/// lavapipe, where the storage buffer is a loop over the lanes).
 pub const MAX_UNIFORM_LIGHTS: u32 = 16;
 
 /// Slots of the counters buffer (statistics and overflow detection).

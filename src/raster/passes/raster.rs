@@ -1,6 +1,7 @@
-//! Raster (shaders/compute/raster.comp): one workgroup per non-empty tile, one invocation per
-//! pixel, writes the visibility buffer. The workgroup count comes from bin_scan through an
-//! indirect dispatch, so empty tiles launch nothing.
+//! Raster (shaders/compute/raster.comp): one workgroup per `RASTER_TILES_PER_GROUP` non-empty
+//! tiles, one invocation per column of a tile; writes the visibility buffer. The workgroup
+//! count comes from bin_scan through an indirect dispatch (the first words of its dispatch
+//! buffer), so empty tiles launch nothing.
 
 use crate::error::Result;
 use crate::gpu::{Buffer, Recorder};

@@ -1,6 +1,7 @@
-//! Shade (shaders/compute/shade.comp): one workgroup per tile, one invocation per pixel;
-//! lights covered pixels only. Either the active tiles of bin_scan's list (the indirect
-//! dispatch raster used) or every tile of the image (`FRAME_SHADE_ALL_TILES`).
+//! Shade (shaders/compute/shade.comp): one workgroup per tile, one invocation per column;
+//! lights covered pixels only. Either the active tiles of bin_scan's list (through shade's
+//! indirect-dispatch arguments, at `SHADE_DISPATCH_OFFSET` of the buffer raster's are in) or
+//! every tile of the image (`FRAME_SHADE_ALL_TILES`).
 
 use crate::error::Result;
 use crate::gpu::{Buffer, Recorder};

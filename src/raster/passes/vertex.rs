@@ -1,4 +1,4 @@
-//! Vertex pass (shaders/compute/vertex.comp): one invocation per vertex.
+//! Vertex pass (shaders/compute/vertex.comp): each invocation walks eight vertices.
 
 use super::linear_groups;
 use crate::error::Result;
