@@ -52,15 +52,14 @@ void main() {
         counters[COUNTER_LIST_ENTRIES] = running;
         counters[COUNTER_TILES_TOUCHED] = running_active;
         write_dispatch(0u, (running_active + RASTER_TILES_PER_GROUP - 1u) / RASTER_TILES_PER_GROUP);
-        write_dispatch(4u, running_active);
-        raster_dispatch[3] = running_active;
-        raster_dispatch[7] = 0u;
+        write_dispatch(SHADE_DISPATCH_WORD, running_active);
+        raster_dispatch[ACTIVE_TILE_COUNT_WORD] = running_active;
+        raster_dispatch[DISPATCH_WORDS - 1u] = 0u;
     }
     barrier();
     uint running = partial[lid];
     uint active_slot = partial_active[lid];
-    // The active list holds tile coordinates (x | y << 16), so that raster and shade need
-    // no division (a per-lane loop of scalar divides on a CPU device).
+    // The active list holds tile coordinates (src/raster/constants.rs, ACTIVE_TILE_ROW_SHIFT).
     uint tile_x = begin % params.tiles_x;
     uint tile_y = begin / params.tiles_x;
     for (uint t = begin; t < end; t++) {
@@ -69,7 +68,7 @@ void main() {
         uint c = tile_counts[t];
         running += c;
         if (c != 0u) {
-            active_tiles[active_slot++] = tile_x | (tile_y << 16);
+            active_tiles[active_slot++] = tile_x | (tile_y << ACTIVE_TILE_ROW_SHIFT);
         }
         tile_x++;
         if (tile_x == params.tiles_x) {

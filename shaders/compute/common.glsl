@@ -57,14 +57,13 @@ layout(binding = TEXEL_TILE_COUNTS) uniform usamplerBuffer tile_count_texels;
 layout(binding = TEXEL_TILE_OFFSETS) uniform usamplerBuffer tile_offset_texels;
 layout(binding = TEXEL_RASTER_DISPATCH) uniform usamplerBuffer raster_dispatch_texels;
 
-// The active tile of workgroup `group` of raster's indirect dispatch (and shade's, which
-// uses the same), or false past the list: a dispatch split over y has a last row longer
-// than the list.
-// `tile_xy` is its column and row.
+// Entry `group` of bin_scan's active-tile list as the tile's column and row, or false past
+// the list (a dispatch split over y has a last row longer than the list; raster's workgroups
+// walk RASTER_TILES_PER_GROUP entries each, shade's one).
 bool active_tile_of_group(uint group, out uvec2 tile_xy) {
     uint packed = texelFetch(active_tile_texels, int(group)).x;
-    tile_xy = uvec2(packed & 0xFFFFu, packed >> 16);
-    return group < texelFetch(raster_dispatch_texels, 3).x;
+    tile_xy = uvec2(packed & ((1u << ACTIVE_TILE_ROW_SHIFT) - 1u), packed >> ACTIVE_TILE_ROW_SHIFT);
+    return group < texelFetch(raster_dispatch_texels, int(ACTIVE_TILE_COUNT_WORD)).x;
 }
 
 // Polygons of more than three corners (docs/RULES.md §7, §8): some flat mesh has them (setup
@@ -171,7 +170,7 @@ layout(std430, binding = BINDING_RGBA8) buffer Rgba8Buf { uint rgba8[]; };
 layout(std430, binding = BINDING_LINEAR) buffer LinearBuf { vec4 linear_rgb[]; };
 layout(std430, binding = BINDING_COVERAGE) buffer CoverageBuf { uvec2 coverage[]; };
 layout(std430, binding = BINDING_GEOMETRY) buffer GeometryBuf { vec4 geometry_out[]; };   // normal, view depth
-// Tiles with a non-empty list, in tile order, as (column | row << 16), written by bin_scan;
+// Tiles with a non-empty list, in tile order, as column | row << ACTIVE_TILE_ROW_SHIFT, written by bin_scan;
 // raster runs one workgroup per entry (an indirect dispatch), so empty tiles cost nothing.
 layout(std430, binding = BINDING_ACTIVE_TILES) buffer ActiveTileBuf { uint active_tiles[]; };
 // vkCmdDispatchIndirect arguments of the raster pass (x, y, z), the active tile count, then
@@ -191,10 +190,15 @@ uint shading_model_of_instance(uint i) {
 bool i64_negative(int64_t v) { return unpackInt2x32(v).y < 0; }
 bool i64_zero(int64_t v) { ivec2 words = unpackInt2x32(v); return (words.x | words.y) == 0; }
 
-// Index of this invocation in a one-dimensional launch that may be split over x and y.
+// Index of this workgroup in a dispatch split over x and y.
+uint linear_workgroup_index() {
+    return gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
+}
+
+// Index of this invocation in a one-dimensional launch of LINEAR_GROUP_SIZE items per
+// workgroup (a kernel whose invocations walk several items each gets its first item).
 uint linear_invocation_index() {
-    return (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * LINEAR_GROUP_SIZE
-        + gl_LocalInvocationIndex;
+    return linear_workgroup_index() * LINEAR_GROUP_SIZE + gl_LocalInvocationIndex;
 }
 
 // Number of triangle records the binning passes look at: originals plus clipped pieces.

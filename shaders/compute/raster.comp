@@ -63,138 +63,138 @@ void main() {
     uint image_width = params.width;
     uint image_height = params.height;
     uint list_capacity = params.list_capacity;
-    uint first_group = (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * RASTER_TILES_PER_GROUP;
+    uint first_group = linear_workgroup_index() * RASTER_TILES_PER_GROUP;
     for (uint slot = 0u; slot < RASTER_TILES_PER_GROUP; slot++) {
-    uvec2 tile_xy;
-    if (!active_tile_of_group(first_group + slot, tile_xy)) {
-        break;
-    }
-    uint tile_x = tile_xy.x;
-    uint tile_y = tile_xy.y;
-    uint tile = tile_y * tiles_x + tile_x;
-    int lx = int(gl_LocalInvocationID.x);
-    uint px = tile_x * TILE_SIZE + uint(lx);
-    uint py0 = tile_y * TILE_SIZE;
-    // Rows of the tile inside the image (the last tile row may be cut by the image edge).
-    uint rows = min(TILE_SIZE, image_height - py0);
-    bool column_in_image = px < image_width;
-    int tile_x0 = int(tile_x * TILE_SIZE);
-    int tile_y0 = int(py0);
-    int origin_x = tile_x0 * SCALE + SCALE / 2;
-    int origin_y = tile_y0 * SCALE + SCALE / 2;
-    float origin_fx = float(tile_x0) + 0.5;
-    float origin_fy = float(tile_y0) + 0.5;
-
-    [[unroll]] for (uint ly = 0u; ly < TILE_SIZE; ly++) {
-        best_depth[ly] = 0xFFFFFFFFu;
-        best_id[ly] = 0xFFFFFFFFu;
-        front_hits[ly] = 0u;
-        back_hits[ly] = 0u;
-        if (CHUNKED && column_in_image && ly < rows) {
-            // Earlier chunks of a chunked frame left their nearest triangle here (the
-            // buffer starts cleared to the empty key). A frame of one chunk starts from the
-            // empty key: its buffer is not cleared, and only tiles raster wrote are read.
-            uint pixel = (py0 + ly) * image_width + px;
-            uvec2 previous = unpackUint2x32(visibility[pixel]);
-            best_id[ly] = previous.x;
-            best_depth[ly] = previous.y;
-            if (COUNT_COVERAGE) {
-                uvec2 hits = coverage[pixel];
-                front_hits[ly] = hits.x;
-                back_hits[ly] = hits.y;
-            }
+        uvec2 tile_xy;
+        if (!active_tile_of_group(first_group + slot, tile_xy)) {
+            break;
         }
-    }
+        uint tile_x = tile_xy.x;
+        uint tile_y = tile_xy.y;
+        uint tile = tile_y * tiles_x + tile_x;
+        int lx = int(gl_LocalInvocationID.x);
+        uint px = tile_x * TILE_SIZE + uint(lx);
+        uint py0 = tile_y * TILE_SIZE;
+        // Rows of the tile inside the image (the last tile row may be cut by the image edge).
+        uint rows = min(TILE_SIZE, image_height - py0);
+        bool column_in_image = px < image_width;
+        int tile_x0 = int(tile_x * TILE_SIZE);
+        int tile_y0 = int(py0);
+        int origin_x = tile_x0 * SCALE + SCALE / 2;
+        int origin_y = tile_y0 * SCALE + SCALE / 2;
+        float origin_fx = float(tile_x0) + 0.5;
+        float origin_fy = float(tile_y0) + 0.5;
 
-    uint offset = texelFetch(tile_offset_texels, int(tile)).x;
-    uint count = texelFetch(tile_count_texels, int(tile)).x;
-    count = (offset < list_capacity) ? min(count, list_capacity - offset) : 0u;
-
-    // The columns of this subgroup, for the ballot; its width (a subgroup may be wider than
-    // the workgroup on a GPU, or narrower on a 128-bit CPU).
-    int group_x0 = subgroupMin(lx);
-    int group_x1 = subgroupMax(lx);
-    uint lane = gl_SubgroupInvocationID;
-    uint lanes = min(gl_SubgroupSize, TILE_SIZE);
-
-    for (uint base = 0u; base < count; base += lanes) {
-        uint batch = min(lanes, count - base);
-        ivec4 m_edge0 = ivec4(0);    // A, B, q of edge 0, packed local box (x0 | y0<<8 | x1<<16 | y1<<24)
-        ivec4 m_edge12 = ivec4(0);   // A, B, q of edge 1, A of edge 2
-        ivec4 m_edge2 = ivec4(0);    // B, q of edge 2, triangle id, flags
-        vec4 m_depth = vec4(0.0);    // z at the tile's first pixel centre, dz/dx, dz/dy
-        bool relevant = false;
-        if (lane < batch) {
-            TriRecord rec = load_record(texelFetch(tile_list_texels, int(offset + base + lane)).x);
-            ivec3 e0 = local_edge(rec.edge_a.x, rec.edge_b.x, rec.edge_c0, origin_x, origin_y);
-            ivec3 e1 = local_edge(rec.edge_a.y, rec.edge_b.y, rec.edge_c1, origin_x, origin_y);
-            ivec3 e2 = local_edge(rec.edge_a.z, rec.edge_b.z, rec.edge_c2, origin_x, origin_y);
-            ivec4 box = clamp(rec.bbox - ivec4(tile_x0, tile_y0, tile_x0, tile_y0), ivec4(0), ivec4(int(TILE_SIZE) - 1));
-            float z_origin = rec.depth.x + rec.depth.y * (origin_fx - rec.depth.w)
-                + rec.depth.z * (origin_fy - rec.depth_origin_y);
-            m_edge0 = ivec4(e0, box.x | (box.y << 8) | (box.z << 16) | (box.w << 24));
-            m_edge12 = ivec4(e1, e2.x);
-            m_edge2 = ivec4(e2.yz, rec.edge_a.w, rec.edge_b.w);
-            m_depth = vec4(z_origin, rec.depth.y, rec.depth.z, 0.0);
-            relevant = box.x <= group_x1 && box.z >= group_x0;
-        }
-        uvec4 todo = subgroupBallot(relevant);
-        for (uint word = 0u; word * 32u < batch; word++) {
-            uint bits = todo[word];
-            while (bits != 0u) {
-                uint k = word * 32u + uint(findLSB(bits));
-                bits &= bits - 1u;
-                ivec4 e0 = subgroupShuffle(m_edge0, k);
-                ivec4 e12 = subgroupShuffle(m_edge12, k);
-                ivec4 e2 = subgroupShuffle(m_edge2, k);
-                vec4 plane = subgroupShuffle(m_depth, k);
-                // Edge values at (lx, 0), stepped down the column by B per row.
-                int v0 = e0.x * lx + e0.z;
-                int v1 = e12.x * lx + e12.z;
-                int v2 = e12.w * lx + e2.y;
-                uint id = uint(e2.z);
-                bool front = (uint(e2.w) & RECORD_FRONT_FACING) != 0u;
-                [[unroll]] for (int ly = 0; ly < int(TILE_SIZE); ly++) {
-                    // The three edge tests alone decide coverage (a pixel centre inside all
-                    // three edges lies inside the pixel box), and selects instead of nested
-                    // branches: llvmpipe turns each branch into mask bookkeeping.
-                    bool covered = (v0 | v1 | v2) >= 0;
-                    float depth = plane.x + plane.y * float(lx) + plane.z * float(ly);
-                    uint depth_bits = floatBitsToUint(clamp(depth, 0.0, 1.0)) & 0x7FFFFFFFu;
-                    bool nearer = covered
-                        && (depth_bits < best_depth[ly] || (depth_bits == best_depth[ly] && id < best_id[ly]));
-                    best_depth[ly] = nearer ? depth_bits : best_depth[ly];
-                    best_id[ly] = nearer ? id : best_id[ly];
-                    if (COUNT_COVERAGE) {
-                        front_hits[ly] += (covered && front) ? 1u : 0u;
-                        back_hits[ly] += (covered && !front) ? 1u : 0u;
-                    }
-                    v0 += e0.y;
-                    v1 += e12.y;
-                    v2 += e2.x;
+        [[unroll]] for (uint ly = 0u; ly < TILE_SIZE; ly++) {
+            best_depth[ly] = 0xFFFFFFFFu;
+            best_id[ly] = 0xFFFFFFFFu;
+            front_hits[ly] = 0u;
+            back_hits[ly] = 0u;
+            if (CHUNKED && column_in_image && ly < rows) {
+                // Earlier chunks of a chunked frame left their nearest triangle here (the
+                // buffer starts cleared to the empty key). A frame of one chunk starts from the
+                // empty key: its buffer is not cleared, and only tiles raster wrote are read.
+                uint pixel = (py0 + ly) * image_width + px;
+                uvec2 previous = unpackUint2x32(visibility[pixel]);
+                best_id[ly] = previous.x;
+                best_depth[ly] = previous.y;
+                if (COUNT_COVERAGE) {
+                    uvec2 hits = coverage[pixel];
+                    front_hits[ly] = hits.x;
+                    back_hits[ly] = hits.y;
                 }
             }
         }
-    }
 
-    if (!CHUNKED) {
-        uint covered = 0u;
-        [[unroll]] for (uint ly = 0u; ly < TILE_SIZE; ly++) {
-            covered += (column_in_image && ly < rows && best_depth[ly] != 0xFFFFFFFFu) ? 1u : 0u;
-        }
-        uint tile_covered = subgroupAdd(covered);
-        if (subgroupElect() && tile_covered != 0u) {
-            atomicAdd(counters[COUNTER_PIXELS_COVERED], tile_covered);
-        }
-    }
-    [[unroll]] for (uint ly = 0u; ly < TILE_SIZE; ly++) {
-        if (column_in_image && ly < rows) {
-            uint pixel = (py0 + ly) * image_width + px;
-            visibility[pixel] = packUint2x32(uvec2(best_id[ly], best_depth[ly]));
-            if (COUNT_COVERAGE) {
-                coverage[pixel] = uvec2(front_hits[ly], back_hits[ly]);
+        uint offset = texelFetch(tile_offset_texels, int(tile)).x;
+        uint count = texelFetch(tile_count_texels, int(tile)).x;
+        count = (offset < list_capacity) ? min(count, list_capacity - offset) : 0u;
+
+        // The columns of this subgroup, for the ballot; its width (a subgroup may be wider than
+        // the workgroup on a GPU, or narrower on a 128-bit CPU).
+        int group_x0 = subgroupMin(lx);
+        int group_x1 = subgroupMax(lx);
+        uint lane = gl_SubgroupInvocationID;
+        uint lanes = min(gl_SubgroupSize, TILE_SIZE);
+
+        for (uint base = 0u; base < count; base += lanes) {
+            uint batch = min(lanes, count - base);
+            ivec4 m_edge0 = ivec4(0);    // A, B, q of edge 0, packed local box (x0 | y0<<8 | x1<<16 | y1<<24)
+            ivec4 m_edge12 = ivec4(0);   // A, B, q of edge 1, A of edge 2
+            ivec4 m_edge2 = ivec4(0);    // B, q of edge 2, triangle id, flags
+            vec4 m_depth = vec4(0.0);    // z at the tile's first pixel centre, dz/dx, dz/dy
+            bool relevant = false;
+            if (lane < batch) {
+                TriRecord rec = load_record(texelFetch(tile_list_texels, int(offset + base + lane)).x);
+                ivec3 e0 = local_edge(rec.edge_a.x, rec.edge_b.x, rec.edge_c0, origin_x, origin_y);
+                ivec3 e1 = local_edge(rec.edge_a.y, rec.edge_b.y, rec.edge_c1, origin_x, origin_y);
+                ivec3 e2 = local_edge(rec.edge_a.z, rec.edge_b.z, rec.edge_c2, origin_x, origin_y);
+                ivec4 box = clamp(rec.bbox - ivec4(tile_x0, tile_y0, tile_x0, tile_y0), ivec4(0), ivec4(int(TILE_SIZE) - 1));
+                float z_origin = rec.depth.x + rec.depth.y * (origin_fx - rec.depth.w)
+                    + rec.depth.z * (origin_fy - rec.depth_origin_y);
+                m_edge0 = ivec4(e0, box.x | (box.y << 8) | (box.z << 16) | (box.w << 24));
+                m_edge12 = ivec4(e1, e2.x);
+                m_edge2 = ivec4(e2.yz, rec.edge_a.w, rec.edge_b.w);
+                m_depth = vec4(z_origin, rec.depth.y, rec.depth.z, 0.0);
+                relevant = box.x <= group_x1 && box.z >= group_x0;
+            }
+            uvec4 todo = subgroupBallot(relevant);
+            for (uint word = 0u; word * 32u < batch; word++) {
+                uint bits = todo[word];
+                while (bits != 0u) {
+                    uint k = word * 32u + uint(findLSB(bits));
+                    bits &= bits - 1u;
+                    ivec4 e0 = subgroupShuffle(m_edge0, k);
+                    ivec4 e12 = subgroupShuffle(m_edge12, k);
+                    ivec4 e2 = subgroupShuffle(m_edge2, k);
+                    vec4 plane = subgroupShuffle(m_depth, k);
+                    // Edge values at (lx, 0), stepped down the column by B per row.
+                    int v0 = e0.x * lx + e0.z;
+                    int v1 = e12.x * lx + e12.z;
+                    int v2 = e12.w * lx + e2.y;
+                    uint id = uint(e2.z);
+                    bool front = (uint(e2.w) & RECORD_FRONT_FACING) != 0u;
+                    [[unroll]] for (int ly = 0; ly < int(TILE_SIZE); ly++) {
+                        // The three edge tests alone decide coverage (a pixel centre inside all
+                        // three edges lies inside the pixel box), and selects instead of nested
+                        // branches: llvmpipe turns each branch into mask bookkeeping.
+                        bool covered = (v0 | v1 | v2) >= 0;
+                        float depth = plane.x + plane.y * float(lx) + plane.z * float(ly);
+                        uint depth_bits = floatBitsToUint(clamp(depth, 0.0, 1.0)) & 0x7FFFFFFFu;
+                        bool nearer = covered
+                            && (depth_bits < best_depth[ly] || (depth_bits == best_depth[ly] && id < best_id[ly]));
+                        best_depth[ly] = nearer ? depth_bits : best_depth[ly];
+                        best_id[ly] = nearer ? id : best_id[ly];
+                        if (COUNT_COVERAGE) {
+                            front_hits[ly] += (covered && front) ? 1u : 0u;
+                            back_hits[ly] += (covered && !front) ? 1u : 0u;
+                        }
+                        v0 += e0.y;
+                        v1 += e12.y;
+                        v2 += e2.x;
+                    }
+                }
             }
         }
-    }
+
+        if (!CHUNKED) {
+            uint covered = 0u;
+            [[unroll]] for (uint ly = 0u; ly < TILE_SIZE; ly++) {
+                covered += (column_in_image && ly < rows && best_depth[ly] != 0xFFFFFFFFu) ? 1u : 0u;
+            }
+            uint tile_covered = subgroupAdd(covered);
+            if (subgroupElect() && tile_covered != 0u) {
+                atomicAdd(counters[COUNTER_PIXELS_COVERED], tile_covered);
+            }
+        }
+        [[unroll]] for (uint ly = 0u; ly < TILE_SIZE; ly++) {
+            if (column_in_image && ly < rows) {
+                uint pixel = (py0 + ly) * image_width + px;
+                visibility[pixel] = packUint2x32(uvec2(best_id[ly], best_depth[ly]));
+                if (COUNT_COVERAGE) {
+                    coverage[pixel] = uvec2(front_hits[ly], back_hits[ly]);
+                }
+            }
+        }
     }
 }

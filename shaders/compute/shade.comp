@@ -67,108 +67,108 @@ void main() {
     if ((params.frame_flags & FRAME_SHADE_ALL_TILES) != 0u) {
         tile_xy = gl_WorkGroupID.xy;
     } else {
-        if (!active_tile_of_group(gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x, tile_xy)) {
+        if (!active_tile_of_group(linear_workgroup_index(), tile_xy)) {
             return;
         }
     }
     uint px = tile_xy.x * TILE_SIZE + gl_LocalInvocationID.x;
     for (uint ly = 0u; ly < TILE_SIZE; ly++) {
-    uint py = tile_xy.y * TILE_SIZE + ly;
-    if (px >= params.width || py >= params.height) {
-        continue;
-    }
-    uint pixel = py * params.width + px;
-    uvec2 key_words = texelFetch(visibility_texels, int(pixel)).xy;   // 32-bit tests only (see common.glsl)
-    bool empty = key_words.y == 0xFFFFFFFFu;
-    bool mine = !empty && key_words.x >= params.shade_begin && key_words.x < params.shade_end;
-    if (CHUNKED) {
-        uint shaded = subgroupAdd(mine ? 1u : 0u);
-        if (subgroupElect() && shaded != 0u) {
-            atomicAdd(counters[COUNTER_PIXELS_COVERED], shaded);
+        uint py = tile_xy.y * TILE_SIZE + ly;
+        if (px >= params.width || py >= params.height) {
+            continue;
         }
-    }
-    if (!mine && !(empty && (params.frame_flags & FRAME_WRITE_BACKGROUND) != 0u)) {
-        continue;   // another chunk of a chunked frame shades this pixel
-    }
-    vec3 colour = params.background.xyz;
-    if (mine) {
-        uint tri = key_words.x - params.triangle_base;
-        uvec3 corner = load_triangle(tri);
-        uint i0 = corner.x;
-        VertexOut v0 = load_vertex_out(corner.x);
-        VertexOut v1 = load_vertex_out(corner.y);
-        VertexOut v2 = load_vertex_out(corner.z);
-
-        // The pixel centre in the whole image's NDC (a window's pixels are the image's).
-        uvec4 window = WINDOWED ? params.image_window : uvec4(0u, 0u, params.width, params.height);
-        vec3 p_ndc = vec3(2.0 * (float(px + window.x) + 0.5) / float(window.z) - 1.0,
-            2.0 * (float(py + window.y) + 0.5) / float(window.w) - 1.0, 1.0);
-        vec3 c0 = v0.clip.xyw;
-        vec3 c1 = v1.clip.xyw;
-        vec3 c2 = v2.clip.xyw;
-        vec3 lambda = vec3(dot(cross(c1, c2), p_ndc), dot(cross(c2, c0), p_ndc), dot(cross(c0, c1), p_ndc));
-        if (AFFINE) {
-            lambda *= vec3(c0.z, c1.z, c2.z);
-        }
-        float lambda_sum = lambda.x + lambda.y + lambda.z;
-        vec3 bary = lambda / lambda_sum;
-        if (lambda_sum == 0.0 || any(isnan(bary)) || any(isinf(bary))) {
-            bary = vec3(1.0 / 3.0);   // degenerate in clip space: use the centroid
-        }
-
-        uint model = shading_model_of(i0);
-        // Texture / checker factors (RULES §7a); flat and Gouraud colours are modulated by T_d.
-        vec3 t_a = vec3(1.0);
-        vec3 t_d = vec3(1.0);
-        if (TEXTURED || CHECKER) {
-            vec3 p_surface = bary.x * v0.world_rel.xyz + bary.y * v1.world_rel.xyz + bary.z * v2.world_rel.xyz;
-            surface_factors(corner, bary, p_surface, floatBitsToUint(v0.normal_world.w), t_a, t_d);
-        }
-        vec3 intensity;
-        if (model == SHADING_FLAT) {
-            intensity = texelFetch(flat_colour_texels, int(tri)).xyz * t_d;
-        } else if (model == SHADING_GOURAUD) {
-            intensity = (bary.x * v0.gouraud.xyz + bary.y * v1.gouraud.xyz + bary.z * v2.gouraud.xyz) * t_d;
-        } else {
-            vec3 p_world_rel = bary.x * v0.world_rel.xyz + bary.y * v1.world_rel.xyz + bary.z * v2.world_rel.xyz;
-            float reach = max(length(v0.world_rel.xyz), max(length(v1.world_rel.xyz), length(v2.world_rel.xyz)));
-            if (reach > 1e4 * max(length(p_world_rel), params.clip_range.x)) {
-                // Vertices far away, point near the eye: the sum above cancelled in f32.
-                // Rebuild the point from the pixel ray and the depth the raster kept.
-                p_world_rel = pixel_point(p_ndc, uintBitsToFloat(key_words.y));
+        uint pixel = py * params.width + px;
+        uvec2 key_words = texelFetch(visibility_texels, int(pixel)).xy;   // 32-bit tests only (see common.glsl)
+        bool empty = key_words.y == 0xFFFFFFFFu;
+        bool mine = !empty && key_words.x >= params.shade_begin && key_words.x < params.shade_end;
+        if (CHUNKED) {
+            uint shaded = subgroupAdd(mine ? 1u : 0u);
+            if (subgroupElect() && shaded != 0u) {
+                atomicAdd(counters[COUNTER_PIXELS_COVERED], shaded);
             }
-            vec3 n = bary.x * v0.normal_world.xyz + bary.y * v1.normal_world.xyz + bary.z * v2.normal_world.xyz;
-            float n_len = length(n);
-            if (n_len > 0.0) {
-                n /= n_len;
+        }
+        if (!mine && !(empty && (params.frame_flags & FRAME_WRITE_BACKGROUND) != 0u)) {
+            continue;   // another chunk of a chunked frame shades this pixel
+        }
+        vec3 colour = params.background.xyz;
+        if (mine) {
+            uint tri = key_words.x - params.triangle_base;
+            uvec3 corner = load_triangle(tri);
+            uint i0 = corner.x;
+            VertexOut v0 = load_vertex_out(corner.x);
+            VertexOut v1 = load_vertex_out(corner.y);
+            VertexOut v2 = load_vertex_out(corner.z);
+
+            // The pixel centre in the whole image's NDC (a window's pixels are the image's).
+            uvec4 window = WINDOWED ? params.image_window : uvec4(0u, 0u, params.width, params.height);
+            vec3 p_ndc = vec3(2.0 * (float(px + window.x) + 0.5) / float(window.z) - 1.0,
+                2.0 * (float(py + window.y) + 0.5) / float(window.w) - 1.0, 1.0);
+            vec3 c0 = v0.clip.xyw;
+            vec3 c1 = v1.clip.xyw;
+            vec3 c2 = v2.clip.xyw;
+            vec3 lambda = vec3(dot(cross(c1, c2), p_ndc), dot(cross(c2, c0), p_ndc), dot(cross(c0, c1), p_ndc));
+            if (AFFINE) {
+                lambda *= vec3(c0.z, c1.z, c2.z);
+            }
+            float lambda_sum = lambda.x + lambda.y + lambda.z;
+            vec3 bary = lambda / lambda_sum;
+            if (lambda_sum == 0.0 || any(isnan(bary)) || any(isinf(bary))) {
+                bary = vec3(1.0 / 3.0);   // degenerate in clip space: use the centroid
+            }
+
+            uint model = shading_model_of(i0);
+            // Texture / checker factors (RULES §7a); flat and Gouraud colours are modulated by T_d.
+            vec3 t_a = vec3(1.0);
+            vec3 t_d = vec3(1.0);
+            if (TEXTURED || CHECKER) {
+                vec3 p_surface = bary.x * v0.world_rel.xyz + bary.y * v1.world_rel.xyz + bary.z * v2.world_rel.xyz;
+                surface_factors(corner, bary, p_surface, floatBitsToUint(v0.normal_world.w), t_a, t_d);
+            }
+            vec3 intensity;
+            if (model == SHADING_FLAT) {
+                intensity = texelFetch(flat_colour_texels, int(tri)).xyz * t_d;
+            } else if (model == SHADING_GOURAUD) {
+                intensity = (bary.x * v0.gouraud.xyz + bary.y * v1.gouraud.xyz + bary.z * v2.gouraud.xyz) * t_d;
             } else {
-                vec3 face = cross(v1.world_rel.xyz - v0.world_rel.xyz, v2.world_rel.xyz - v0.world_rel.xyz);
-                n = normalize(face);
+                vec3 p_world_rel = bary.x * v0.world_rel.xyz + bary.y * v1.world_rel.xyz + bary.z * v2.world_rel.xyz;
+                float reach = max(length(v0.world_rel.xyz), max(length(v1.world_rel.xyz), length(v2.world_rel.xyz)));
+                if (reach > 1e4 * max(length(p_world_rel), params.clip_range.x)) {
+                    // Vertices far away, point near the eye: the sum above cancelled in f32.
+                    // Rebuild the point from the pixel ray and the depth the raster kept.
+                    p_world_rel = pixel_point(p_ndc, uintBitsToFloat(key_words.y));
+                }
+                vec3 n = bary.x * v0.normal_world.xyz + bary.y * v1.normal_world.xyz + bary.z * v2.normal_world.xyz;
+                float n_len = length(n);
+                if (n_len > 0.0) {
+                    n /= n_len;
+                } else {
+                    vec3 face = cross(v1.world_rel.xyz - v0.world_rel.xyz, v2.world_rel.xyz - v0.world_rel.xyz);
+                    n = normalize(face);
+                }
+                vec3 vcolour = vec3(1.0);
+                if (VERTEX_COLORS) {
+                    // Interpolated with the same (perspective-correct or affine) weights as N.
+                    vcolour = bary.x * vertex_colour(corner.x) + bary.y * vertex_colour(corner.y)
+                        + bary.z * vertex_colour(corner.z);
+                }
+                intensity = illuminate_terms(p_world_rel, n, floatBitsToUint(v0.normal_world.w), vcolour * t_a, vcolour * t_d);
             }
-            vec3 vcolour = vec3(1.0);
-            if (VERTEX_COLORS) {
-                // Interpolated with the same (perspective-correct or affine) weights as N.
-                vcolour = bary.x * vertex_colour(corner.x) + bary.y * vertex_colour(corner.y)
-                    + bary.z * vertex_colour(corner.z);
+            float view_depth = bary.x * v0.world_rel.w + bary.y * v1.world_rel.w + bary.z * v2.world_rel.w;
+            // The depth output is the pixel's triangle's, also in the scanline mode (RULES §9).
+            float depth_out = view_depth;
+            if (SCANLINE) {
+                // A pixel of a scanline polygon: its own interpolation (docs/RULES.md §8).
+                scanline_shade(tri, p_ndc, model, uintBitsToFloat(key_words.y), intensity, view_depth);
             }
-            intensity = illuminate_terms(p_world_rel, n, floatBitsToUint(v0.normal_world.w), vcolour * t_a, vcolour * t_d);
+            colour = apply_depth_cue(intensity, view_depth);
+            if (KEEP_GEOMETRY) {
+                geometry_out[pixel] = vec4(shading_normal(model, bary, v0, v1, v2), depth_out);
+            }
         }
-        float view_depth = bary.x * v0.world_rel.w + bary.y * v1.world_rel.w + bary.z * v2.world_rel.w;
-        // The depth output is the pixel's triangle's, also in the scanline mode (RULES §9).
-        float depth_out = view_depth;
-        if (SCANLINE) {
-            // A pixel of a scanline polygon: its own interpolation (docs/RULES.md §8).
-            scanline_shade(tri, p_ndc, model, uintBitsToFloat(key_words.y), intensity, view_depth);
-        }
-        colour = apply_depth_cue(intensity, view_depth);
-        if (KEEP_GEOMETRY) {
-            geometry_out[pixel] = vec4(shading_normal(model, bary, v0, v1, v2), depth_out);
+        colour = clamp(colour, 0.0, 1.0);
+        rgba8[pixel] = pack_rgba8(colour);
+        if (KEEP_LINEAR) {
+            linear_rgb[pixel] = vec4(colour, 1.0);
         }
     }
-    colour = clamp(colour, 0.0, 1.0);
-    rgba8[pixel] = pack_rgba8(colour);
-    if (KEEP_LINEAR) {
-        linear_rgb[pixel] = vec4(colour, 1.0);
-    }
-}
 }

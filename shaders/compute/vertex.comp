@@ -12,12 +12,11 @@
 // One SIMD row of lavapipe at 256 bits.
 const uint VERTEX_LANES = 8u;
 const uint VERTEX_STEPS = LINEAR_GROUP_SIZE / VERTEX_LANES;
-layout(local_size_x = 8) in;
+layout(local_size_x = VERTEX_LANES) in;
 
 void main() {
     read_group_uniforms();
-    uint first = (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * LINEAR_GROUP_SIZE
-        + gl_LocalInvocationIndex;
+    uint first = linear_invocation_index();   // the workgroup's first vertex + this lane
     for (uint step = 0u; step < VERTEX_STEPS; step++) {
         uint index = first + step * VERTEX_LANES;
         if (index >= params.num_vertices) {

@@ -15,10 +15,19 @@ pub const CLIP_GROUPS: u32 = 32;
 /// lane) and the cost of starting it are paid once for that many tiles.
 pub const RASTER_TILES_PER_GROUP: u32 = 8;
 /// Words of bin_scan's indirect-dispatch buffer: raster's workgroup counts (x, y, z), the
-/// number of active tiles, then shade's (x, y, z, one tile each) and a word of padding.
+/// number of active tiles (`ACTIVE_TILE_COUNT_WORD`), then shade's (x, y, z, one tile each,
+/// from `SHADE_DISPATCH_WORD`) and a word of padding.
 pub const DISPATCH_WORDS: u32 = 8;
+/// Word of that buffer holding the number of active tiles.
+pub const ACTIVE_TILE_COUNT_WORD: u32 = 3;
+/// First word of shade's dispatch arguments in that buffer.
+pub const SHADE_DISPATCH_WORD: u32 = 4;
 /// Byte offset of shade's dispatch arguments in that buffer.
-pub const SHADE_DISPATCH_OFFSET: u64 = 16;
+pub const SHADE_DISPATCH_OFFSET: u64 = 4 * SHADE_DISPATCH_WORD as u64;
+/// bin_scan lists each active tile as `column | row << ACTIVE_TILE_ROW_SHIFT` (a tile's
+/// column and row are below 2^16 on images up to 16384 pixels on a side), so that raster
+/// and shade need no division (a per-lane loop of scalar divides on a CPU device).
+pub const ACTIVE_TILE_ROW_SHIFT: u32 = 16;
 /// Invocations of the single prefix-sum workgroup.
 pub const SCAN_GROUP_SIZE: u32 = 1024;
 /// Subpixel bits of the snapped vertex positions (lavapipe's `subPixelPrecisionBits`).
@@ -185,6 +194,9 @@ pub const GLSL_DEFINES: &[(&str, u32)] = &[
     ("SCAN_GROUP_SIZE", SCAN_GROUP_SIZE),
     ("RASTER_TILES_PER_GROUP", RASTER_TILES_PER_GROUP),
     ("DISPATCH_WORDS", DISPATCH_WORDS),
+    ("ACTIVE_TILE_COUNT_WORD", ACTIVE_TILE_COUNT_WORD),
+    ("SHADE_DISPATCH_WORD", SHADE_DISPATCH_WORD),
+    ("ACTIVE_TILE_ROW_SHIFT", ACTIVE_TILE_ROW_SHIFT),
     ("CLIP_GROUPS", CLIP_GROUPS),
     ("SUBPIXEL_BITS", SUBPIXEL_BITS),
     ("GUARD_BAND", GUARD_BAND),

@@ -462,13 +462,15 @@ fn read_rgba8(buffers: &FrameBuffers, p: &GpuFrameParams, plan: ImagePlan) -> Re
     } else {
         let background = packed_background(p).to_ne_bytes(); // as the kernels store it
         let mut rgba8 = background.repeat(width * height);
-        let active = buffers.raster_dispatch.read::<u32>(4)?[3] as usize;
+        let active = buffers
+            .raster_dispatch
+            .read::<u32>(DISPATCH_WORDS as usize)?[ACTIVE_TILE_COUNT_WORD as usize]
+            as usize;
         let tiles = buffers.active_tiles.read::<u32>(active)?;
         let tile = TILE_SIZE as usize;
         for packed in tiles {
-            // bin_scan lists each tile as column | row << 16.
-            let x0 = (packed & 0xFFFF) as usize * tile;
-            let y0 = (packed >> 16) as usize * tile;
+            let x0 = (packed & ((1 << ACTIVE_TILE_ROW_SHIFT) - 1)) as usize * tile;
+            let y0 = (packed >> ACTIVE_TILE_ROW_SHIFT) as usize * tile;
             let row_bytes = 4 * tile.min(width.saturating_sub(x0));
             for y in y0..(y0 + tile).min(height) {
                 let at = 4 * (y * width + x0);
