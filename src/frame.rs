@@ -19,6 +19,9 @@ pub struct RenderOptions {
     /// too large for one frame); the frame is the region's size and its pixels are
     /// those of the whole image's render at the same place (docs/RULES.md §9).
     pub region: Option<Region>,
+    /// Time every pass of the frame on the GPU (a timestamp after each; on lavapipe each one
+    /// costs about 0.1 ms). Without it the statistics hold one timing, the whole frame's.
+    pub time_passes: bool,
 }
 
 /// A rectangle of pixels of an image: columns `x .. x + width`, rows `y .. y + height`.
@@ -58,6 +61,7 @@ impl RenderOptions {
             count_coverage: false,
             keep_geometry: false,
             region: None,
+            time_passes: false,
         }
     }
 

@@ -235,14 +235,14 @@ fn compare_with_compute(name: &str, scene: &Scene, w: u32, h: u32) {
         .all(|i| g.rgba8[4 * i..4 * i + 4] == c.rgba8[4 * i..4 * i + 4]);
     eprintln!(
         "{name}: {w}x{h}, {} triangles, {} pixels compared, max difference {}, {} off by 1, \
-         {} over 1, {} pixels with different visible triangles; draw {:.3} ms",
+         {} over 1, {} pixels with different visible triangles; frame {:.3} ms",
         stats.triangles,
         cmp.same_triangle,
         cmp.max_same_triangle_diff,
         cmp.same_triangle_off_by_one,
         cmp.same_triangle_over_one,
         cmp.visibility_mismatches.len(),
-        stats.draw_nanoseconds * 1e-6,
+        stats.frame_nanoseconds * 1e-6,
     );
     assert!(background_equal, "{name}: background pixels differ");
     assert!(
@@ -352,14 +352,14 @@ fn coverage_report(name: &str, scene: &Scene, w: u32, h: u32) {
     eprintln!(
         "{name}: {w}x{h}, {} triangles: {} pixels with different visible triangles \
          (graphics = reference at {}, compute = reference at {}); colour max difference {}, \
-         {} over 1; GPU time graphics draw {:.2} ms, compute passes {:.2} ms",
+         {} over 1; GPU time graphics frame {:.2} ms, compute frame {:.2} ms",
         g_stats.triangles,
         differing.len(),
         differing.iter().filter(|&&i| vg[i] == vr[i]).count(),
         differing.iter().filter(|&&i| vc[i] == vr[i]).count(),
         cmp.max_same_triangle_diff,
         cmp.same_triangle_over_one,
-        g_stats.draw_nanoseconds * 1e-6,
+        g_stats.frame_nanoseconds * 1e-6,
         compute_ns * 1e-6,
     );
     common::assert_no_validation_messages(&r);

@@ -32,10 +32,11 @@ pub struct GraphicsStats {
     pub width: u32,
     pub height: u32,
     pub triangles: u64,
-    /// GPU time of the render pass (attachment clears and the one draw), from timestamps.
-    pub draw_nanoseconds: f64,
-    /// GPU time of copying the attachments to host-visible buffers.
-    pub readback_nanoseconds: f64,
+    /// GPU time of the frame (render pass and readback copies), from timestamps.
+    pub frame_nanoseconds: f64,
+    /// GPU time of the render pass (attachment clears and the one draw) and of copying the
+    /// attachments to host-visible buffers, when timed apart (`time_passes`).
+    pub split_nanoseconds: Option<(f64, f64)>,
     /// Host time of the whole `render` call (uploads, pipeline build on first use, readback).
     pub wall_seconds: f64,
 }
@@ -44,12 +45,23 @@ impl fmt::Display for GraphicsStats {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "device: {}  image: {}x{}  (vk-graphics)\nGPU time of the draw: {:.3} ms, readback copy {:.3} ms\nwall time: {:.3} ms, {} triangles",
+            "device: {}  image: {}x{}  (vk-graphics)\nGPU time of the frame: {:.3} ms",
             self.device,
             self.width,
             self.height,
-            self.draw_nanoseconds / 1e6,
-            self.readback_nanoseconds / 1e6,
+            self.frame_nanoseconds / 1e6,
+        )?;
+        if let Some((draw, copy)) = self.split_nanoseconds {
+            write!(
+                f,
+                " (draw {:.3} ms, readback copy {:.3} ms)",
+                draw / 1e6,
+                copy / 1e6
+            )?;
+        }
+        write!(
+            f,
+            "\nwall time: {:.3} ms, {} triangles",
             self.wall_seconds * 1e3,
             self.triangles
         )
@@ -138,6 +150,7 @@ impl VkGraphicsBackend {
             keep_linear: options.keep_linear,
             keep_visibility: options.keep_visibility,
             background: quantized_background(data.params.background),
+            time_passes: options.time_passes,
         };
         let images = self.engine.draw(&self.ctx, &draw)?;
         let frame = Frame {
@@ -157,8 +170,8 @@ impl VkGraphicsBackend {
             width: options.width,
             height: options.height,
             triangles: u64::from(data.params.num_triangles),
-            draw_nanoseconds: images.draw_nanoseconds,
-            readback_nanoseconds: images.copy_nanoseconds,
+            frame_nanoseconds: images.frame_nanoseconds,
+            split_nanoseconds: images.split_nanoseconds,
             wall_seconds: start.elapsed().as_secs_f64(),
         };
         Ok((frame, stats))
@@ -188,10 +201,13 @@ impl Backend for VkGraphicsBackend {
     fn render(&mut self, scene: &Scene, options: &RenderOptions) -> Result<(Frame, RenderStats)> {
         let (frame, stats) = VkGraphicsBackend::render(self, scene, options)?;
         let common = RenderStats {
-            passes: vec![
-                (String::from("draw"), stats.draw_nanoseconds),
-                (String::from("readback_copy"), stats.readback_nanoseconds),
-            ],
+            passes: match stats.split_nanoseconds {
+                Some((draw, copy)) => vec![
+                    (String::from("draw"), draw),
+                    (String::from("readback_copy"), copy),
+                ],
+                None => vec![(String::from(crate::gpu::WHOLE_FRAME), stats.frame_nanoseconds)],
+            },
             wall_seconds: stats.wall_seconds,
             gpu_buffer_bytes: None,
             pixels_shaded: None,

@@ -107,7 +107,16 @@ fn options_full(case: &Case) -> RenderOptions {
     }
 }
 
-/// Warm-up, timed frames and the frame used for the error metrics.
+/// Frames with a timestamp after every pass, for the per-pass breakdown: half the timed
+/// frames, at least three.
+fn pass_frames(frames: u32) -> u32 {
+    frames.div_ceil(2).max(3)
+}
+
+/// Warm-up, timed frames (GPU time from timestamps at the frame's start and end only),
+/// frames timed pass by pass (their per-pass times replace the one whole-frame timing:
+/// on lavapipe each extra timestamp costs about 0.1 ms, so these sum to more than the
+/// frame's GPU time) and the frame used for the error metrics.
 fn measure(
     backend: &mut dyn Backend,
     scene: &crate::scene::Scene,
@@ -119,8 +128,18 @@ fn measure(
     for _ in 0..frames.max(1) {
         runs.push(backend.render(scene, &options_plain(case))?.1);
     }
+    let timed_passes = RenderOptions {
+        time_passes: true,
+        ..options_plain(case)
+    };
+    let mut pass_runs: Vec<RenderStats> = Vec::new();
+    for _ in 0..pass_frames(frames) {
+        pass_runs.push(backend.render(scene, &timed_passes)?.1);
+    }
     let (frame, _) = backend.render(scene, &options_full(case))?;
-    Ok((summarize(&runs), frame))
+    let mut result = summarize(&runs);
+    result.passes = summarize(&pass_runs).passes;
+    Ok((result, frame))
 }
 
 /// Spreads of the GPU, per-pass and wall times of `runs` (passes matched by name, in

@@ -216,7 +216,8 @@ pub struct RenderArgs {
     pub device: Option<String>,
 
     /// Print GPU time per pass and the counts of each pass (triangles in, clipped,
-    /// culled; tiles touched; pixels shaded).
+    /// culled; tiles touched; pixels shaded). Timing each pass adds a timestamp after it
+    /// (on lavapipe about 0.1 ms each).
     #[arg(long)]
     pub stats: bool,
 

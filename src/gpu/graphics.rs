@@ -58,6 +58,8 @@ pub struct GraphicsDraw<'a> {
     pub keep_visibility: bool,
     /// Clear value of the colour attachment (the background, already quantized).
     pub background: [f32; 4],
+    /// Time the draw and the readback copy apart (a timestamp between them).
+    pub time_passes: bool,
 }
 
 /// What one draw produced.
@@ -68,10 +70,11 @@ pub struct GraphicsImages {
     pub visibility: Option<Vec<u32>>,
     /// Final colour before quantization (when asked).
     pub linear: Option<Vec<[f32; 4]>>,
-    /// GPU time of the render pass (clears and the draw), from timestamps.
-    pub draw_nanoseconds: f64,
-    /// GPU time of the attachment → buffer copies.
-    pub copy_nanoseconds: f64,
+    /// GPU time of the whole frame (render pass and copies), from timestamps.
+    pub frame_nanoseconds: f64,
+    /// GPU time of the render pass (clears and the draw) and of the attachment → buffer
+    /// copies, when timed apart ([`GraphicsDraw::time_passes`]).
+    pub split_nanoseconds: Option<(f64, f64)>,
 }
 
 /// An image with its own memory and a view; destroyed on drop.
@@ -570,7 +573,7 @@ impl GraphicsEngine {
                 vertex_count,
             );
             frame.submit_and_wait()?;
-            frame.timestamps(TIMESTAMPS)?
+            frame.timestamps(if draw.time_passes { TIMESTAMPS } else { 2 })?
         };
         let period = f64::from(ctx.info.timestamp_period_ns);
         let pixels = draw.width as usize * draw.height as usize;
@@ -588,14 +591,20 @@ impl GraphicsEngine {
             rgba8,
             visibility,
             linear,
-            draw_nanoseconds: stamps[1].saturating_sub(stamps[0]) as f64 * period,
-            copy_nanoseconds: stamps[2].saturating_sub(stamps[1]) as f64 * period,
+            frame_nanoseconds: stamps[stamps.len() - 1].saturating_sub(stamps[0]) as f64 * period,
+            split_nanoseconds: draw.time_passes.then(|| {
+                (
+                    stamps[1].saturating_sub(stamps[0]) as f64 * period,
+                    stamps[2].saturating_sub(stamps[1]) as f64 * period,
+                )
+            }),
         })
     }
 }
 
-/// Records one draw into `frame`'s command buffer: timestamp 0, the render pass, timestamp 1,
-/// the attachment copies and a host barrier, timestamp 2.
+/// Records one draw into `frame`'s command buffer: timestamp 0, the render pass, timestamp 1
+/// (only when `draw.time_passes`), the attachment copies and a host barrier, the last
+/// timestamp.
 fn record_draw(
     frame: &Submission<'_>,
     pipeline: vk::Pipeline,
@@ -705,7 +714,9 @@ fn record_draw(
             device.cmd_draw(cb, vertex_count, 1, 0, 0);
         }
         device.cmd_end_render_pass(cb);
-        device.cmd_write_timestamp(cb, vk::PipelineStageFlags::BOTTOM_OF_PIPE, query_pool, 1);
+        if draw.time_passes {
+            device.cmd_write_timestamp(cb, vk::PipelineStageFlags::BOTTOM_OF_PIPE, query_pool, 1);
+        }
     }
     copy(target.colour.image, &target.colour_readback);
     if draw.keep_visibility {
@@ -732,6 +743,7 @@ fn record_draw(
             &[],
             &[],
         );
-        device.cmd_write_timestamp(cb, vk::PipelineStageFlags::BOTTOM_OF_PIPE, query_pool, 2);
+        let last = if draw.time_passes { 2 } else { 1 };
+        device.cmd_write_timestamp(cb, vk::PipelineStageFlags::BOTTOM_OF_PIPE, query_pool, last);
     }
 }

@@ -15,7 +15,7 @@ pub use buffer::{Buffer, MemoryUse};
 pub use context::{list_devices, DeviceInfo, DeviceSelector, GpuContext};
 pub use graphics::{GraphicsDraw, GraphicsEngine, GraphicsImages, GraphicsShaders};
 pub use kernel::{Kernel, KernelCache};
-pub use recorder::{PassTiming, Recorder};
+pub use recorder::{PassTiming, Recorder, Timestamps, WHOLE_FRAME};
 pub use texel::{TexelFormat, TexelView};
 
 /// The binding of every descriptor set that holds the frame's parameter block, bound as a

@@ -1,5 +1,6 @@
 //! One frame's command buffer: a descriptor set binding every buffer, dispatches with
-//! explicit barriers between passes, timestamp queries around each pass, submit and wait.
+//! explicit barriers between passes, timestamp queries around each pass (or only around the
+//! whole frame), submit and wait.
 
 use super::buffer::Buffer;
 use super::context::GpuContext;
@@ -16,6 +17,19 @@ pub struct PassTiming {
     pub nanoseconds: f64,
 }
 
+/// Name of the one timing a frame recorded without per-pass timestamps reports.
+pub const WHOLE_FRAME: &str = "frame";
+
+/// Where a recorded frame writes timestamps.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Timestamps {
+    /// After every pass: per-pass GPU times. On lavapipe each timestamp is a round trip
+    /// through the rasterizer's threads (about 0.1 ms), which small frames feel.
+    EachPass,
+    /// At the start and the end only: one timing named [`WHOLE_FRAME`].
+    FrameOnly,
+}
+
 /// Records one frame; frees its Vulkan objects on drop (after the frame completed).
 pub struct Recorder<'a> {
     ctx: &'a GpuContext,
@@ -24,6 +38,7 @@ pub struct Recorder<'a> {
     command_buffer: vk::CommandBuffer,
     pass_names: Vec<&'static str>,
     max_passes: u32,
+    timestamps: Timestamps,
 }
 
 impl<'a> Recorder<'a> {
@@ -35,6 +50,7 @@ impl<'a> Recorder<'a> {
         bindings: &[&Buffer],
         texel_views: &[TexelView<'_>],
         max_passes: u32,
+        timestamps: Timestamps,
     ) -> Result<Self> {
         let submission = Submission::new(
             ctx,
@@ -69,6 +85,7 @@ impl<'a> Recorder<'a> {
             command_buffer,
             pass_names: Vec::new(),
             max_passes,
+            timestamps,
         })
     }
 
@@ -166,13 +183,23 @@ impl<'a> Recorder<'a> {
         };
     }
 
-    /// Ends a pass: timestamp, then a barrier so the next pass sees its results.
+    /// Ends a pass: timestamp (per-pass timing), then a barrier so the next pass sees its
+    /// results.
     pub fn end_pass(&mut self, name: &'static str) -> Result<()> {
         let index = self.pass_names.len() as u32 + 1;
         if index > self.max_passes {
             return Err(Error::internal("more passes than timestamp slots"));
         }
-        // SAFETY: recording state; query index within the pool.
+        if self.timestamps == Timestamps::EachPass {
+            self.write_timestamp(index);
+        }
+        self.pass_names.push(name);
+        self.barrier();
+        Ok(())
+    }
+
+    fn write_timestamp(&self, index: u32) {
+        // SAFETY: recording state; query index within the pool (`max_passes + 1` slots).
         unsafe {
             self.ctx.owner.device.cmd_write_timestamp(
                 self.command_buffer,
@@ -181,18 +208,20 @@ impl<'a> Recorder<'a> {
                 index,
             )
         };
-        self.pass_names.push(name);
-        self.barrier();
-        Ok(())
     }
 
-    /// Submits the frame, waits for it, and returns the GPU time of each pass.
+    /// Submits the frame, waits for it, and returns the GPU time of each pass (or of the
+    /// whole frame, [`Timestamps::FrameOnly`]).
     pub fn submit_and_wait(self) -> Result<Vec<PassTiming>> {
+        if self.timestamps == Timestamps::FrameOnly {
+            self.write_timestamp(1);
+        }
         let Recorder {
             ctx,
             mut submission,
             command_buffer,
             pass_names,
+            timestamps,
             ..
         } = self;
         let host_barrier = [vk::MemoryBarrier::default()
@@ -211,8 +240,15 @@ impl<'a> Recorder<'a> {
             )
         };
         submission.submit_and_wait()?;
-        let stamps = submission.timestamps(pass_names.len() as u32 + 1)?;
         let period = f64::from(ctx.info.timestamp_period_ns);
+        if timestamps == Timestamps::FrameOnly {
+            let stamps = submission.timestamps(2)?;
+            return Ok(vec![PassTiming {
+                name: WHOLE_FRAME,
+                nanoseconds: stamps[1].saturating_sub(stamps[0]) as f64 * period,
+            }]);
+        }
+        let stamps = submission.timestamps(pass_names.len() as u32 + 1)?;
         Ok(pass_names
             .iter()
             .enumerate()

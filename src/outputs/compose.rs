@@ -28,6 +28,8 @@ pub struct ImageRequest {
     /// when one frame could hold it (rounded up to a multiple of the raster tile, 8);
     /// `None`: only as the backend's frame limit demands. Tests use it.
     pub tile_side: Option<u32>,
+    /// Time every GPU pass ([`RenderOptions::time_passes`]; `--stats`, `--stats-json`).
+    pub time_passes: bool,
 }
 
 impl ImageRequest {
@@ -41,6 +43,7 @@ impl ImageRequest {
             transparent: false,
             keep_linear: false,
             tile_side: None,
+            time_passes: false,
         }
     }
 
@@ -74,6 +77,7 @@ impl ImageRequest {
             keep_visibility: self.needs_ids(),
             keep_geometry: self.needs_geometry(),
             region,
+            time_passes: self.time_passes,
             ..RenderOptions::new(self.width * self.ssaa, self.height * self.ssaa)
         }
     }

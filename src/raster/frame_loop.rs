@@ -19,7 +19,7 @@ use super::scene_data::SceneData;
 use super::stats::FrameStats;
 use crate::error::{Error, Result};
 use crate::frame::{Frame, RenderOptions, NO_DEPTH, NO_TRIANGLE};
-use crate::gpu::{GpuContext, KernelCache, PassTiming, Recorder};
+use crate::gpu::{GpuContext, KernelCache, PassTiming, Recorder, Timestamps};
 
 /// Timestamp slots: clear + vertex + setup + clip + 3 binning + raster + shade.
 const PASS_SLOTS: u32 = 9;
@@ -240,14 +240,21 @@ fn begin_chunk<'a>(
     p: &GpuFrameParams,
     view: &ChunkView<'_>,
     geometry_resident: bool,
+    options: &RenderOptions,
 ) -> Result<Recorder<'a>> {
     buffers.upload(p, data, view, geometry_resident)?;
+    let timestamps = if options.time_passes {
+        Timestamps::EachPass
+    } else {
+        Timestamps::FrameOnly
+    };
     Recorder::begin(
         ctx,
         kernels,
         &buffers.bindings(),
         &buffers.texel_views(),
         PASS_SLOTS,
+        timestamps,
     )
 }
 
@@ -286,7 +293,7 @@ fn run_attempt(
         // One chunk: the whole frame is one command buffer.
         let p = chunk_params(view);
         let resident = buffers.resident_geometry == Some(data.geometry_id());
-        let mut rec = begin_chunk(ctx, kernels, buffers, data, &p, view, resident)?;
+        let mut rec = begin_chunk(ctx, kernels, buffers, data, &p, view, resident, options)?;
         record_clear(&mut rec, buffers, true, plan, options)?;
         record_geometry(&mut rec, spec, &p, buffers)?;
         passes::shade::record(&mut rec, spec, plan.shade_tiles(&p, buffers))?;
@@ -298,7 +305,7 @@ fn run_attempt(
     let spec = spec.with(SPEC_CHUNKED, 1);
     for (k, view) in views.iter().enumerate() {
         let p = chunk_params(view);
-        let mut rec = begin_chunk(ctx, kernels, buffers, data, &p, view, false)?;
+        let mut rec = begin_chunk(ctx, kernels, buffers, data, &p, view, false, options)?;
         record_clear(&mut rec, buffers, k == 0, plan, options)?;
         record_geometry(&mut rec, spec, &p, buffers)?;
         add_timings(&mut attempt.timings, rec.submit_and_wait()?);
@@ -314,7 +321,7 @@ fn run_attempt(
     let flat = spec.get(SPEC_SHADING_MASK) & (1 << crate::scene::ShadingModel::Flat.index()) != 0;
     for view in views {
         let p = chunk_params(view);
-        let mut rec = begin_chunk(ctx, kernels, buffers, data, &p, view, false)?;
+        let mut rec = begin_chunk(ctx, kernels, buffers, data, &p, view, false, options)?;
         rec.fill(&buffers.counters, 0);
         rec.end_pass("clear")?;
         passes::vertex::record(&mut rec, spec, p.num_vertices)?;
