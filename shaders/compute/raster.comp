@@ -50,10 +50,11 @@ ivec3 local_edge(int a, int b, int64_t c, int origin_x, int origin_y) {
     return ivec3(a, b, int(q));
 }
 
-// The nearest (depth bits, triangle id) of each pixel of this invocation's column, and its
-// front / back coverage counts (COUNT_COVERAGE).
-uint best_depth[TILE_SIZE];
-uint best_id[TILE_SIZE];
+// The nearest key of each pixel of this invocation's column, depth bits in the high word and
+// triangle id in the low (the visibility buffer's layout, common.glsl): the smaller key is the
+// nearer triangle, and of two at the same depth the one with the smaller id, so one 64-bit
+// minimum per row keeps both; and its front / back coverage counts (COUNT_COVERAGE).
+uint64_t best_key[TILE_SIZE];
 uint front_hits[TILE_SIZE];
 uint back_hits[TILE_SIZE];
 
@@ -86,8 +87,7 @@ void main() {
         float origin_fy = float(tile_y0) + 0.5;
 
         [[unroll]] for (uint ly = 0u; ly < TILE_SIZE; ly++) {
-            best_depth[ly] = 0xFFFFFFFFu;
-            best_id[ly] = 0xFFFFFFFFu;
+            best_key[ly] = EMPTY_KEY;
             front_hits[ly] = 0u;
             back_hits[ly] = 0u;
             if (CHUNKED && column_in_image && ly < rows) {
@@ -95,9 +95,7 @@ void main() {
                 // buffer starts cleared to the empty key). A frame of one chunk starts from the
                 // empty key: its buffer is not cleared, and only tiles raster wrote are read.
                 uint pixel = (py0 + ly) * image_width + px;
-                uvec2 previous = unpackUint2x32(visibility[pixel]);
-                best_id[ly] = previous.x;
-                best_depth[ly] = previous.y;
+                best_key[ly] = visibility[pixel];
                 if (COUNT_COVERAGE) {
                     uvec2 hits = coverage[pixel];
                     front_hits[ly] = hits.x;
@@ -153,6 +151,7 @@ void main() {
                     int v1 = e12.x * lx + e12.z;
                     int v2 = e12.w * lx + e2.y;
                     uint id = uint(e2.z);
+                    uint64_t id_key = uint64_t(id);
                     bool front = (uint(e2.w) & RECORD_FRONT_FACING) != 0u;
                     [[unroll]] for (int ly = 0; ly < int(TILE_SIZE); ly++) {
                         // The three edge tests alone decide coverage (a pixel centre inside all
@@ -161,10 +160,8 @@ void main() {
                         bool covered = (v0 | v1 | v2) >= 0;
                         float depth = plane.x + plane.y * float(lx) + plane.z * float(ly);
                         uint depth_bits = floatBitsToUint(clamp(depth, 0.0, 1.0)) & 0x7FFFFFFFu;
-                        bool nearer = covered
-                            && (depth_bits < best_depth[ly] || (depth_bits == best_depth[ly] && id < best_id[ly]));
-                        best_depth[ly] = nearer ? depth_bits : best_depth[ly];
-                        best_id[ly] = nearer ? id : best_id[ly];
+                        uint64_t key = (uint64_t(depth_bits) << 32) | id_key;
+                        best_key[ly] = min(best_key[ly], covered ? key : EMPTY_KEY);
                         if (COUNT_COVERAGE) {
                             front_hits[ly] += (covered && front) ? 1u : 0u;
                             back_hits[ly] += (covered && !front) ? 1u : 0u;
@@ -180,7 +177,7 @@ void main() {
         if (!CHUNKED) {
             uint covered = 0u;
             [[unroll]] for (uint ly = 0u; ly < TILE_SIZE; ly++) {
-                covered += (column_in_image && ly < rows && best_depth[ly] != 0xFFFFFFFFu) ? 1u : 0u;
+                covered += (column_in_image && ly < rows && best_key[ly] != EMPTY_KEY) ? 1u : 0u;
             }
             uint tile_covered = subgroupAdd(covered);
             if (subgroupElect() && tile_covered != 0u) {
@@ -190,7 +187,7 @@ void main() {
         [[unroll]] for (uint ly = 0u; ly < TILE_SIZE; ly++) {
             if (column_in_image && ly < rows) {
                 uint pixel = (py0 + ly) * image_width + px;
-                visibility[pixel] = packUint2x32(uvec2(best_id[ly], best_depth[ly]));
+                visibility[pixel] = best_key[ly];
                 if (COUNT_COVERAGE) {
                     coverage[pixel] = uvec2(front_hits[ly], back_hits[ly]);
                 }
