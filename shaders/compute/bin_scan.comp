@@ -54,7 +54,7 @@ void main() {
         write_dispatch(0u, (running_active + RASTER_TILES_PER_GROUP - 1u) / RASTER_TILES_PER_GROUP);
         write_dispatch(SHADE_DISPATCH_WORD, running_active);
         raster_dispatch[ACTIVE_TILE_COUNT_WORD] = running_active;
-        raster_dispatch[DISPATCH_WORDS - 1u] = 0u;
+        raster_dispatch[SHADE_DISPATCH_WORD + 3u] = 0u;
     }
     barrier();
     uint running = partial[lid];

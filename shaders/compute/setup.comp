@@ -107,6 +107,11 @@ void main() {
         uint slot = atomicAdd(counters[reason], 1u);
         if (reason == COUNTER_CLIPPED) {
             clip_list[slot] = tri;
+            // One clip workgroup for every LINEAR_GROUP_SIZE listed triangles (they stride
+            // over the list past CLIP_MAX_GROUPS).
+            if (slot % LINEAR_GROUP_SIZE == 0u && slot < CLIP_MAX_GROUPS * LINEAR_GROUP_SIZE) {
+                atomicAdd(raster_dispatch[CLIP_DISPATCH_WORD], 1u);
+            }
         }
     }
 }

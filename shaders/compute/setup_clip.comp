@@ -2,8 +2,9 @@
 // Clipping: the triangles setup.comp listed as crossing a plane of the clip volume (near,
 // far, or the guard band |x|, |y| <= GUARD_BAND w), cut by Sutherland–Hodgman against the
 // six planes; the pieces (a fan of the clipped polygon) are set up after the original
-// triangles, up to the piece capacity. A fixed grid of CLIP_GROUPS workgroups strides over
-// the list, so a frame with nothing to clip pays only their launch. Each piece is counted in
+// triangles, up to the piece capacity. An indirect dispatch of one workgroup for every
+// LINEAR_GROUP_SIZE listed triangles (setup counts them, up to CLIP_MAX_GROUPS, which stride
+// over a longer list), so a frame with nothing to clip launches none. Each piece is counted in
 // the tiles it overlaps, as setup counts the triangles.
 // Built twice (build.rs): plain, and with CLIP_F64 for devices with shaderFloat64, where the
 // clip coordinates are recomputed, clipped, projected and snapped in f64: clip coordinates
@@ -89,7 +90,7 @@ void clip_and_emit(uint tri) {
 
 void main() {
     uint listed = counters[COUNTER_CLIPPED];
-    uint stride = CLIP_GROUPS * LINEAR_GROUP_SIZE;
+    uint stride = gl_NumWorkGroups.x * LINEAR_GROUP_SIZE;
     for (uint k = gl_GlobalInvocationID.x; k < listed; k += stride) {
         clip_and_emit(clip_list[k]);
     }

@@ -104,6 +104,22 @@ impl<'a> Recorder<'a> {
         self.barrier();
     }
 
+    /// Writes `words` into `buffer` at byte `offset` (a small inline update, followed by a
+    /// barrier).
+    pub fn update(&mut self, buffer: &Buffer, offset: u64, words: &[u32]) {
+        // SAFETY: recording state; buffer live and created with TRANSFER_DST; the update is
+        // within the buffer (the caller's contract) and a multiple of 4 bytes.
+        unsafe {
+            self.ctx.owner.device.cmd_update_buffer(
+                self.command_buffer,
+                buffer.buffer,
+                offset,
+                bytemuck::cast_slice(words),
+            )
+        };
+        self.barrier();
+    }
+
     /// Dispatches `groups` workgroups of `kernel` specialised with `spec`.
     pub fn dispatch<K: Kernel>(
         &mut self,

@@ -8,22 +8,30 @@
 pub const TILE_SIZE: u32 = 8;
 /// Invocations per workgroup of the one-dimensional kernels (vertex, setup, binning).
 pub const LINEAR_GROUP_SIZE: u32 = 64;
-/// Workgroups of the clipping kernel, which stride over the list of triangles to clip.
-pub const CLIP_GROUPS: u32 = 32;
+/// Most workgroups of the clipping kernel, which stride over the list of triangles to
+/// clip: setup adds one to the clip pass's indirect dispatch (`CLIP_DISPATCH_WORD`) for
+/// every `LINEAR_GROUP_SIZE` triangles it lists, up to this many, so a frame with nothing
+/// to clip launches none.
+pub const CLIP_MAX_GROUPS: u32 = 256;
 /// Active tiles one raster workgroup rasterizes one after another: what a workgroup reads
 /// alike (its frame parameters from the uniform block, which llvmpipe reads as a gather per
 /// lane) and the cost of starting it are paid once for that many tiles.
 pub const RASTER_TILES_PER_GROUP: u32 = 8;
-/// Words of bin_scan's indirect-dispatch buffer: raster's workgroup counts (x, y, z), the
+/// Words of the indirect-dispatch buffer: bin_scan's raster workgroup counts (x, y, z), the
 /// number of active tiles (`ACTIVE_TILE_COUNT_WORD`), then shade's (x, y, z, one tile each,
-/// from `SHADE_DISPATCH_WORD`) and a word of padding.
-pub const DISPATCH_WORDS: u32 = 8;
+/// from `SHADE_DISPATCH_WORD`) and a word of padding; then the clip pass's (x, y, z, from
+/// `CLIP_DISPATCH_WORD`: the clear pass sets (0, 1, 1), setup counts x up) and padding.
+pub const DISPATCH_WORDS: u32 = 12;
 /// Word of that buffer holding the number of active tiles.
 pub const ACTIVE_TILE_COUNT_WORD: u32 = 3;
 /// First word of shade's dispatch arguments in that buffer.
 pub const SHADE_DISPATCH_WORD: u32 = 4;
 /// Byte offset of shade's dispatch arguments in that buffer.
 pub const SHADE_DISPATCH_OFFSET: u64 = 4 * SHADE_DISPATCH_WORD as u64;
+/// First word of the clip pass's dispatch arguments in that buffer.
+pub const CLIP_DISPATCH_WORD: u32 = 8;
+/// Byte offset of the clip pass's dispatch arguments in that buffer.
+pub const CLIP_DISPATCH_OFFSET: u64 = 4 * CLIP_DISPATCH_WORD as u64;
 /// bin_scan lists each active tile as `column | row << ACTIVE_TILE_ROW_SHIFT` (a tile's
 /// column and row are below 2^16 on images up to 16384 pixels on a side), so that raster
 /// and shade need no division (a per-lane loop of scalar divides on a CPU device).
@@ -197,7 +205,8 @@ pub const GLSL_DEFINES: &[(&str, u32)] = &[
     ("ACTIVE_TILE_COUNT_WORD", ACTIVE_TILE_COUNT_WORD),
     ("SHADE_DISPATCH_WORD", SHADE_DISPATCH_WORD),
     ("ACTIVE_TILE_ROW_SHIFT", ACTIVE_TILE_ROW_SHIFT),
-    ("CLIP_GROUPS", CLIP_GROUPS),
+    ("CLIP_MAX_GROUPS", CLIP_MAX_GROUPS),
+    ("CLIP_DISPATCH_WORD", CLIP_DISPATCH_WORD),
     ("SUBPIXEL_BITS", SUBPIXEL_BITS),
     ("GUARD_BAND", GUARD_BAND),
     ("MAX_UNIFORM_LIGHTS", MAX_UNIFORM_LIGHTS),

@@ -122,7 +122,7 @@ fn record_geometry(
 ) -> Result<()> {
     passes::vertex::record(rec, spec, p.num_vertices)?;
     passes::setup::record(rec, spec, p.num_triangles)?;
-    passes::setup::record_clip(rec, spec)?;
+    passes::setup::record_clip(rec, spec, &buffers.raster_dispatch)?;
     passes::binning::record(rec, spec, p.num_triangles.saturating_add(p.piece_capacity))?;
     passes::raster::record(rec, spec, &buffers.raster_dispatch)
 }
@@ -185,6 +185,8 @@ fn record_clear(
 ) -> Result<()> {
     rec.fill(&buffers.counters, 0);
     rec.fill(&buffers.tile_counts, 0);
+    // No clip workgroups until setup lists a triangle.
+    rec.update(&buffers.raster_dispatch, CLIP_DISPATCH_OFFSET, &[0, 1, 1]);
     if first {
         if plan.clear_visibility {
             rec.fill(&buffers.visibility, u32::MAX);

@@ -1,12 +1,13 @@
 //! Triangle setup (shaders/compute/setup.comp): one invocation per triangle; triangles
 //! crossing a clip plane are listed for the clip pass (shaders/compute/setup_clip.comp),
-//! whose fixed grid of workgroups appends their pieces after the originals, up to the piece
-//! capacity.
+//! dispatched indirectly with the workgroup count setup wrote, appends their pieces after
+//! the originals, up to the piece capacity.
 
 use super::linear_groups;
 use crate::error::Result;
 use crate::gpu::Recorder;
-use crate::raster::constants::CLIP_GROUPS;
+use crate::gpu::Buffer;
+use crate::raster::constants::CLIP_DISPATCH_OFFSET;
 use crate::raster::{KernelId, SpecValues};
 
 pub fn record(rec: &mut Recorder<'_>, spec: SpecValues, num_triangles: u32) -> Result<()> {
@@ -14,7 +15,8 @@ pub fn record(rec: &mut Recorder<'_>, spec: SpecValues, num_triangles: u32) -> R
     rec.end_pass("setup")
 }
 
-pub fn record_clip(rec: &mut Recorder<'_>, spec: SpecValues) -> Result<()> {
-    rec.dispatch(KernelId::SetupClip, spec, [CLIP_GROUPS, 1, 1])?;
+/// `dispatch_args`: the buffer whose `CLIP_DISPATCH_OFFSET` setup counted the workgroups in.
+pub fn record_clip(rec: &mut Recorder<'_>, spec: SpecValues, dispatch_args: &Buffer) -> Result<()> {
+    rec.dispatch_indirect(KernelId::SetupClip, spec, dispatch_args, CLIP_DISPATCH_OFFSET)?;
     rec.end_pass("clip")
 }
