@@ -1,7 +1,9 @@
 #version 460
-// Binning, step 2: one workgroup; exclusive prefix sum of the tile counts into tile offsets
-// (and the scatter cursors), total list length into the counters; the list of non-empty
-// tiles, in tile order, and the indirect-dispatch arguments of the raster pass.
+// Binning, step 2: one workgroup; exclusive prefix sum of the tile counts into the offsets of
+// the non-empty tiles' lists (bin_scatter advances each to its list's end, so raster finds a
+// list at end - count), total list length into the counters; the list of non-empty tiles, in
+// tile order, and the indirect-dispatch arguments of raster and shade. (Only listed tiles'
+// offsets are written: nothing reads an empty tile's.)
 #extension GL_GOOGLE_include_directive : require
 #include "common.glsl"
 
@@ -31,7 +33,7 @@ void main() {
     uint sum = 0u;
     uint touched = 0u;
     for (uint t = begin; t < end; t++) {
-        uint c = tile_counts[t];
+        uint c = texelFetch(tile_count_texels, int(t)).x;
         sum += c;
         touched += (c != 0u) ? 1u : 0u;
     }
@@ -63,13 +65,13 @@ void main() {
     uint tile_x = begin % params.tiles_x;
     uint tile_y = begin / params.tiles_x;
     for (uint t = begin; t < end; t++) {
-        tile_offsets[t] = running;
-        tile_cursors[t] = running;
-        uint c = tile_counts[t];
-        running += c;
+        uint c = texelFetch(tile_count_texels, int(t)).x;
         if (c != 0u) {
+            // Only listed tiles are read: bin_scatter moves this offset to the list's end.
+            tile_offsets[t] = running;
             active_tiles[active_slot++] = tile_x | (tile_y << ACTIVE_TILE_ROW_SHIFT);
         }
+        running += c;
         tile_x++;
         if (tile_x == params.tiles_x) {
             tile_x = 0u;

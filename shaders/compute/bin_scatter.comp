@@ -1,7 +1,8 @@
 #version 460
 // Binning, step 3: one invocation per triangle record; writes the record index into the list
-// of every tile it overlaps. Order within a list does not matter: raster keeps the minimum
-// (depth, triangle id) key.
+// of every tile it overlaps, at the tile's offset, which it advances (bin_scan set it to the
+// list's start; raster reads end - count). Order within a list does not matter: raster keeps
+// the minimum (depth, triangle id) key.
 #extension GL_GOOGLE_include_directive : require
 #include "common.glsl"
 #include "binning.glsl"
@@ -23,7 +24,7 @@ void main() {
     for (int ty = tiles.y; ty <= tiles.w; ty++) {
         for (int tx = tiles.x; tx <= tiles.z; tx++) {
             if (tile_overlaps(rec, uint(tx), uint(ty))) {
-                uint slot = atomicAdd(tile_cursors[uint(ty) * tiles_x + uint(tx)], 1u);
+                uint slot = atomicAdd(tile_offsets[uint(ty) * tiles_x + uint(tx)], 1u);
                 if (slot < list_capacity) {
                     tile_lists[slot] = r;
                 }

@@ -163,7 +163,6 @@ layout(std430, binding = BINDING_FLAT_COLORS) buffer FlatColorBuf { vec4 flat_co
 layout(std430, binding = BINDING_COUNTERS) buffer CounterBuf { uint counters[]; };
 layout(std430, binding = BINDING_TILE_COUNTS) buffer TileCountBuf { uint tile_counts[]; };
 layout(std430, binding = BINDING_TILE_OFFSETS) buffer TileOffsetBuf { uint tile_offsets[]; };
-layout(std430, binding = BINDING_TILE_CURSORS) buffer TileCursorBuf { uint tile_cursors[]; };
 layout(std430, binding = BINDING_TILE_LISTS) buffer TileListBuf { uint tile_lists[]; };
 layout(std430, binding = BINDING_VISIBILITY) buffer VisibilityBuf { uint64_t visibility[]; };
 layout(std430, binding = BINDING_RGBA8) buffer Rgba8Buf { uint rgba8[]; };

@@ -104,8 +104,9 @@ void main() {
             }
         }
 
-        uint offset = texelFetch(tile_offset_texels, int(tile)).x;
+        // bin_scatter moved the tile's offset to the end of its list.
         uint count = texelFetch(tile_count_texels, int(tile)).x;
+        uint offset = texelFetch(tile_offset_texels, int(tile)).x - count;
         count = (offset < list_capacity) ? min(count, list_capacity - offset) : 0u;
 
         // The columns of this subgroup, for the ballot; its width (a subgroup may be wider than

@@ -147,7 +147,6 @@ pub(super) struct FrameBuffers {
     pub counters: Buffer,
     pub tile_counts: Buffer,
     pub tile_offsets: Buffer,
-    pub tile_cursors: Buffer,
     pub tile_lists: Buffer,
     pub visibility: Buffer,
     pub rgba8: Buffer,
@@ -252,7 +251,6 @@ impl FrameBuffers {
             )?,
             tile_counts: device_only("the tile counts", bytes(tiles, 4))?,
             tile_offsets: device_only("the tile offsets", bytes(tiles, 4))?,
-            tile_cursors: device_only("the tile cursors", bytes(tiles, 4))?,
             tile_lists: device_only("the tile lists", bytes(u64::from(p.list_capacity), 4))?,
             visibility: Buffer::checked(
                 ctx,
@@ -328,7 +326,6 @@ impl FrameBuffers {
         all[BINDING_COUNTERS as usize] = &self.counters;
         all[BINDING_TILE_COUNTS as usize] = &self.tile_counts;
         all[BINDING_TILE_OFFSETS as usize] = &self.tile_offsets;
-        all[BINDING_TILE_CURSORS as usize] = &self.tile_cursors;
         all[BINDING_TILE_LISTS as usize] = &self.tile_lists;
         all[BINDING_VISIBILITY as usize] = &self.visibility;
         all[BINDING_RGBA8 as usize] = &self.rgba8;

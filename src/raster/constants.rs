@@ -86,60 +86,59 @@ pub const BINDING_FLAT_COLORS: u32 = 9;
 pub const BINDING_COUNTERS: u32 = 10;
 pub const BINDING_TILE_COUNTS: u32 = 11;
 pub const BINDING_TILE_OFFSETS: u32 = 12;
-pub const BINDING_TILE_CURSORS: u32 = 13;
-pub const BINDING_TILE_LISTS: u32 = 14;
-pub const BINDING_VISIBILITY: u32 = 15;
-pub const BINDING_RGBA8: u32 = 16;
-pub const BINDING_LINEAR: u32 = 17;
-pub const BINDING_COVERAGE: u32 = 18;
-pub const BINDING_ACTIVE_TILES: u32 = 19;
-pub const BINDING_RASTER_DISPATCH: u32 = 20;
+pub const BINDING_TILE_LISTS: u32 = 13;
+pub const BINDING_VISIBILITY: u32 = 14;
+pub const BINDING_RGBA8: u32 = 15;
+pub const BINDING_LINEAR: u32 = 16;
+pub const BINDING_COVERAGE: u32 = 17;
+pub const BINDING_ACTIVE_TILES: u32 = 18;
+pub const BINDING_RASTER_DISPATCH: u32 = 19;
 /// Triangles setup found crossing a clip plane, for setup_clip.
-pub const BINDING_CLIP_LIST: u32 = 21;
+pub const BINDING_CLIP_LIST: u32 = 20;
 /// Per-vertex texture coordinates (`vec2` a vertex) when some textured or checker
 /// material is on a mesh with UVs, otherwise a placeholder.
-pub const BINDING_UVS: u32 = 22;
+pub const BINDING_UVS: u32 = 21;
 /// The colour maps (`SPEC_TEXTURED`, `SPEC_CHECKER`): `SURFACE_TEXELS_PER_MATERIAL`
 /// `uvec4`s a material (docs/ARCHITECTURE.md), then the textures' RGBA8 texels, one `u32`
 /// each; otherwise a placeholder.
-pub const BINDING_SURFACES: u32 = 23;
+pub const BINDING_SURFACES: u32 = 22;
 /// Per-pixel geometry outputs (`SPEC_KEEP_GEOMETRY`): one `vec4` a pixel, xyz the
 /// world-space shading normal, w the view depth; otherwise a 16-byte placeholder.
-pub const BINDING_GEOMETRY: u32 = 24;
+pub const BINDING_GEOMETRY: u32 = 23;
 /// Bindings of the compute kernels.
-pub const BINDING_COUNT: u32 = 25;
+pub const BINDING_COUNT: u32 = 24;
 
 /// Uniform-texel-buffer views (src/gpu/texel.rs) of storage bindings, after them: the
 /// per-item inputs kernels read at per-lane addresses (`shaders/compute/common.glsl`).
-pub const TEXEL_VERTICES_OUT: u32 = 25;
-pub const TEXEL_RECORDS: u32 = 26;
-pub const TEXEL_INDICES: u32 = 27;
-pub const TEXEL_TILE_LISTS: u32 = 28;
-pub const TEXEL_VISIBILITY: u32 = 29;
-pub const TEXEL_VERTICES_IN: u32 = 30;
-pub const TEXEL_MATERIALS: u32 = 31;
-pub const TEXEL_INSTANCES: u32 = 32;
-pub const TEXEL_FLAT_COLORS: u32 = 33;
-pub const TEXEL_VERTEX_COLORS: u32 = 34;
+pub const TEXEL_VERTICES_OUT: u32 = 24;
+pub const TEXEL_RECORDS: u32 = 25;
+pub const TEXEL_INDICES: u32 = 26;
+pub const TEXEL_TILE_LISTS: u32 = 27;
+pub const TEXEL_VISIBILITY: u32 = 28;
+pub const TEXEL_VERTICES_IN: u32 = 29;
+pub const TEXEL_MATERIALS: u32 = 30;
+pub const TEXEL_INSTANCES: u32 = 31;
+pub const TEXEL_FLAT_COLORS: u32 = 32;
+pub const TEXEL_VERTEX_COLORS: u32 = 33;
 /// `BINDING_UVS` as `rg32f`.
-pub const TEXEL_UVS: u32 = 35;
+pub const TEXEL_UVS: u32 = 34;
 /// The material table at the start of `BINDING_SURFACES`, as `rgba32ui`.
-pub const TEXEL_SURFACE_TABLE: u32 = 36;
+pub const TEXEL_SURFACE_TABLE: u32 = 35;
 /// `BINDING_SURFACES` as `r32ui`: the texels (a texture's offset counts these).
-pub const TEXEL_TEXTURE_TEXELS: u32 = 37;
+pub const TEXEL_TEXTURE_TEXELS: u32 = 36;
 /// The polygons of the chunk's triangles (`shaders/compute/common.glsl`, `load_polygon`):
 /// two words per triangle — the start of its polygon's corners after those pairs and its
 /// corner count, 0 for a triangle that is no part of a flat or scanline polygon of more
 /// than three corners — then the corner lists (vertex indices), when
 /// `SPEC_POLYGON_FLAT` or `SPEC_SCANLINE`; otherwise a 16-byte placeholder.
-pub const TEXEL_POLYGONS: u32 = 38;
+pub const TEXEL_POLYGONS: u32 = 37;
 /// The binning results raster and shade read once per workgroup, at an address every lane
 /// shares (on llvmpipe a storage-buffer load is a loop over the lanes even then): the
 /// active tiles, the tile counts and offsets, and `BINDING_RASTER_DISPATCH`.
-pub const TEXEL_ACTIVE_TILES: u32 = 39;
-pub const TEXEL_TILE_COUNTS: u32 = 40;
-pub const TEXEL_TILE_OFFSETS: u32 = 41;
-pub const TEXEL_RASTER_DISPATCH: u32 = 42;
+pub const TEXEL_ACTIVE_TILES: u32 = 38;
+pub const TEXEL_TILE_COUNTS: u32 = 39;
+pub const TEXEL_TILE_OFFSETS: u32 = 40;
+pub const TEXEL_RASTER_DISPATCH: u32 = 41;
 /// Number of texel-view bindings (numbered from `BINDING_COUNT`).
 pub const TEXEL_BINDING_COUNT: u32 = 18;
 /// Bindings of the graphics shaders: the scene inputs only.
@@ -240,7 +239,6 @@ pub const GLSL_LAYOUT_IDS: &[(&str, u32)] = &[
     ("BINDING_COUNTERS", BINDING_COUNTERS),
     ("BINDING_TILE_COUNTS", BINDING_TILE_COUNTS),
     ("BINDING_TILE_OFFSETS", BINDING_TILE_OFFSETS),
-    ("BINDING_TILE_CURSORS", BINDING_TILE_CURSORS),
     ("BINDING_TILE_LISTS", BINDING_TILE_LISTS),
     ("BINDING_VISIBILITY", BINDING_VISIBILITY),
     ("BINDING_RGBA8", BINDING_RGBA8),
