@@ -206,7 +206,10 @@ impl Backend for VkGraphicsBackend {
                     (String::from("draw"), draw),
                     (String::from("readback_copy"), copy),
                 ],
-                None => vec![(String::from(crate::gpu::WHOLE_FRAME), stats.frame_nanoseconds)],
+                None => vec![(
+                    String::from(crate::gpu::WHOLE_FRAME),
+                    stats.frame_nanoseconds,
+                )],
             },
             wall_seconds: stats.wall_seconds,
             gpu_buffer_bytes: None,

@@ -233,18 +233,14 @@ impl Attempt {
     }
 }
 
-/// Uploads one chunk's parameters, vertices and indices and starts its command buffer.
+/// Starts a chunk's command buffer (its parameters and geometry uploaded), with a timestamp
+/// after every pass when `options` asks for pass times.
 fn begin_chunk<'a>(
     ctx: &'a GpuContext,
     kernels: &'a mut KernelCache,
     buffers: &FrameBuffers,
-    data: &SceneData,
-    p: &GpuFrameParams,
-    view: &ChunkView<'_>,
-    geometry_resident: bool,
     options: &RenderOptions,
 ) -> Result<Recorder<'a>> {
-    buffers.upload(p, data, view, geometry_resident)?;
     let timestamps = if options.time_passes {
         Timestamps::EachPass
     } else {
@@ -295,7 +291,8 @@ fn run_attempt(
         // One chunk: the whole frame is one command buffer.
         let p = chunk_params(view);
         let resident = buffers.resident_geometry == Some(data.geometry_id());
-        let mut rec = begin_chunk(ctx, kernels, buffers, data, &p, view, resident, options)?;
+        buffers.upload(&p, data, view, resident)?;
+        let mut rec = begin_chunk(ctx, kernels, buffers, options)?;
         record_clear(&mut rec, buffers, true, plan, options)?;
         record_geometry(&mut rec, spec, &p, buffers)?;
         passes::shade::record(&mut rec, spec, plan.shade_tiles(&p, buffers))?;
@@ -307,7 +304,8 @@ fn run_attempt(
     let spec = spec.with(SPEC_CHUNKED, 1);
     for (k, view) in views.iter().enumerate() {
         let p = chunk_params(view);
-        let mut rec = begin_chunk(ctx, kernels, buffers, data, &p, view, false, options)?;
+        buffers.upload(&p, data, view, false)?;
+        let mut rec = begin_chunk(ctx, kernels, buffers, options)?;
         record_clear(&mut rec, buffers, k == 0, plan, options)?;
         record_geometry(&mut rec, spec, &p, buffers)?;
         add_timings(&mut attempt.timings, rec.submit_and_wait()?);
@@ -323,7 +321,8 @@ fn run_attempt(
     let flat = spec.get(SPEC_SHADING_MASK) & (1 << crate::scene::ShadingModel::Flat.index()) != 0;
     for view in views {
         let p = chunk_params(view);
-        let mut rec = begin_chunk(ctx, kernels, buffers, data, &p, view, false, options)?;
+        buffers.upload(&p, data, view, false)?;
+        let mut rec = begin_chunk(ctx, kernels, buffers, options)?;
         rec.fill(&buffers.counters, 0);
         rec.end_pass("clear")?;
         passes::vertex::record(&mut rec, spec, p.num_vertices)?;

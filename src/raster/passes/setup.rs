@@ -5,8 +5,8 @@
 
 use super::linear_groups;
 use crate::error::Result;
-use crate::gpu::Recorder;
 use crate::gpu::Buffer;
+use crate::gpu::Recorder;
 use crate::raster::constants::CLIP_DISPATCH_OFFSET;
 use crate::raster::{KernelId, SpecValues};
 
@@ -17,6 +17,11 @@ pub fn record(rec: &mut Recorder<'_>, spec: SpecValues, num_triangles: u32) -> R
 
 /// `dispatch_args`: the buffer whose `CLIP_DISPATCH_OFFSET` setup counted the workgroups in.
 pub fn record_clip(rec: &mut Recorder<'_>, spec: SpecValues, dispatch_args: &Buffer) -> Result<()> {
-    rec.dispatch_indirect(KernelId::SetupClip, spec, dispatch_args, CLIP_DISPATCH_OFFSET)?;
+    rec.dispatch_indirect(
+        KernelId::SetupClip,
+        spec,
+        dispatch_args,
+        CLIP_DISPATCH_OFFSET,
+    )?;
     rec.end_pass("clip")
 }
