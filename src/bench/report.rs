@@ -512,8 +512,10 @@ pub fn table(report: &Report) -> String {
     }
     let _ = writeln!(
         out,
-        "gpu ms: median GPU time (sum of the passes' timestamps) of the compute rasterizer; \
-         vkgfx: the Vulkan graphics-pipeline baseline; ratio = compute / vkgfx. Errors are \
+        "gpu ms: median GPU time of the compute rasterizer's frame (timestamps at its start \
+         and end; the per-pass columns come from extra frames with a timestamp after every \
+         pass, which on lavapipe cost ~0.1 ms each); vkgfx: the Vulkan graphics-pipeline \
+         baseline, timed the same way; ratio = compute / vkgfx. Errors are \
          RMSE in 8-bit levels: model = compute vs analytic truth, impl = compute vs f64 \
          reference, vkgfx err = baseline vs f64 reference."
     );
