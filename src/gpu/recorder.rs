@@ -89,7 +89,8 @@ impl<'a> Recorder<'a> {
         })
     }
 
-    /// Fills a whole buffer with a 32-bit value (followed by a barrier).
+    /// Fills a whole buffer with a 32-bit value; the pass's `end_pass` barrier makes it
+    /// visible to later passes (transfers of one pass write different buffers).
     pub fn fill(&mut self, buffer: &Buffer, value: u32) {
         // SAFETY: recording state; buffer live and created with TRANSFER_DST.
         unsafe {
@@ -101,11 +102,10 @@ impl<'a> Recorder<'a> {
                 value,
             )
         };
-        self.barrier();
     }
 
-    /// Writes `words` into `buffer` at byte `offset` (a small inline update, followed by a
-    /// barrier).
+    /// Writes `words` into `buffer` at byte `offset` (a small inline update; visible to later
+    /// passes after the pass's `end_pass` barrier).
     pub fn update(&mut self, buffer: &Buffer, offset: u64, words: &[u32]) {
         // SAFETY: recording state; buffer live and created with TRANSFER_DST; the update is
         // within the buffer (the caller's contract) and a multiple of 4 bytes.
@@ -117,7 +117,6 @@ impl<'a> Recorder<'a> {
                 bytemuck::cast_slice(words),
             )
         };
-        self.barrier();
     }
 
     /// Dispatches `groups` workgroups of `kernel` specialised with `spec`.
@@ -211,6 +210,21 @@ impl<'a> Recorder<'a> {
         }
         self.pass_names.push(name);
         self.barrier();
+        Ok(())
+    }
+
+    /// Ends a pass whose writes the next pass neither reads nor writes: a timestamp (per-pass
+    /// timing) but no barrier; the barrier that ends the next pass covers both. (On
+    /// lavapipe a barrier costs tens of microseconds, a noticeable part of a small frame.)
+    pub fn end_pass_unordered(&mut self, name: &'static str) -> Result<()> {
+        let index = self.pass_names.len() as u32 + 1;
+        if index > self.max_passes {
+            return Err(Error::internal("more passes than timestamp slots"));
+        }
+        if self.timestamps == Timestamps::EachPass {
+            self.write_timestamp(index);
+        }
+        self.pass_names.push(name);
         Ok(())
     }
 

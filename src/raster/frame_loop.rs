@@ -175,7 +175,8 @@ fn packed_background(p: &GpuFrameParams) -> u32 {
 
 /// Clears the per-frame buffers; for the first chunk also the visibility (when the plan
 /// needs it) and the coverage counts. (The image outside the tiles shade visits is never
-/// written on the GPU: `read_frame` fills it with the background.)
+/// written on the GPU: `read_frame` fills it with the background.) The vertex pass that
+/// follows touches none of them, so the barrier after it orders both.
 fn record_clear(
     rec: &mut Recorder<'_>,
     buffers: &FrameBuffers,
@@ -195,7 +196,7 @@ fn record_clear(
             rec.fill(&buffers.coverage, 0);
         }
     }
-    rec.end_pass("clear")
+    rec.end_pass_unordered("clear")
 }
 
 /// What the submissions of one attempt at a frame found.
@@ -324,7 +325,7 @@ fn run_attempt(
         buffers.upload(&p, data, view, false)?;
         let mut rec = begin_chunk(ctx, kernels, buffers, options)?;
         rec.fill(&buffers.counters, 0);
-        rec.end_pass("clear")?;
+        rec.end_pass_unordered("clear")?; // the vertex pass does not touch the counters
         passes::vertex::record(&mut rec, spec, p.num_vertices)?;
         if flat {
             // The flat colours again, without the records and counts raster already used.
