@@ -201,14 +201,7 @@ impl<'a> Recorder<'a> {
     /// Ends a pass: timestamp (per-pass timing), then a barrier so the next pass sees its
     /// results.
     pub fn end_pass(&mut self, name: &'static str) -> Result<()> {
-        let index = self.pass_names.len() as u32 + 1;
-        if index > self.max_passes {
-            return Err(Error::internal("more passes than timestamp slots"));
-        }
-        if self.timestamps == Timestamps::EachPass {
-            self.write_timestamp(index);
-        }
-        self.pass_names.push(name);
+        self.end_pass_unordered(name)?;
         self.barrier();
         Ok(())
     }
