@@ -26,7 +26,8 @@ void write_dispatch(uint at, uint groups) {
 
 void main() {
     uint lid = gl_LocalInvocationIndex;
-    uint tile_total = params.tiles_x * params.tiles_y;
+    uint tiles_x = params.tiles_x;   // read once: a uniform-block read is a gather on llvmpipe
+    uint tile_total = tiles_x * params.tiles_y;
     uint per_thread = (tile_total + SCAN_GROUP_SIZE - 1u) / SCAN_GROUP_SIZE;
     uint begin = min(lid * per_thread, tile_total);
     uint end = min(begin + per_thread, tile_total);
@@ -62,8 +63,8 @@ void main() {
     uint running = partial[lid];
     uint active_slot = partial_active[lid];
     // The active list holds tile coordinates (src/raster/constants.rs, ACTIVE_TILE_ROW_SHIFT).
-    uint tile_x = begin % params.tiles_x;
-    uint tile_y = begin / params.tiles_x;
+    uint tile_x = begin % tiles_x;
+    uint tile_y = begin / tiles_x;
     for (uint t = begin; t < end; t++) {
         uint c = texelFetch(tile_count_texels, int(t)).x;
         if (c != 0u) {
@@ -73,7 +74,7 @@ void main() {
         }
         running += c;
         tile_x++;
-        if (tile_x == params.tiles_x) {
+        if (tile_x == tiles_x) {
             tile_x = 0u;
             tile_y++;
         }

@@ -62,6 +62,18 @@ pub struct GraphicsDraw<'a> {
     pub time_passes: bool,
 }
 
+impl GraphicsDraw<'_> {
+    /// Timestamps the draw writes: at the start, between the draw and the copies when
+    /// `time_passes`, at the end.
+    fn timestamps_written(&self) -> u32 {
+        if self.time_passes {
+            TIMESTAMPS
+        } else {
+            2
+        }
+    }
+}
+
 /// What one draw produced.
 pub struct GraphicsImages {
     /// `width × height × 4` bytes, row 0 at the top.
@@ -573,7 +585,7 @@ impl GraphicsEngine {
                 vertex_count,
             );
             frame.submit_and_wait()?;
-            frame.timestamps(if draw.time_passes { TIMESTAMPS } else { 2 })?
+            frame.timestamps(draw.timestamps_written())?
         };
         let period = f64::from(ctx.info.timestamp_period_ns);
         let pixels = draw.width as usize * draw.height as usize;
@@ -743,7 +755,7 @@ fn record_draw(
             &[],
             &[],
         );
-        let last = if draw.time_passes { 2 } else { 1 };
+        let last = draw.timestamps_written() - 1;
         device.cmd_write_timestamp(cb, vk::PipelineStageFlags::BOTTOM_OF_PIPE, query_pool, last);
     }
 }

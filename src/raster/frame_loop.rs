@@ -21,7 +21,8 @@ use crate::error::{Error, Result};
 use crate::frame::{Frame, RenderOptions, NO_DEPTH, NO_TRIANGLE};
 use crate::gpu::{GpuContext, KernelCache, PassTiming, Recorder, Timestamps};
 
-/// Timestamp slots: clear + vertex + setup + clip + 3 binning + raster + shade.
+/// Timestamp slots: the frame's first, then one after each of clear, vertex, setup, clip,
+/// bin_scan, bin_scatter, raster and shade.
 const PASS_SLOTS: u32 = 9;
 /// At most this many re-runs after growing an overflowing buffer.
 const MAX_RETRIES: u32 = 4;
