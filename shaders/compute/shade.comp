@@ -131,8 +131,11 @@ void main() {
                 intensity = (bary.x * v0.gouraud.xyz + bary.y * v1.gouraud.xyz + bary.z * v2.gouraud.xyz) * t_d;
             } else {
                 vec3 p_world_rel = bary.x * v0.world_rel.xyz + bary.y * v1.world_rel.xyz + bary.z * v2.world_rel.xyz;
-                float reach = max(length(v0.world_rel.xyz), max(length(v1.world_rel.xyz), length(v2.world_rel.xyz)));
-                if (reach > 1e4 * max(length(p_world_rel), params.clip_range.x)) {
+                // Squared lengths: the test needs no square root.
+                float reach2 = max(dot(v0.world_rel.xyz, v0.world_rel.xyz),
+                    max(dot(v1.world_rel.xyz, v1.world_rel.xyz), dot(v2.world_rel.xyz, v2.world_rel.xyz)));
+                float near = params.clip_range.x;
+                if (reach2 > 1e8 * max(dot(p_world_rel, p_world_rel), near * near)) {
                     // Vertices far away, point near the eye: the sum above cancelled in f32.
                     // Rebuild the point from the pixel ray and the depth the raster kept.
                     p_world_rel = pixel_point(p_ndc, uintBitsToFloat(key_words.y));
