@@ -1,9 +1,10 @@
 #version 460
-// Binning, step 2: one workgroup; exclusive prefix sum of the tile counts into the offsets of
-// the non-empty tiles' lists (bin_scatter advances each to its list's end, so raster finds a
-// list at end - count), total list length into the counters; the list of non-empty tiles, in
-// tile order, and the indirect-dispatch arguments of raster and shade. (Only listed tiles'
-// offsets are written: nothing reads an empty tile's.)
+// Binning, step 2: one workgroup; exclusive prefix sum of the tile counts into the starts of
+// the non-empty tiles' lists, with the two cursors bin_scatter fills each list with (front-facing
+// records from the start, back-facing ones from the end; TILE_OFFSET_WORDS), total list length
+// into the counters; the list of non-empty tiles, in tile order, and the indirect-dispatch
+// arguments of raster and shade. (Only listed tiles' words are written: nothing reads an
+// empty tile's.)
 #extension GL_GOOGLE_include_directive : require
 #include "common.glsl"
 
@@ -68,8 +69,11 @@ void main() {
     for (uint t = begin; t < end; t++) {
         uint c = texelFetch(tile_count_texels, int(t)).x;
         if (c != 0u) {
-            // Only listed tiles are read: bin_scatter moves this offset to the list's end.
-            tile_offsets[t] = running;
+            // Only listed tiles are read: the cursors of the front- and back-facing records
+            // (bin_scatter moves them towards each other) and the list's start.
+            tile_offsets[TILE_OFFSET_WORDS * t] = running;
+            tile_offsets[TILE_OFFSET_WORDS * t + 1u] = running + c;
+            tile_offsets[TILE_OFFSET_WORDS * t + 2u] = running;
             active_tiles[active_slot++] = tile_x | (tile_y << ACTIVE_TILE_ROW_SHIFT);
         }
         running += c;

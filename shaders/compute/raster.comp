@@ -34,6 +34,9 @@
 layout(local_size_x = TILE_SIZE) in;
 
 const int SCALE = int(1u << SUBPIXEL_BITS);
+// Relative margin of the hidden-record test: the rows' depths are within a few units in the
+// last place (2^-24) of the plane's largest term.
+const float DEPTH_SKIP_MARGIN = 1.0 / 1048576.0;
 // Tile-local form (A, B, q) of one edge, (0, 0, 0) when the edge is non-negative at every
 // pixel centre of the tile.
 // origin_x, origin_y: subpixel coordinates of the tile's first pixel centre (< 2^23, so
@@ -65,6 +68,10 @@ void main() {
     uint image_height = params.height;
     uint list_capacity = params.list_capacity;
     uint first_group = linear_workgroup_index() * RASTER_TILES_PER_GROUP;
+    // Covered pixels of this invocation's columns over the workgroup's tiles, added to the
+    // frame's count once per workgroup (every atomic on that one counter is a round trip of
+    // its cache line between the cores).
+    uint covered = 0u;
     for (uint slot = 0u; slot < RASTER_TILES_PER_GROUP; slot++) {
         uvec2 tile_xy;
         if (!active_tile_of_group(first_group + slot, tile_xy)) {
@@ -104,9 +111,8 @@ void main() {
             }
         }
 
-        // bin_scatter moved the tile's offset to the end of its list.
         uint count = texelFetch(tile_count_texels, int(tile)).x;
-        uint offset = texelFetch(tile_offset_texels, int(tile)).x - count;
+        uint offset = texelFetch(tile_offset_texels, int(TILE_OFFSET_WORDS * tile + 2u)).x;
         count = (offset < list_capacity) ? min(count, list_capacity - offset) : 0u;
 
         // The columns of this subgroup, for the ballot; its width (a subgroup may be wider than
@@ -118,6 +124,19 @@ void main() {
 
         for (uint base = 0u; base < count; base += lanes) {
             uint batch = min(lanes, count - base);
+            // The farthest depth the subgroup's pixels keep so far, as the key's depth bits: all
+            // ones while one of them is empty. A record whose nearest point on the tile lies
+            // beyond it cannot win a pixel (bin_scatter lists the back faces last, so they
+            // usually meet a covered tile); with coverage counts every record is tested.
+            uint far_bits = 0xFFFFFFFFu;
+            if (!COUNT_COVERAGE) {
+                far_bits = 0u;
+                [[unroll]] for (uint ly = 0u; ly < TILE_SIZE; ly++) {
+                    uint kept = uint(best_key[ly] >> 32u);
+                    far_bits = max(far_bits, (column_in_image && ly < rows) ? kept : 0u);
+                }
+                far_bits = subgroupMax(far_bits);
+            }
             ivec4 m_edge0 = ivec4(0);    // A, B, q of edge 0, packed local box (x0 | y0<<8 | x1<<16 | y1<<24)
             ivec4 m_edge12 = ivec4(0);   // A, B, q of edge 1, A of edge 2
             ivec4 m_edge2 = ivec4(0);    // B, q of edge 2, triangle id, flags
@@ -135,7 +154,13 @@ void main() {
                 m_edge12 = ivec4(e1, e2.x);
                 m_edge2 = ivec4(e2.yz, rec.edge_a.w, rec.edge_b.w);
                 m_depth = vec4(z_origin, rec.depth.y, rec.depth.z, 0.0);
-                relevant = box.x <= group_x1 && box.z >= group_x0;
+                // The nearest depth of the record's plane on its box within the tile, less a
+                // margin far above the rounding of the depths the rows compute.
+                float near_z = z_origin + min(rec.depth.y * float(box.x), rec.depth.y * float(box.z))
+                    + min(rec.depth.z * float(box.y), rec.depth.z * float(box.w));
+                float reach_z = abs(z_origin) + float(TILE_SIZE) * (abs(rec.depth.y) + abs(rec.depth.z));
+                uint near_bits = floatBitsToUint(clamp(near_z - reach_z * DEPTH_SKIP_MARGIN, 0.0, 1.0)) & 0x7FFFFFFFu;
+                relevant = box.x <= group_x1 && box.z >= group_x0 && !(near_bits > far_bits);
             }
             uvec4 todo = subgroupBallot(relevant);
             for (uint word = 0u; word * 32u < batch; word++) {
@@ -176,13 +201,8 @@ void main() {
         }
 
         if (!CHUNKED) {
-            uint covered = 0u;
             [[unroll]] for (uint ly = 0u; ly < TILE_SIZE; ly++) {
                 covered += (column_in_image && ly < rows && best_key[ly] != EMPTY_KEY) ? 1u : 0u;
-            }
-            uint tile_covered = subgroupAdd(covered);
-            if (subgroupElect() && tile_covered != 0u) {
-                atomicAdd(counters[COUNTER_PIXELS_COVERED], tile_covered);
             }
         }
         [[unroll]] for (uint ly = 0u; ly < TILE_SIZE; ly++) {
@@ -193,6 +213,12 @@ void main() {
                     coverage[pixel] = uvec2(front_hits[ly], back_hits[ly]);
                 }
             }
+        }
+    }
+    if (!CHUNKED) {
+        uint group_covered = subgroupAdd(covered);
+        if (subgroupElect() && group_covered != 0u) {
+            atomicAdd(counters[COUNTER_PIXELS_COVERED], group_covered);
         }
     }
 }

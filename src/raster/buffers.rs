@@ -250,7 +250,10 @@ impl FrameBuffers {
                 MemoryUse::Readback,
             )?,
             tile_counts: device_only("the tile counts", bytes(tiles, 4))?,
-            tile_offsets: device_only("the tile offsets", bytes(tiles, 4))?,
+            tile_offsets: device_only(
+                "the tile offsets",
+                bytes(tiles * u64::from(TILE_OFFSET_WORDS), 4),
+            )?,
             tile_lists: device_only("the tile lists", bytes(u64::from(p.list_capacity), 4))?,
             visibility: Buffer::checked(
                 ctx,
