@@ -16,7 +16,10 @@
 //     E = 256 (A lx + B ly + q) + r,  0 <= r < 256,  so  E >= 0  <=>  A lx + B ly + q >= 0.
 // The three edge tests alone decide coverage (the pixel box only drops records for a subgroup
 // narrower than the tile). Depth is interpolated from the tile origin; the smallest (depth,
-// triangle id) wins, so the result does not depend on the order of the list.
+// triangle id) wins, so the result does not depend on the order of the list. Records that lie
+// behind everything the tile keeps are not tested (bin_scatter lists the back faces last).
+// With SHADE_IN_RASTER the workgroup then shades the tile's pixels from the keys in its
+// registers (shade_pixel.glsl) instead of storing them for shade.
 //
 // Why 32 bits suffice: setup clips to the guard band (|x|, |y| <= GUARD_BAND w), so on
 // images up to 16384 pixels wide every vertex lies within 2^24 subpixel units of the image
@@ -30,6 +33,14 @@
 #extension GL_KHR_shader_subgroup_shuffle : require
 #extension GL_EXT_control_flow_attributes : require
 #include "common.glsl"
+
+// With SHADE_IN_RASTER raster also does shade's work for the pixels of its tiles.
+layout(constant_id = SPEC_SHADE_IN_RASTER) const bool SHADE_IN_RASTER = false;
+#include "group_uniforms.glsl"   // read once per workgroup when it shades
+#include "lighting.glsl"
+#include "surface.glsl"
+#include "geometry_out.glsl"
+#include "shade_pixel.glsl"
 
 layout(local_size_x = TILE_SIZE) in;
 
@@ -62,11 +73,16 @@ uint front_hits[TILE_SIZE];
 uint back_hits[TILE_SIZE];
 
 void main() {
-    // Read once for the workgroup's tiles.
-    uint tiles_x = params.tiles_x;
-    uint image_width = params.width;
-    uint image_height = params.height;
-    uint list_capacity = params.list_capacity;
+    // Read once for the workgroup's tiles (from the uniform block itself: `params` names the
+    // workgroup's copy, which only a shading raster reads).
+    FrameParams frame = uniform_params();
+    uint tiles_x = frame.tiles_x;
+    uint image_width = frame.width;
+    uint image_height = frame.height;
+    uint list_capacity = frame.list_capacity;
+    if (SHADE_IN_RASTER) {
+        read_group_uniforms();
+    }
     uint first_group = linear_workgroup_index() * RASTER_TILES_PER_GROUP;
     // Covered pixels of this invocation's columns over the workgroup's tiles, added to the
     // frame's count once per workgroup (every atomic on that one counter is a round trip of
@@ -205,10 +221,21 @@ void main() {
                 covered += (column_in_image && ly < rows && best_key[ly] != EMPTY_KEY) ? 1u : 0u;
             }
         }
+        if (SHADE_IN_RASTER) {
+            // Shade's work for the tile's pixels, a row at a time (a loop: the shading code
+            // once, not once per row).
+            for (uint ly = 0u; ly < rows; ly++) {
+                if (column_in_image) {
+                    shade_pixel(px, py0 + ly, unpackUint2x32(best_key[ly]));
+                }
+            }
+        }
         [[unroll]] for (uint ly = 0u; ly < TILE_SIZE; ly++) {
             if (column_in_image && ly < rows) {
                 uint pixel = (py0 + ly) * image_width + px;
-                visibility[pixel] = best_key[ly];
+                if (!SHADE_IN_RASTER) {
+                    visibility[pixel] = best_key[ly];
+                }
                 if (COUNT_COVERAGE) {
                     coverage[pixel] = uvec2(front_hits[ly], back_hits[ly]);
                 }

@@ -187,13 +187,19 @@ pub const SPEC_FLAT_COLOURS_ONLY: u32 = 18;
 /// triangle an earlier chunk left in the visibility buffer, and shade counts the pixels it
 /// lights (`COUNTER_PIXELS_COVERED`), one atomic per subgroup. In a frame of one chunk raster
 /// starts from the empty key (the buffer need not be cleared) and counts the covered pixels,
-/// one atomic per tile. (A constant, not a frame flag: llvmpipe runs a branch's body under a
+/// one atomic per workgroup of tiles. (A constant, not a frame flag: llvmpipe runs a branch's body under a
 /// mask even when no lane takes it, so the merge's per-lane loads and shade's subgroup
 /// count cost every one-chunk frame; and on a CPU device the threads' atomics on that one
-/// counter bounce its cache line between cores, so per tile is 8 times cheaper than per row.)
+/// counter bounce its cache line between cores, so per workgroup is 64 times cheaper than per row.)
 pub const SPEC_CHUNKED: u32 = 19;
+/// Raster shades each tile it has rasterized, from the keys in its registers, and shade is
+/// not launched (a one-chunk frame whose visibility nobody reads and whose image outside
+/// the active tiles is the background: `frame_loop.rs`, `ImagePlan::shade_in_raster`). The
+/// visibility's store and load, shade's launch per tile and its read of the frame
+/// parameters, material and lights per tile go; the image is the same.
+pub const SPEC_SHADE_IN_RASTER: u32 = 20;
 /// Number of specialization constants.
-pub const SPEC_COUNT: u32 = 20;
+pub const SPEC_COUNT: u32 = 21;
 
 /// `uvec4`s of one material's entry in `BINDING_SURFACES`: diffuse texture (texel offset,
 /// width, height, present), ambient texture (likewise), checker (present, size, world x and
@@ -295,4 +301,5 @@ pub const GLSL_LAYOUT_IDS: &[(&str, u32)] = &[
     ("SPEC_WINDOWED", SPEC_WINDOWED),
     ("SPEC_FLAT_COLOURS_ONLY", SPEC_FLAT_COLOURS_ONLY),
     ("SPEC_CHUNKED", SPEC_CHUNKED),
+    ("SPEC_SHADE_IN_RASTER", SPEC_SHADE_IN_RASTER),
 ];

@@ -138,18 +138,24 @@ struct ImagePlan {
     /// visibility, and shade visiting every tile, need the empty key outside the active
     /// tiles).
     clear_visibility: bool,
+    /// Raster shades its tiles itself and shade is not launched (`SPEC_SHADE_IN_RASTER`):
+    /// a frame of one chunk whose visibility is not read back and whose image outside the
+    /// active tiles is the background. Frames timed pass by pass keep shade as a pass of
+    /// its own (the same image), so that its time can be told from raster's.
+    shade_in_raster: bool,
 }
 
 impl ImagePlan {
     fn new(chunked: bool, options: &RenderOptions) -> Self {
+        let shade_all_tiles = chunked || options.keep_linear;
+        // Shade reads the visibility of every tile it visits, also those raster never
+        // wrote (the buffer would hold a previous frame's keys, or zeros: triangle 0).
+        let clear_visibility =
+            chunked || options.keep_linear || options.keep_visibility || options.keep_geometry;
         ImagePlan {
-            shade_all_tiles: chunked || options.keep_linear,
-            // Shade reads the visibility of every tile it visits, also those raster never
-            // wrote (the buffer would hold a previous frame's keys, or zeros: triangle 0).
-            clear_visibility: chunked
-                || options.keep_linear
-                || options.keep_visibility
-                || options.keep_geometry,
+            shade_all_tiles,
+            clear_visibility,
+            shade_in_raster: !shade_all_tiles && !clear_visibility && !options.time_passes,
         }
     }
 
@@ -296,8 +302,12 @@ fn run_attempt(
         buffers.upload(&p, data, view, resident)?;
         let mut rec = begin_chunk(ctx, kernels, buffers, options)?;
         record_clear(&mut rec, buffers, true, plan, options)?;
-        record_geometry(&mut rec, spec, &p, buffers)?;
-        passes::shade::record(&mut rec, spec, plan.shade_tiles(&p, buffers))?;
+        if plan.shade_in_raster {
+            record_geometry(&mut rec, spec.with(SPEC_SHADE_IN_RASTER, 1), &p, buffers)?;
+        } else {
+            record_geometry(&mut rec, spec, &p, buffers)?;
+            passes::shade::record(&mut rec, spec, plan.shade_tiles(&p, buffers))?;
+        }
         attempt.timings = rec.submit_and_wait()?;
         attempt.add_counters(&buffers.counters.read::<u32>(COUNTER_SLOTS as usize)?);
         return Ok(attempt);

@@ -36,10 +36,10 @@ impl SpecValues {
 }
 
 impl KernelId {
-    /// The specialization constants this kernel reads; the others are zeroed before the
-    /// pipeline cache lookup, so e.g. the binning kernels are built once whatever the
-    /// lighting of the scene.
-    fn reads_constant(self, id: u32) -> bool {
+    /// The specialization constants this kernel reads with these values; the others are
+    /// zeroed before the pipeline cache lookup, so e.g. the binning kernels are built once
+    /// whatever the lighting of the scene (and raster too, unless it shades).
+    fn reads_constant(self, id: u32, spec: SpecValues) -> bool {
         let lighting = matches!(
             id,
             SPEC_SHADING_MASK
@@ -61,7 +61,13 @@ impl KernelId {
             }
             KernelId::SetupClip => matches!(id, SPEC_CULL_BACK | SPEC_WINDOWED),
             KernelId::BinScan | KernelId::BinScatter => false,
-            KernelId::Raster => matches!(id, SPEC_COUNT_COVERAGE | SPEC_CHUNKED),
+            KernelId::Raster => {
+                matches!(
+                    id,
+                    SPEC_COUNT_COVERAGE | SPEC_CHUNKED | SPEC_SHADE_IN_RASTER
+                ) || (spec.get(SPEC_SHADE_IN_RASTER) != 0
+                    && KernelId::Shade.reads_constant(id, spec))
+            }
             KernelId::Shade => {
                 lighting
                     || matches!(
@@ -100,7 +106,7 @@ impl Kernel for KernelId {
     fn constants(self, spec: SpecValues) -> Vec<u32> {
         (0..SPEC_COUNT)
             .map(|id| {
-                if self.reads_constant(id) {
+                if self.reads_constant(id, spec) {
                     spec.get(id)
                 } else {
                     0

@@ -1,0 +1,138 @@
+// Shade's per-pixel work (included by shade.comp and, for SHADE_IN_RASTER, raster.comp), after
+// common.glsl, group_uniforms.glsl, lighting.glsl, surface.glsl and geometry_out.glsl.
+uint pack_rgba8(vec3 colour) {
+    uvec3 c = uvec3(floor(colour * 255.0 + 0.5));
+    return c.r | (c.g << 8) | (c.b << 16) | (255u << 24);
+}
+
+uint shading_model_of(uint vertex_index) {
+    // With one model in the scene the answer is a constant and the loads fold away.
+    if (SHADING_MASK == (1u << SHADING_FLAT)) return SHADING_FLAT;
+    if (SHADING_MASK == (1u << SHADING_GOURAUD)) return SHADING_GOURAUD;
+    if (SHADING_MASK == (1u << SHADING_PHONG)) return SHADING_PHONG;
+    return shading_model_of_instance(instance_of_vertex(vertex_index));
+}
+
+// Camera-relative world direction of the pixel ray, scaled to reach view depth 1.
+vec3 pixel_ray(vec3 p_ndc) {
+    return params.forward_world.xyz + p_ndc.x * params.ray_right.xyz + p_ndc.y * params.ray_down.xyz;
+}
+
+// View depth of a depth-buffer value (Vulkan: z = 0 at near, 1 at far).
+float view_depth_of(float z) {
+    float n = params.clip_range.x;
+    float f = params.clip_range.y;
+    if (ORTHOGRAPHIC) {
+        return n + z * (f - n);   // z is linear in view depth
+    }
+    return n * f / (f - z * (f - n));
+}
+
+// The camera-relative point of the pixel at the depth-buffer value z.
+vec3 pixel_point(vec3 p_ndc, float z) {
+    if (ORTHOGRAPHIC) {
+        return view_depth_of(z) * params.forward_world.xyz + p_ndc.x * params.ray_right.xyz
+            + p_ndc.y * params.ray_down.xyz;
+    }
+    return pixel_ray(p_ndc) * view_depth_of(z);
+}
+#include "scanline.glsl"
+
+// The colour (and the kept outputs) of pixel (px, py) of the image, from its visibility key.
+void shade_pixel(uint px, uint py, uvec2 key_words) {
+    uint pixel = py * params.width + px;
+    bool empty = key_words.y == 0xFFFFFFFFu;
+    bool mine = !empty && key_words.x >= params.shade_begin && key_words.x < params.shade_end;
+    if (CHUNKED) {
+        uint shaded = subgroupAdd(mine ? 1u : 0u);
+        if (subgroupElect() && shaded != 0u) {
+            atomicAdd(counters[COUNTER_PIXELS_COVERED], shaded);
+        }
+    }
+    if (!mine && !(empty && (params.frame_flags & FRAME_WRITE_BACKGROUND) != 0u)) {
+        return;   // another chunk of a chunked frame shades this pixel
+    }
+    vec3 colour = params.background.xyz;
+    if (mine) {
+        uint tri = key_words.x - params.triangle_base;
+        uvec3 corner = load_triangle(tri);
+        uint i0 = corner.x;
+        VertexOut v0 = load_vertex_out(corner.x);
+        VertexOut v1 = load_vertex_out(corner.y);
+        VertexOut v2 = load_vertex_out(corner.z);
+
+        // The pixel centre in the whole image's NDC (a window's pixels are the image's).
+        uvec4 window = WINDOWED ? params.image_window : uvec4(0u, 0u, params.width, params.height);
+        vec3 p_ndc = vec3(2.0 * (float(px + window.x) + 0.5) / float(window.z) - 1.0,
+            2.0 * (float(py + window.y) + 0.5) / float(window.w) - 1.0, 1.0);
+        vec3 c0 = v0.clip.xyw;
+        vec3 c1 = v1.clip.xyw;
+        vec3 c2 = v2.clip.xyw;
+        vec3 lambda = vec3(dot(cross(c1, c2), p_ndc), dot(cross(c2, c0), p_ndc), dot(cross(c0, c1), p_ndc));
+        if (AFFINE) {
+            lambda *= vec3(c0.z, c1.z, c2.z);
+        }
+        float lambda_sum = lambda.x + lambda.y + lambda.z;
+        vec3 bary = lambda / lambda_sum;
+        if (lambda_sum == 0.0 || any(isnan(bary)) || any(isinf(bary))) {
+            bary = vec3(1.0 / 3.0);   // degenerate in clip space: use the centroid
+        }
+
+        uint model = shading_model_of(i0);
+        // Texture / checker factors (RULES §7a); flat and Gouraud colours are modulated by T_d.
+        vec3 t_a = vec3(1.0);
+        vec3 t_d = vec3(1.0);
+        if (TEXTURED || CHECKER) {
+            vec3 p_surface = bary.x * v0.world_rel.xyz + bary.y * v1.world_rel.xyz + bary.z * v2.world_rel.xyz;
+            surface_factors(corner, bary, p_surface, floatBitsToUint(v0.normal_world.w), t_a, t_d);
+        }
+        vec3 intensity;
+        if (model == SHADING_FLAT) {
+            intensity = texelFetch(flat_colour_texels, int(tri)).xyz * t_d;
+        } else if (model == SHADING_GOURAUD) {
+            intensity = (bary.x * v0.gouraud.xyz + bary.y * v1.gouraud.xyz + bary.z * v2.gouraud.xyz) * t_d;
+        } else {
+            vec3 p_world_rel = bary.x * v0.world_rel.xyz + bary.y * v1.world_rel.xyz + bary.z * v2.world_rel.xyz;
+            // Squared lengths: the test needs no square root.
+            float reach2 = max(dot(v0.world_rel.xyz, v0.world_rel.xyz),
+                max(dot(v1.world_rel.xyz, v1.world_rel.xyz), dot(v2.world_rel.xyz, v2.world_rel.xyz)));
+            float near = params.clip_range.x;
+            if (reach2 > 1e8 * max(dot(p_world_rel, p_world_rel), near * near)) {
+                // Vertices far away, point near the eye: the sum above cancelled in f32.
+                // Rebuild the point from the pixel ray and the depth the raster kept.
+                p_world_rel = pixel_point(p_ndc, uintBitsToFloat(key_words.y));
+            }
+            vec3 n = bary.x * v0.normal_world.xyz + bary.y * v1.normal_world.xyz + bary.z * v2.normal_world.xyz;
+            float n_len = length(n);
+            if (n_len > 0.0) {
+                n /= n_len;
+            } else {
+                vec3 face = cross(v1.world_rel.xyz - v0.world_rel.xyz, v2.world_rel.xyz - v0.world_rel.xyz);
+                n = normalize(face);
+            }
+            vec3 vcolour = vec3(1.0);
+            if (VERTEX_COLORS) {
+                // Interpolated with the same (perspective-correct or affine) weights as N.
+                vcolour = bary.x * vertex_colour(corner.x) + bary.y * vertex_colour(corner.y)
+                    + bary.z * vertex_colour(corner.z);
+            }
+            intensity = illuminate_terms(p_world_rel, n, floatBitsToUint(v0.normal_world.w), vcolour * t_a, vcolour * t_d);
+        }
+        float view_depth = bary.x * v0.world_rel.w + bary.y * v1.world_rel.w + bary.z * v2.world_rel.w;
+        // The depth output is the pixel's triangle's, also in the scanline mode (RULES §9).
+        float depth_out = view_depth;
+        if (SCANLINE) {
+            // A pixel of a scanline polygon: its own interpolation (docs/RULES.md §8).
+            scanline_shade(tri, p_ndc, model, uintBitsToFloat(key_words.y), intensity, view_depth);
+        }
+        colour = apply_depth_cue(intensity, view_depth);
+        if (KEEP_GEOMETRY) {
+            geometry_out[pixel] = vec4(shading_normal(model, bary, v0, v1, v2), depth_out);
+        }
+    }
+    colour = clamp(colour, 0.0, 1.0);
+    rgba8[pixel] = pack_rgba8(colour);
+    if (KEEP_LINEAR) {
+        linear_rgb[pixel] = vec4(colour, 1.0);
+    }
+}
