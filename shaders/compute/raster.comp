@@ -224,9 +224,10 @@ void main() {
         if (SHADE_IN_RASTER) {
             // Shade's work for the tile's pixels, a row at a time (a loop: the shading code
             // once, not once per row).
+            float ndc_x = pixel_ndc_x(px);
             for (uint ly = 0u; ly < rows; ly++) {
                 if (column_in_image) {
-                    shade_pixel(px, py0 + ly, unpackUint2x32(best_key[ly]));
+                    shade_pixel(px, py0 + ly, unpackUint2x32(best_key[ly]), ndc_x);
                 }
             }
         }

@@ -38,12 +38,13 @@ void main() {
         }
     }
     uint px = tile_xy.x * TILE_SIZE + gl_LocalInvocationID.x;
+    float ndc_x = pixel_ndc_x(px);
     for (uint ly = 0u; ly < TILE_SIZE; ly++) {
         uint py = tile_xy.y * TILE_SIZE + ly;
         if (px >= params.width || py >= params.height) {
             continue;
         }
         uvec2 key_words = texelFetch(visibility_texels, int(py * params.width + px)).xy;
-        shade_pixel(px, py, key_words);
+        shade_pixel(px, py, key_words, ndc_x);
     }
 }

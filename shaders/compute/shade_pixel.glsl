@@ -39,7 +39,19 @@ vec3 pixel_point(vec3 p_ndc, float z) {
 #include "scanline.glsl"
 
 // The colour (and the kept outputs) of pixel (px, py) of the image, from its visibility key.
-void shade_pixel(uint px, uint py, uvec2 key_words) {
+// The window of the whole image this frame renders (a window's pixels are the image's).
+uvec4 image_window() {
+    return WINDOWED ? params.image_window : uvec4(0u, 0u, params.width, params.height);
+}
+
+// The x of the centres of pixel column `px` in the whole image's NDC (what shade_pixel takes:
+// its callers walk a column's rows, and compute it once).
+float pixel_ndc_x(uint px) {
+    uvec4 window = image_window();
+    return 2.0 * (float(px + window.x) + 0.5) / float(window.z) - 1.0;
+}
+
+void shade_pixel(uint px, uint py, uvec2 key_words, float ndc_x) {
     uint pixel = py * params.width + px;
     bool empty = key_words.y == 0xFFFFFFFFu;
     bool mine = !empty && key_words.x >= params.shade_begin && key_words.x < params.shade_end;
@@ -61,10 +73,8 @@ void shade_pixel(uint px, uint py, uvec2 key_words) {
         VertexOut v1 = load_vertex_out(corner.y);
         VertexOut v2 = load_vertex_out(corner.z);
 
-        // The pixel centre in the whole image's NDC (a window's pixels are the image's).
-        uvec4 window = WINDOWED ? params.image_window : uvec4(0u, 0u, params.width, params.height);
-        vec3 p_ndc = vec3(2.0 * (float(px + window.x) + 0.5) / float(window.z) - 1.0,
-            2.0 * (float(py + window.y) + 0.5) / float(window.w) - 1.0, 1.0);
+        uvec4 window = image_window();
+        vec3 p_ndc = vec3(ndc_x, 2.0 * (float(py + window.y) + 0.5) / float(window.w) - 1.0, 1.0);
         vec3 c0 = v0.clip.xyw;
         vec3 c1 = v1.clip.xyw;
         vec3 c2 = v2.clip.xyw;

@@ -116,7 +116,10 @@ fn pass_frames(frames: u32) -> u32 {
 /// Warm-up, timed frames (GPU time from timestamps at the frame's start and end only),
 /// frames timed pass by pass (their per-pass times replace the one whole-frame timing:
 /// on lavapipe each extra timestamp costs about 0.1 ms, so these sum to more than the
-/// frame's GPU time) and the frame used for the error metrics.
+/// frame's GPU time; and the compute backend runs shade as a pass of its own in them,
+/// where a timed frame shades inside raster) and the frame used for the error metrics
+/// (which keeps its visibility, so shade is a pass of its own there too; the image is
+/// the same bytes either way, tests/shade_in_raster.rs).
 fn measure(
     backend: &mut dyn Backend,
     scene: &crate::scene::Scene,
