@@ -175,8 +175,10 @@ void main() {
                 float near_z = z_origin + min(rec.depth.y * float(box.x), rec.depth.y * float(box.z))
                     + min(rec.depth.z * float(box.y), rec.depth.z * float(box.w));
                 float reach_z = abs(z_origin) + float(TILE_SIZE) * (abs(rec.depth.y) + abs(rec.depth.z));
-                uint near_bits = floatBitsToUint(clamp(near_z - reach_z * DEPTH_SKIP_MARGIN, 0.0, 1.0)) & 0x7FFFFFFFu;
-                relevant = box.x <= group_x1 && box.z >= group_x0 && !(near_bits > far_bits);
+                float near_kept = near_z - reach_z * DEPTH_SKIP_MARGIN;
+                uint near_bits = floatBitsToUint(clamp(near_kept, 0.0, 1.0)) & 0x7FFFFFFFu;
+                bool hidden = near_bits > far_bits && !isnan(near_kept);   // a NaN plane is tested
+                relevant = box.x <= group_x1 && box.z >= group_x0 && !hidden;
             }
             uvec4 todo = subgroupBallot(relevant);
             for (uint word = 0u; word * 32u < batch; word++) {
