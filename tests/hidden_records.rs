@@ -9,20 +9,9 @@ mod common;
 
 use common::*;
 use glam::Vec3;
-use tileshade::{Camera, ComputeBackend, Frame, Mesh, RenderOptions, Scene, ShadingModel};
+use tileshade::{ComputeBackend, Frame, Mesh, RenderOptions, Scene, ShadingModel};
 
 const SIZE: (u32, u32) = (48, 44);
-
-/// Eye at `(0, 0, 1)` looking at the origin with a 90° field of view: the plane `z = 0` is
-/// at view depth 1 and fills the image.
-fn front_camera() -> Camera {
-    Camera {
-        near: 0.01,
-        far: 10.0,
-        ortho_height: None,
-        ..camera(Vec3::new(0.0, 0.0, 1.0), Vec3::ZERO, 90.0)
-    }
-}
 
 /// A grid of `cells × cells` quads over `[-half, half]²` at height `z(x)`, two triangles a
 /// quad, wound towards the eye (`toward_eye`) or away from it.
@@ -138,32 +127,27 @@ fn a_back_face_at_the_kept_depth_wins_on_its_smaller_id() {
     }
 }
 
-#[test]
-fn a_back_face_just_in_front_wins() {
+/// A back square at height `z` over the front grid (z = 0): every pixel sees it when it is
+/// in front, the grid when it is behind.
+fn assert_back_square_at(z: f32, in_front: bool, what: &str) {
     let mut r = gpu_or_skip!();
-    let s = two_layer_scene(grid(1, 1.5, |_| 1e-4, false));
-    let (a, b) = render_both(&mut r, &s, "back face 1e-4 in front");
+    let s = two_layer_scene(grid(1, 1.5, |_| z, false));
+    let (a, b) = render_both(&mut r, &s, what);
     for (i, (id, hits)) in pixels(&a, &b).into_iter().enumerate() {
-        assert_eq!(hits[1], 1, "pixel {i}: {hits:?}");
-        assert!(
-            id < BEHIND_TRIANGLES,
-            "pixel {i} sees {id}, not the nearer back face"
-        );
+        assert_eq!(hits[1], 1, "{what}: pixel {i}: {hits:?}");
+        let sees_back_face = id < BEHIND_TRIANGLES;
+        assert_eq!(sees_back_face, in_front, "{what}: pixel {i} sees {id}");
     }
 }
 
 #[test]
+fn a_back_face_just_in_front_wins() {
+    assert_back_square_at(1e-4, true, "back face 1e-4 in front");
+}
+
+#[test]
 fn a_back_face_just_behind_loses() {
-    let mut r = gpu_or_skip!();
-    let s = two_layer_scene(grid(1, 1.5, |_| -1e-4, false));
-    let (a, b) = render_both(&mut r, &s, "back face 1e-4 behind");
-    for (i, (id, hits)) in pixels(&a, &b).into_iter().enumerate() {
-        assert_eq!(hits[1], 1, "pixel {i}: {hits:?}");
-        assert!(
-            id >= BEHIND_TRIANGLES,
-            "pixel {i} sees the hidden back face {id}"
-        );
-    }
+    assert_back_square_at(-1e-4, false, "back face 1e-4 behind");
 }
 
 #[test]

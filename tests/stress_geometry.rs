@@ -11,17 +11,6 @@ use tileshade::{
     Camera, ComputeBackend, Frame, FrameStats, Light, Mesh, Scene, ShadingModel, NO_TRIANGLE,
 };
 
-/// A camera at `(0, 0, 1)` looking at the origin, 90° field of view: the plane `z = 0`
-/// fills the image with world `[-1, 1]²` (for a square image).
-fn front_camera() -> Camera {
-    Camera {
-        near: 0.01,
-        far: 10.0,
-        ortho_height: None,
-        ..camera(Vec3::new(0.0, 0.0, 1.0), Vec3::ZERO, 90.0)
-    }
-}
-
 /// World point on the plane `z = 0` seen by [`front_camera`] at framebuffer position
 /// `(x_fb, y_fb)`, solved in f64 from the camera's own f32 matrix.
 fn fb_to_world(cam: &Camera, (w, h): (u32, u32), x_fb: f64, y_fb: f64) -> Vec3 {

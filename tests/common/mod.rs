@@ -181,6 +181,17 @@ pub fn camera(eye: Vec3, target: Vec3, fov_y_degrees: f32) -> Camera {
     }
 }
 
+/// A camera at `(0, 0, 1)` looking at the origin, 90° field of view: the plane `z = 0`
+/// (view depth 1) fills the image with world `[-1, 1]²` (for a square image).
+pub fn front_camera() -> Camera {
+    Camera {
+        near: 0.01,
+        far: 10.0,
+        ortho_height: None,
+        ..camera(Vec3::new(0.0, 0.0, 1.0), Vec3::ZERO, 90.0)
+    }
+}
+
 pub fn instance(mesh: Mesh, shading: ShadingModel) -> MeshInstance {
     MeshInstance {
         mesh,
