@@ -32,16 +32,7 @@ fn compute_frames_time_their_passes_only_when_asked() {
         assert_eq!(names, [WHOLE_FRAME], "{chunk:?}");
         assert!(stats.passes[0].nanoseconds > 0.0);
         let timed_names: Vec<&str> = timed_stats.passes.iter().map(|p| p.name).collect();
-        for pass in [
-            "clear",
-            "vertex",
-            "setup",
-            "clip",
-            "bin_scan",
-            "bin_scatter",
-            "raster",
-            "shade",
-        ] {
+        for pass in tileshade::raster::COMPUTE_PASSES {
             assert!(
                 timed_names.contains(&pass),
                 "{chunk:?}: no '{pass}' in {timed_names:?}"

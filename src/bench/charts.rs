@@ -1082,17 +1082,7 @@ mod tests {
 
     #[test]
     fn every_compute_pass_has_its_own_colour() {
-        // The compute backend's eight passes.
-        let passes = [
-            "clear",
-            "vertex",
-            "setup",
-            "clip",
-            "bin_scan",
-            "bin_scatter",
-            "raster",
-            "shade",
-        ];
+        let passes = crate::raster::COMPUTE_PASSES;
         let colours: Vec<RGBColor> = (0..passes.len())
             .map(|k| PASS_COLOURS[k % PASS_COLOURS.len()])
             .collect();

@@ -21,9 +21,20 @@ use crate::error::{Error, Result};
 use crate::frame::{Frame, RenderOptions, NO_DEPTH, NO_TRIANGLE};
 use crate::gpu::{GpuContext, KernelCache, PassTiming, Recorder, Timestamps};
 
-/// Timestamp slots: the frame's first, then one after each of clear, vertex, setup, clip,
-/// bin_scan, bin_scatter, raster and shade.
-const PASS_SLOTS: u32 = 9;
+/// The passes a frame timed pass by pass reports, in order (the names `passes::*` give
+/// `Recorder::end_pass`).
+pub const COMPUTE_PASSES: [&str; 8] = [
+    "clear",
+    "vertex",
+    "setup",
+    "clip",
+    "bin_scan",
+    "bin_scatter",
+    "raster",
+    "shade",
+];
+/// Timestamp slots: the frame's first, then one after each of [`COMPUTE_PASSES`].
+const PASS_SLOTS: u32 = COMPUTE_PASSES.len() as u32 + 1;
 /// At most this many re-runs after growing an overflowing buffer.
 const MAX_RETRIES: u32 = 4;
 /// Smallest piece capacity (clipped triangles) of a frame.
