@@ -22,6 +22,10 @@ pub struct RenderOptions {
     /// Time every pass of the frame on the GPU (a timestamp after each; on lavapipe each one
     /// costs about 0.1 ms). Without it the statistics hold one timing, the whole frame's.
     pub time_passes: bool,
+    /// Whether shade reads a pixel's triangle once for the rows below it that lie on it
+    /// too (the same image either way). `None`: the renderer decides, on where the image
+    /// has at least 64 pixels per triangle (a tile's worth).
+    pub reuse_row_triangles: Option<bool>,
 }
 
 /// A rectangle of pixels of an image: columns `x .. x + width`, rows `y .. y + height`.
@@ -62,6 +66,7 @@ impl RenderOptions {
             keep_geometry: false,
             region: None,
             time_passes: false,
+            reuse_row_triangles: None,
         }
     }
 

@@ -3,7 +3,8 @@
 //! keeps its linear colours, runs shade as its own pass. The image must be the same bytes
 //! either way, for every shading model and every feature shade has: several lights with
 //! attenuation and specular, depth cue, vertex colours, checker maps, scanline polygons,
-//! an orthographic camera, back-face culling and a render region.
+//! an orthographic camera, back-face culling and a render region. Likewise with each pixel's
+//! triangle read once for a run of rows and read in every row (`SPEC_REUSE_ROW_TRIANGLES`).
 
 mod common;
 
@@ -33,8 +34,29 @@ fn assert_same_bytes(r: &mut ComputeBackend, scene: &Scene, options: RenderOptio
     });
     let linear = frame(RenderOptions {
         keep_linear: true,
-        ..options
+        ..options.clone()
     });
+    // Each pixel's triangle read once for a run of rows, and read in every row, in raster
+    // and in shade (SPEC_REUSE_ROW_TRIANGLES; the default picks one by triangle size).
+    for reuse in [false, true] {
+        let fused_reuse = frame(RenderOptions {
+            reuse_row_triangles: Some(reuse),
+            ..options.clone()
+        });
+        assert_eq!(
+            fused.rgba8, fused_reuse.rgba8,
+            "{what}: row reuse {reuse} in raster differs"
+        );
+        let timed_reuse = frame(RenderOptions {
+            reuse_row_triangles: Some(reuse),
+            time_passes: true,
+            ..options.clone()
+        });
+        assert_eq!(
+            fused.rgba8, timed_reuse.rgba8,
+            "{what}: row reuse {reuse} in shade differs"
+        );
+    }
     assert_eq!(
         fused.rgba8, timed.rgba8,
         "{what}: differs from shade as a pass"

@@ -31,6 +31,9 @@ layout(constant_id = SPEC_KEEP_GEOMETRY) const bool KEEP_GEOMETRY = false;
 // The frame is a window of a larger image (FrameParams.image_window); off, the window is
 // the whole image and its offsets fold away.
 layout(constant_id = SPEC_WINDOWED) const bool WINDOWED = false;
+// Shade reads a pixel's triangle once for a run of rows (src/raster/constants.rs,
+// SPEC_REUSE_ROW_TRIANGLES; shade_pixel.glsl, shade_tile_column).
+layout(constant_id = SPEC_REUSE_ROW_TRIANGLES) const bool REUSE_ROW_TRIANGLES = false;
 
 const uint SHADING_FLAT = 0u;
 const uint SHADING_GOURAUD = 1u;

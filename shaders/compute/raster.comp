@@ -31,6 +31,7 @@
 #extension GL_KHR_shader_subgroup_basic : require
 #extension GL_KHR_shader_subgroup_ballot : require
 #extension GL_KHR_shader_subgroup_shuffle : require
+#extension GL_KHR_shader_subgroup_vote : require
 #extension GL_EXT_control_flow_attributes : require
 #include "common.glsl"
 
@@ -226,12 +227,7 @@ void main() {
         if (SHADE_IN_RASTER) {
             // Shade's work for the tile's pixels, a row at a time (a loop: the shading code
             // once, not once per row).
-            float ndc_x = pixel_ndc_x(px);
-            for (uint ly = 0u; ly < rows; ly++) {
-                if (column_in_image) {
-                    shade_pixel(px, py0 + ly, unpackUint2x32(best_key[ly]), ndc_x);
-                }
-            }
+            shade_tile_column(px, py0, rows, column_in_image);
         }
         [[unroll]] for (uint ly = 0u; ly < TILE_SIZE; ly++) {
             if (column_in_image && ly < rows) {
@@ -251,4 +247,8 @@ void main() {
             atomicAdd(counters[COUNTER_PIXELS_COVERED], group_covered);
         }
     }
+}
+
+uvec2 tile_row_key(uint px, uint py0, uint ly) {
+    return unpackUint2x32(best_key[ly]);
 }

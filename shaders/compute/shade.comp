@@ -14,6 +14,7 @@
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
 #extension GL_KHR_shader_subgroup_basic : require
+#extension GL_KHR_shader_subgroup_vote : require
 #extension GL_EXT_control_flow_attributes : require
 #include "common.glsl"
 
@@ -38,13 +39,12 @@ void main() {
         }
     }
     uint px = tile_xy.x * TILE_SIZE + gl_LocalInvocationID.x;
-    float ndc_x = pixel_ndc_x(px);
-    for (uint ly = 0u; ly < TILE_SIZE; ly++) {
-        uint py = tile_xy.y * TILE_SIZE + ly;
-        if (px >= params.width || py >= params.height) {
-            continue;
-        }
-        uvec2 key_words = texelFetch(visibility_texels, int(py * params.width + px)).xy;
-        shade_pixel(px, py, key_words, ndc_x);
-    }
+    uint py0 = tile_xy.y * TILE_SIZE;
+    // Rows of the tile inside the image (the last tile row may be cut by the image edge).
+    uint rows = min(TILE_SIZE, params.height - py0);
+    shade_tile_column(px, py0, rows, px < params.width);
+}
+
+uvec2 tile_row_key(uint px, uint py0, uint ly) {
+    return texelFetch(visibility_texels, int((py0 + ly) * params.width + px)).xy;
 }

@@ -51,7 +51,50 @@ float pixel_ndc_x(uint px) {
     return 2.0 * (float(px + window.x) + 0.5) / float(window.z) - 1.0;
 }
 
-void shade_pixel(uint px, uint py, uvec2 key_words, float ndc_x) {
+// What shade reads of a pixel's triangle: its corners, their outputs, the three edge normals of
+// its clip-space barycentrics and its flat colour. Loaded once for a run of rows whose pixels
+// all lie on the triangles already loaded (shade_tile_column).
+struct ShadeTriangle {
+    uvec3 corner;
+    VertexOut v0;
+    VertexOut v1;
+    VertexOut v2;
+    vec3 cross12;   // cross(c1, c2): lambda.x = dot(cross12, p_ndc)
+    vec3 cross20;
+    vec3 cross01;
+    vec3 flat_colour;
+};
+
+// The triangle shade lights at this pixel (relative to the frame's triangle base), or
+// NO_SHADED_TRIANGLE: an empty pixel, or one another chunk of a chunked frame shades.
+const uint NO_SHADED_TRIANGLE = 0xFFFFFFFFu;
+uint shaded_triangle_of(uvec2 key_words) {
+    bool empty = key_words.y == 0xFFFFFFFFu;
+    bool mine = !empty && key_words.x >= params.shade_begin && key_words.x < params.shade_end;
+    return mine ? key_words.x - params.triangle_base : NO_SHADED_TRIANGLE;
+}
+
+ShadeTriangle load_shade_triangle(uint tri) {
+    ShadeTriangle t;
+    t.corner = load_triangle(tri);
+    t.v0 = load_vertex_out(t.corner.x);
+    t.v1 = load_vertex_out(t.corner.y);
+    t.v2 = load_vertex_out(t.corner.z);
+    vec3 c0 = t.v0.clip.xyw;
+    vec3 c1 = t.v1.clip.xyw;
+    vec3 c2 = t.v2.clip.xyw;
+    t.cross12 = cross(c1, c2);
+    t.cross20 = cross(c2, c0);
+    t.cross01 = cross(c0, c1);
+    t.flat_colour = vec3(0.0);
+    if ((SHADING_MASK & (1u << SHADING_FLAT)) != 0u) {
+        t.flat_colour = texelFetch(flat_colour_texels, int(tri)).xyz;
+    }
+    return t;
+}
+
+// Shades pixel (px, py) from its key; `t` is load_shade_triangle of its shaded triangle.
+void shade_pixel(uint px, uint py, uvec2 key_words, float ndc_x, ShadeTriangle t) {
     uint pixel = py * params.width + px;
     bool empty = key_words.y == 0xFFFFFFFFu;
     bool mine = !empty && key_words.x >= params.shade_begin && key_words.x < params.shade_end;
@@ -67,20 +110,17 @@ void shade_pixel(uint px, uint py, uvec2 key_words, float ndc_x) {
     vec3 colour = params.background.xyz;
     if (mine) {
         uint tri = key_words.x - params.triangle_base;
-        uvec3 corner = load_triangle(tri);
+        uvec3 corner = t.corner;
         uint i0 = corner.x;
-        VertexOut v0 = load_vertex_out(corner.x);
-        VertexOut v1 = load_vertex_out(corner.y);
-        VertexOut v2 = load_vertex_out(corner.z);
+        VertexOut v0 = t.v0;
+        VertexOut v1 = t.v1;
+        VertexOut v2 = t.v2;
 
         uvec4 window = image_window();
         vec3 p_ndc = vec3(ndc_x, 2.0 * (float(py + window.y) + 0.5) / float(window.w) - 1.0, 1.0);
-        vec3 c0 = v0.clip.xyw;
-        vec3 c1 = v1.clip.xyw;
-        vec3 c2 = v2.clip.xyw;
-        vec3 lambda = vec3(dot(cross(c1, c2), p_ndc), dot(cross(c2, c0), p_ndc), dot(cross(c0, c1), p_ndc));
+        vec3 lambda = vec3(dot(t.cross12, p_ndc), dot(t.cross20, p_ndc), dot(t.cross01, p_ndc));
         if (AFFINE) {
-            lambda *= vec3(c0.z, c1.z, c2.z);
+            lambda *= vec3(v0.clip.w, v1.clip.w, v2.clip.w);
         }
         float lambda_sum = lambda.x + lambda.y + lambda.z;
         vec3 bary = lambda / lambda_sum;
@@ -98,7 +138,7 @@ void shade_pixel(uint px, uint py, uvec2 key_words, float ndc_x) {
         }
         vec3 intensity;
         if (model == SHADING_FLAT) {
-            intensity = texelFetch(flat_colour_texels, int(tri)).xyz * t_d;
+            intensity = t.flat_colour * t_d;
         } else if (model == SHADING_GOURAUD) {
             intensity = (bary.x * v0.gouraud.xyz + bary.y * v1.gouraud.xyz + bary.z * v2.gouraud.xyz) * t_d;
         } else {
@@ -145,4 +185,45 @@ void shade_pixel(uint px, uint py, uvec2 key_words, float ndc_x) {
     if (KEEP_LINEAR) {
         linear_rgb[pixel] = vec4(colour, 1.0);
     }
+}
+
+// The key of row ly of the tile column at (px, py0): declared by the kernel that includes this.
+uvec2 tile_row_key(uint px, uint py0, uint ly);
+
+// Shades the first `rows` pixels of the tile column at (px, py0), top to bottom. With
+// REUSE_ROW_TRIANGLES a pixel's triangle is read once for a run of rows: while every lane's
+// next pixel lies on the triangle that lane holds (or needs none), the loaded values serve
+// the next row too, and on scenes of large triangles most of a tile's rows reuse them. (On
+// llvmpipe a branch runs under a mask even when no lane takes it; only a loop's trip count
+// saves work, so the runs are do-while loops.)
+void shade_tile_column(uint px, uint py0, uint rows, bool column_in_image) {
+    const uvec2 no_key = uvec2(0xFFFFFFFFu);   // an empty pixel
+    float ndc_x = pixel_ndc_x(px);
+    if (!REUSE_ROW_TRIANGLES) {
+        for (uint ly = 0u; ly < rows; ly++) {
+            if (column_in_image) {
+                uvec2 key = tile_row_key(px, py0, ly);
+                uint tri = shaded_triangle_of(key);
+                ShadeTriangle t = load_shade_triangle(tri == NO_SHADED_TRIANGLE ? 0u : tri);
+                shade_pixel(px, py0 + ly, key, ndc_x, t);
+            }
+        }
+        return;
+    }
+    uint ly = 0u;
+    uvec2 key = column_in_image ? tile_row_key(px, py0, 0u) : no_key;
+    do {
+        uint held = shaded_triangle_of(key);
+        ShadeTriangle t = load_shade_triangle(held == NO_SHADED_TRIANGLE ? 0u : held);
+        bool same;
+        do {
+            if (column_in_image) {
+                shade_pixel(px, py0 + ly, key, ndc_x, t);
+            }
+            ly++;
+            key = (column_in_image && ly < rows) ? tile_row_key(px, py0, ly) : no_key;
+            uint next = shaded_triangle_of(key);
+            same = subgroupAll(next == NO_SHADED_TRIANGLE || next == held);
+        } while (ly < rows && same);
+    } while (ly < rows);
 }

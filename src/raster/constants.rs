@@ -198,8 +198,14 @@ pub const SPEC_CHUNKED: u32 = 19;
 /// visibility's store and load, shade's launch per tile and its read of the frame
 /// parameters, material and lights per tile go; the image is the same.
 pub const SPEC_SHADE_IN_RASTER: u32 = 20;
+/// Shade (or raster shading its tiles) reads a pixel's triangle once for a run of rows of the
+/// tile column: while every lane's next pixel lies on the triangle it holds, the loaded
+/// corners serve the next row (`shade_tile_column`). Worth it where triangles span many rows
+/// (`frame_loop.rs`, `reuse_row_triangles`); on small triangles the check per row costs more
+/// than the loads it saves.
+pub const SPEC_REUSE_ROW_TRIANGLES: u32 = 21;
 /// Number of specialization constants.
-pub const SPEC_COUNT: u32 = 21;
+pub const SPEC_COUNT: u32 = 22;
 
 /// `uvec4`s of one material's entry in `BINDING_SURFACES`: diffuse texture (texel offset,
 /// width, height, present), ambient texture (likewise), checker (present, size, world x and
@@ -302,4 +308,5 @@ pub const GLSL_LAYOUT_IDS: &[(&str, u32)] = &[
     ("SPEC_FLAT_COLOURS_ONLY", SPEC_FLAT_COLOURS_ONLY),
     ("SPEC_CHUNKED", SPEC_CHUNKED),
     ("SPEC_SHADE_IN_RASTER", SPEC_SHADE_IN_RASTER),
+    ("SPEC_REUSE_ROW_TRIANGLES", SPEC_REUSE_ROW_TRIANGLES),
 ];

@@ -182,6 +182,27 @@ impl ImagePlan {
     }
 }
 
+/// Image pixels per triangle from which shade reads a pixel's triangle once for a run of rows
+/// (`SPEC_REUSE_ROW_TRIANGLES`): a tile's worth, where a triangle spans a tile's rows on
+/// average. (Measured: on the 120-triangle sphere at 1280×720 the reuse saves a fifth of the
+/// frame; on the 200k torus at 1920×1080, 10 pixels a triangle, the test per row costs 3 %.)
+const ROW_REUSE_PIXELS_PER_TRIANGLE: u64 = (TILE_SIZE * TILE_SIZE) as u64;
+
+/// Whether this frame's shading reuses a pixel's triangle for the rows below it: as the
+/// options say, or where the frame has at least [`ROW_REUSE_PIXELS_PER_TRIANGLE`] pixels
+/// per triangle of its chunks.
+fn reuse_row_triangles(
+    base: &GpuFrameParams,
+    views: &[ChunkView<'_>],
+    options: &RenderOptions,
+) -> bool {
+    options.reuse_row_triangles.unwrap_or_else(|| {
+        let triangles: u64 = views.iter().map(|v| u64::from(v.triangles())).sum();
+        let pixels = u64::from(base.width) * u64::from(base.height);
+        pixels >= ROW_REUSE_PIXELS_PER_TRIANGLE * triangles.max(1)
+    })
+}
+
 /// The background as shade.comp packs it: `floor(255 clamp(c, 0, 1) + 0.5)`, alpha 255.
 fn packed_background(p: &GpuFrameParams) -> u32 {
     let channel = |c: f32| (c.clamp(0.0, 1.0) * 255.0 + 0.5).floor() as u32;
@@ -285,7 +306,10 @@ fn run_attempt(
     buffers: &FrameBuffers,
     options: &RenderOptions,
 ) -> Result<Attempt> {
-    let spec = data.features.spec_values();
+    let spec = data.features.spec_values().with(
+        SPEC_REUSE_ROW_TRIANGLES,
+        u32::from(reuse_row_triangles(base, views, options)),
+    );
     let mut attempt = Attempt::new();
     let plan = ImagePlan::new(views.len() > 1, options);
     let chunk_params = |view: &ChunkView<'_>| {

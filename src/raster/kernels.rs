@@ -81,6 +81,7 @@ impl KernelId {
                             | SPEC_KEEP_GEOMETRY
                             | SPEC_WINDOWED
                             | SPEC_CHUNKED
+                            | SPEC_REUSE_ROW_TRIANGLES
                     )
             }
         }
