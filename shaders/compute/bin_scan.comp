@@ -1,7 +1,7 @@
 #version 460
 // Binning, step 2: one workgroup; exclusive prefix sum of the tile counts into the starts of
-// the non-empty tiles' lists, with the two cursors bin_scatter fills each list with (front-facing
-// records from the start, back-facing ones from the end; TILE_OFFSET_WORDS), total list length
+// the non-empty tiles' lists, with the start of each of a list's four parts (small and large
+// front-facing records, small and large back-facing ones: common.glsl), total list length
 // into the counters; the list of non-empty tiles, in tile order, and the indirect-dispatch
 // arguments of raster and shade. (Only listed tiles' words are written: nothing reads an
 // empty tile's.)
@@ -35,7 +35,8 @@ void main() {
     uint sum = 0u;
     uint touched = 0u;
     for (uint t = begin; t < end; t++) {
-        uint c = texelFetch(tile_count_texels, int(t)).x;
+        uvec4 parts = texelFetch(tile_count_texels, int(t));
+        uint c = parts.x + parts.y + parts.z + parts.w;
         sum += c;
         touched += (c != 0u) ? 1u : 0u;
     }
@@ -67,13 +68,15 @@ void main() {
     uint tile_x = begin % tiles_x;
     uint tile_y = begin / tiles_x;
     for (uint t = begin; t < end; t++) {
-        uint c = texelFetch(tile_count_texels, int(t)).x;
+        uvec4 parts = texelFetch(tile_count_texels, int(t));
+        uint c = parts.x + parts.y + parts.z + parts.w;
         if (c != 0u) {
-            // Only listed tiles are read: the cursors of the front- and back-facing records
-            // (bin_scatter moves them towards each other) and the list's start.
+            // Only listed tiles are read: where each part of the list starts (the large
+            // parts' words are bin_scatter's cursors).
             tile_offsets[TILE_OFFSET_WORDS * t] = running;
-            tile_offsets[TILE_OFFSET_WORDS * t + 1u] = running + c;
-            tile_offsets[TILE_OFFSET_WORDS * t + 2u] = running;
+            tile_offsets[TILE_OFFSET_WORDS * t + 1u] = running + parts.x;
+            tile_offsets[TILE_OFFSET_WORDS * t + 2u] = running + parts.x + parts.y;
+            tile_offsets[TILE_OFFSET_WORDS * t + 3u] = running + parts.x + parts.y + parts.z;
             active_tiles[active_slot++] = tile_x | (tile_y << ACTIVE_TILE_ROW_SHIFT);
         }
         running += c;

@@ -1,12 +1,15 @@
 #version 460
 // Binning, step 3: one invocation per triangle record; writes the record index into the list
-// of every tile it overlaps: a front-facing record at the tile's front cursor, which it
-// advances from the list's start, a back-facing one below the back cursor, which it moves
-// down from the list's end (bin_scan set both; raster reads the list from its start). The
-// result does not depend on the order within a list (raster keeps the minimum (depth,
-// triangle id) key), but raster is faster with the front faces first: it skips the records
-// that lie behind everything it has kept, and those are mostly back faces.
+// of every tile it overlaps (bin_scan set the start of each of the list's four parts: small
+// front-facing records, large front-facing, small back-facing, large back-facing; common.glsl).
+// A small record (at most 2×2 tiles) goes where its bin entry says: the part's start plus the
+// rank setup's count gave it in that tile (binning.glsl, bin_record), with no tile test and no
+// atomic. A large one is tested against its tiles and listed at its part's cursor, which it
+// advances atomically. The result does not depend on the order within a list (raster keeps
+// the minimum (depth, triangle id) key), but raster is faster with the front faces first: it
+// skips the records that lie behind everything it has kept, and those are mostly back faces.
 #extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_control_flow_attributes : require
 #include "common.glsl"
 #include "binning.glsl"
 
@@ -17,25 +20,36 @@ void main() {
     if (r >= record_count()) {
         return;
     }
-    TriRecord rec = load_record(r);
-    if (rec.bbox.x > rec.bbox.z) {
-        return;
-    }
-    ivec4 tiles = tile_range(rec);
     uint tiles_x = params.tiles_x;             // read once (binning.glsl)
     uint list_capacity = params.list_capacity;
-    // Front-facing records fill the list from its start, back-facing ones from its end.
-    bool front = (uint(rec.edge_b.w) & RECORD_FRONT_FACING) != 0u;
-    uint cursor_word = front ? 0u : 1u;
-    uint step = front ? 1u : 0xFFFFFFFFu;
-    for (int ty = tiles.y; ty <= tiles.w; ty++) {
-        for (int tx = tiles.x; tx <= tiles.z; tx++) {
-            if (tile_overlaps(rec, uint(tx), uint(ty))) {
-                uint tile = uint(ty) * tiles_x + uint(tx);
-                uint cursor = atomicAdd(tile_offsets[TILE_OFFSET_WORDS * tile + cursor_word], step);
-                uint slot = front ? cursor : cursor - 1u;
-                if (slot < list_capacity) {
-                    tile_lists[slot] = r;
+    uvec4 bin = load_bin_entry(r);
+    bool front = (bin.x & BIN_FRONT) != 0u;
+    uint first_tile = bin.x & BIN_TILE_MASK;
+    uint overlapped = (bin.x >> BIN_OVERLAP_SHIFT) & 15u;
+    [[unroll]] for (uint k = 0u; k < 4u; k++) {
+        if ((overlapped & (1u << k)) != 0u) {
+            uint tile = first_tile + (k & 1u) + (k >> 1u) * tiles_x;
+            uvec4 starts = texelFetch(tile_offset_texels, int(tile));
+            uint slot = (front ? starts.x : starts.z) + bin_rank(bin, k);
+            if (slot < list_capacity) {
+                tile_lists[slot] = r;
+            }
+        }
+    }
+    // (llvmpipe runs this under a mask also when no lane of the row has a large record, as on
+    // most rows of a dense mesh: the record's load is most of what a small record costs.)
+    if ((bin.x & BIN_LARGE) != 0u) {
+        TriRecord rec = load_record(r);
+        ivec4 tiles = tile_range(rec);
+        uint cursor_word = front ? 1u : 3u;   // the large parts' cursors (common.glsl)
+        for (int ty = tiles.y; ty <= tiles.w; ty++) {
+            for (int tx = tiles.x; tx <= tiles.z; tx++) {
+                if (tile_overlaps(rec, uint(tx), uint(ty))) {
+                    uint tile = uint(ty) * tiles_x + uint(tx);
+                    uint slot = atomicAdd(tile_offsets[TILE_OFFSET_WORDS * tile + cursor_word], 1u);
+                    if (slot < list_capacity) {
+                        tile_lists[slot] = r;
+                    }
                 }
             }
         }

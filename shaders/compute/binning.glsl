@@ -36,20 +36,63 @@ ivec4 tile_range(TriRecord rec) {
         rec.bbox.z / int(TILE_SIZE), rec.bbox.w / int(TILE_SIZE));
 }
 
-// Adds the record to the count of every tile it overlaps (bin_scan turns the counts into
-// list offsets). Setup and the clip pass call it with the record they just wrote, still in
-// registers: counting there spares a pass that would reload every record.
-void count_tiles(TriRecord rec) {
+// Counts the record in every tile it overlaps (bin_scan turns the counts into list offsets)
+// and returns its bin entry (TriRecord.bin), which tells bin_scatter where to list it. Setup
+// and the clip pass call it with the record they are about to write, still in registers:
+// counting there spares a pass that would reload every record.
+//
+// A tile's list holds its small front-facing records, its large front-facing ones, its small
+// back-facing ones and its large back-facing ones, in that order (TILE_COUNT_WORDS counts).
+// A small record (a tile range of at most 2×2 tiles: most triangles of a dense mesh) keeps
+// the rank its count's atomic returned in each of its tiles, so bin_scatter writes it at
+// the part's start plus that rank: no tile test and no atomic again. A large one is tested
+// and placed by bin_scatter as before, at a cursor it advances atomically.
+uvec4 bin_record(TriRecord rec) {
     if (rec.bbox.x > rec.bbox.z) {
-        return;
+        return uvec4(0u);   // covers nothing: no tiles, not large
     }
     ivec4 tiles = tile_range(rec);
     uint tiles_x = params.tiles_x;
+    bool front = (uint(rec.edge_b.w) & RECORD_FRONT_FACING) != 0u;
+    uint first_tile = uint(tiles.y) * tiles_x + uint(tiles.x);
+    uint facing = front ? BIN_FRONT : 0u;
+    if (tiles.z - tiles.x <= 1 && tiles.w - tiles.y <= 1) {
+        uint word = front ? TILE_COUNT_SMALL_FRONT : TILE_COUNT_SMALL_BACK;
+        uint overlapped = 0u;
+        uint rank[4] = uint[4](0u, 0u, 0u, 0u);
+        [[unroll]] for (uint k = 0u; k < 4u; k++) {
+            int tx = tiles.x + int(k & 1u);
+            int ty = tiles.y + int(k >> 1u);
+            if (tx <= tiles.z && ty <= tiles.w && tile_overlaps(rec, uint(tx), uint(ty))) {
+                uint tile = uint(ty) * tiles_x + uint(tx);
+                rank[k] = atomicAdd(tile_counts[TILE_COUNT_WORDS * tile + word], 1u) & BIN_RANK_MASK;
+                overlapped |= 1u << k;
+            }
+        }
+        return uvec4(first_tile | (overlapped << BIN_OVERLAP_SHIFT) | facing,
+            rank[0] | (rank[1] << 24u), (rank[1] >> 8u) | (rank[2] << 16u), (rank[2] >> 16u) | (rank[3] << 8u));
+    }
+    uint word = front ? TILE_COUNT_LARGE_FRONT : TILE_COUNT_LARGE_BACK;
     for (int ty = tiles.y; ty <= tiles.w; ty++) {
         for (int tx = tiles.x; tx <= tiles.z; tx++) {
             if (tile_overlaps(rec, uint(tx), uint(ty))) {
-                atomicAdd(tile_counts[uint(ty) * tiles_x + uint(tx)], 1u);
+                atomicAdd(tile_counts[TILE_COUNT_WORDS * (uint(ty) * tiles_x + uint(tx)) + word], 1u);
             }
         }
     }
+    return uvec4(first_tile | facing | BIN_LARGE, 0u, 0u, 0u);
+}
+
+// Rank k (0..3: the tile range's columns then rows) of a small record's bin entry.
+uint bin_rank(uvec4 bin, uint k) {
+    if (k == 0u) {
+        return bin.y & BIN_RANK_MASK;
+    }
+    if (k == 1u) {
+        return (bin.y >> 24u) | ((bin.z & 0xFFFFu) << 8u);
+    }
+    if (k == 2u) {
+        return (bin.z >> 16u) | ((bin.w & 0xFFu) << 16u);
+    }
+    return bin.w >> 8u;
 }

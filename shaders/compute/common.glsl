@@ -20,6 +20,24 @@ struct VertexOut {
 };
 
 // Edge e covers sample P (subpixel units) when edge_a[e] * P.x + edge_b[e] * P.y + edge_c_e >= 0.
+// A tile's counts (TILE_COUNT_WORDS words; the parts of its list, in this order) and its
+// offsets (TILE_OFFSET_WORDS words: the list's start, which is where its small front-facing
+// records go; the cursor of its large front-facing ones; the start of its small back-facing
+// ones; the cursor of its large back-facing ones). binning.glsl, bin_record.
+const uint TILE_COUNT_SMALL_FRONT = 0u;
+const uint TILE_COUNT_LARGE_FRONT = 1u;
+const uint TILE_COUNT_SMALL_BACK = 2u;
+const uint TILE_COUNT_LARGE_BACK = 3u;
+// A record's bin entry (TriRecord.bin): x holds the first tile of its tile range (low
+// BIN_OVERLAP_SHIFT bits), which of a small record's 2×2 tiles it overlaps (4 bits),
+// BIN_FRONT and BIN_LARGE; y, z, w a small record's rank in each of those tiles, 24 bits each
+// (a chunk has fewer than 2^24 records: src/raster/frame_loop.rs, MAX_CHUNK_TRIANGLES).
+const uint BIN_OVERLAP_SHIFT = 23u;
+const uint BIN_TILE_MASK = (1u << BIN_OVERLAP_SHIFT) - 1u;
+const uint BIN_FRONT = 1u << 27u;
+const uint BIN_LARGE = 1u << 28u;
+const uint BIN_RANK_MASK = 0xFFFFFFu;
+
 struct TriRecord {
     ivec4 edge_a;            // A of the three edges, w: original triangle id
     ivec4 edge_b;            // B of the three edges, w: flags
@@ -30,6 +48,7 @@ struct TriRecord {
     int64_t edge_c2;
     float depth_origin_y;    // y of vertex 0 (pixels)
     uint pad;
+    uvec4 bin;               // where bin_scatter lists the record (bin_record, binning.glsl)
 };
 
 int64_t edge_c(TriRecord rec, int e) {
@@ -41,7 +60,7 @@ int64_t edge_c(TriRecord rec, int e) {
 // (On llvmpipe a storage-buffer load with a per-lane address is a loop over the lanes with a
 // bounds-checked branch per component; a texel fetch gathers without branches.)
 layout(binding = TEXEL_VERTICES_OUT) uniform samplerBuffer vertex_out_texels;    // 4 texels a vertex
-layout(binding = TEXEL_RECORDS) uniform usamplerBuffer record_texels;       // 6 texels a record
+layout(binding = TEXEL_RECORDS) uniform usamplerBuffer record_texels;       // 7 texels a record
 layout(binding = TEXEL_INDICES) uniform usamplerBuffer index_texels;
 layout(binding = TEXEL_TILE_LISTS) uniform usamplerBuffer tile_list_texels;
 layout(binding = TEXEL_VISIBILITY) uniform usamplerBuffer visibility_texels;   // (id, depth bits)
@@ -89,8 +108,9 @@ vec4 load_clip(uint i) {
     return texelFetch(vertex_out_texels, int(4u * i));
 }
 
+// The record's geometry: all but its bin entry (load_bin_entry).
 TriRecord load_record(uint r) {
-    int t = int(6u * r);
+    int t = int(7u * r);
     TriRecord rec;
     rec.edge_a = ivec4(texelFetch(record_texels, t));
     rec.edge_b = ivec4(texelFetch(record_texels, t + 1));
@@ -103,7 +123,13 @@ TriRecord load_record(uint r) {
     rec.edge_c2 = packInt2x32(ivec2(c2y.xy));
     rec.depth_origin_y = uintBitsToFloat(c2y.z);
     rec.pad = c2y.w;
+    rec.bin = uvec4(0u);
     return rec;
+}
+
+// The record's bin entry, the one texel bin_scatter reads of a record (binning.glsl).
+uvec4 load_bin_entry(uint r) {
+    return texelFetch(record_texels, int(7u * r + 6u));
 }
 
 uvec3 load_triangle(uint tri) {
@@ -161,7 +187,7 @@ layout(std430, binding = BINDING_VERTICES_OUT) buffer VertexOutBuf { VertexOut v
 layout(std430, binding = BINDING_RECORDS) buffer RecordBuf { TriRecord records[]; };
 layout(std430, binding = BINDING_FLAT_COLORS) buffer FlatColorBuf { vec4 flat_colors[]; };
 layout(std430, binding = BINDING_COUNTERS) buffer CounterBuf { uint counters[]; };
-layout(std430, binding = BINDING_TILE_COUNTS) buffer TileCountBuf { uint tile_counts[]; };
+layout(std430, binding = BINDING_TILE_COUNTS) buffer TileCountBuf { uint tile_counts[]; };   // TILE_COUNT_WORDS a tile
 layout(std430, binding = BINDING_TILE_OFFSETS) buffer TileOffsetBuf { uint tile_offsets[]; };
 layout(std430, binding = BINDING_TILE_LISTS) buffer TileListBuf { uint tile_lists[]; };
 layout(std430, binding = BINDING_VISIBILITY) buffer VisibilityBuf { uint64_t visibility[]; };

@@ -128,8 +128,9 @@ void main() {
             }
         }
 
-        uint count = texelFetch(tile_count_texels, int(tile)).x;
-        uint offset = texelFetch(tile_offset_texels, int(TILE_OFFSET_WORDS * tile + 2u)).x;
+        uvec4 parts = texelFetch(tile_count_texels, int(tile));
+        uint count = parts.x + parts.y + parts.z + parts.w;
+        uint offset = texelFetch(tile_offset_texels, int(tile)).x;
         count = (offset < list_capacity) ? min(count, list_capacity - offset) : 0u;
 
         // The columns of this subgroup, for the ballot; its width (a subgroup may be wider than
@@ -249,6 +250,13 @@ void main() {
     }
 }
 
+// Shading asks for the rows in turn: the first key leaves the column's array and the rest move
+// up one. (Indexing best_key by the row would be a per-lane load from the array's memory on
+// llvmpipe; constant indices keep it in registers.)
 uvec2 tile_row_key(uint px, uint py0, uint ly) {
-    return unpackUint2x32(best_key[ly]);
+    uvec2 key = unpackUint2x32(best_key[0]);
+    [[unroll]] for (uint i = 0u; i + 1u < TILE_SIZE; i++) {
+        best_key[i] = best_key[i + 1u];
+    }
+    return key;
 }

@@ -101,8 +101,8 @@ void main() {
     } else {
         rec = empty_record(params.triangle_base + tri);
     }
+    rec.bin = bin_record(rec);
     records[tri] = rec;
-    count_tiles(rec);
     if (reason != SETUP_KEPT) {
         uint slot = atomicAdd(counters[reason], 1u);
         if (reason == COUNTER_CLIPPED) {

@@ -20,6 +20,7 @@ TriRecord empty_record(uint tri_id) {
     rec.edge_c2 = 0;
     rec.depth_origin_y = 0.0;
     rec.pad = 0u;
+    rec.bin = uvec4(0u);
     return rec;
 }
 
@@ -127,6 +128,7 @@ uint set_up(uint tri_id, EMIT_VEC clip0, EMIT_VEC clip1, EMIT_VEC clip2, out Tri
     rec.edge_c1 = edge_c.y;
     rec.edge_c2 = edge_c.z;
     rec.pad = 0u;
+    rec.bin = uvec4(0u);
     rec.edge_a = ivec4(edge_a, int(tri_id));
     rec.edge_b = ivec4(edge_b, int(front_facing ? RECORD_FRONT_FACING : 0u));
 

@@ -1,8 +1,11 @@
 // Shade's per-pixel work (included by shade.comp and, for SHADE_IN_RASTER, raster.comp), after
 // common.glsl, group_uniforms.glsl, lighting.glsl, surface.glsl and geometry_out.glsl.
+// colour in [0, 1]: each channel floor(255 c + 0.5) in [0, 255], so r + 256 g + 65536 b is an
+// integer below 2^24, exact in f32, and one conversion packs all three (llvmpipe converts
+// lane by lane inside the per-lane store).
 uint pack_rgba8(vec3 colour) {
-    uvec3 c = uvec3(floor(colour * 255.0 + 0.5));
-    return c.r | (c.g << 8) | (c.b << 16) | (255u << 24);
+    vec3 c = floor(colour * 255.0 + 0.5);
+    return uint(c.r + 256.0 * c.g + 65536.0 * c.b) | (255u << 24);
 }
 
 uint shading_model_of(uint vertex_index) {
@@ -187,7 +190,8 @@ void shade_pixel(uint px, uint py, uvec2 key_words, float ndc_x, ShadeTriangle t
     }
 }
 
-// The key of row ly of the tile column at (px, py0): declared by the kernel that includes this.
+// The key of row ly of the tile column at (px, py0), asked for rows 0, 1, 2, … in turn, each
+// once: defined by the kernel that includes this.
 uvec2 tile_row_key(uint px, uint py0, uint ly);
 
 // Shades the first `rows` pixels of the tile column at (px, py0), top to bottom. With

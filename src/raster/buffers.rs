@@ -249,7 +249,10 @@ impl FrameBuffers {
                 u64::from(COUNTER_SLOTS) * 4,
                 MemoryUse::Readback,
             )?,
-            tile_counts: device_only("the tile counts", bytes(tiles, 4))?,
+            tile_counts: device_only(
+                "the tile counts",
+                bytes(tiles * u64::from(TILE_COUNT_WORDS), 4),
+            )?,
             tile_offsets: device_only(
                 "the tile offsets",
                 bytes(tiles * u64::from(TILE_OFFSET_WORDS), 4),
@@ -385,8 +388,16 @@ impl FrameBuffers {
             view(TEXEL_SURFACE_TABLE, &self.surfaces, TexelFormat::Rgba32Uint),
             view(TEXEL_TEXTURE_TEXELS, &self.surfaces, TexelFormat::R32Uint),
             view(TEXEL_ACTIVE_TILES, &self.active_tiles, TexelFormat::R32Uint),
-            view(TEXEL_TILE_COUNTS, &self.tile_counts, TexelFormat::R32Uint),
-            view(TEXEL_TILE_OFFSETS, &self.tile_offsets, TexelFormat::R32Uint),
+            view(
+                TEXEL_TILE_COUNTS,
+                &self.tile_counts,
+                TexelFormat::Rgba32Uint,
+            ),
+            view(
+                TEXEL_TILE_OFFSETS,
+                &self.tile_offsets,
+                TexelFormat::Rgba32Uint,
+            ),
             view(
                 TEXEL_RASTER_DISPATCH,
                 &self.raster_dispatch,

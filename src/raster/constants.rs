@@ -36,12 +36,18 @@ pub const CLIP_DISPATCH_OFFSET: u64 = 4 * CLIP_DISPATCH_WORD as u64;
 /// column and row are below 2^16 on images up to 16384 pixels on a side), so that raster
 /// and shade need no division (a per-lane loop of scalar divides on a CPU device).
 pub const ACTIVE_TILE_ROW_SHIFT: u32 = 16;
-/// Words a tile has in the tile-offsets buffer: the cursor of its front-facing records
-/// (from the list's start, counting up), the cursor of its back-facing ones (from the list's
-/// end, counting down) and the list's start. bin_scatter puts a tile's front-facing records
-/// first, so that raster has usually covered the tile before it reaches the back faces behind
-/// them, and can skip those without testing their pixels.
-pub const TILE_OFFSET_WORDS: u32 = 3;
+/// Words a tile has in the tile-counts buffer: a tile's list has four parts, its small
+/// front-facing records, its large front-facing ones, its small back-facing ones and its large
+/// back-facing ones (a small record spans at most 2×2 tiles; `binning.glsl`, `bin_record`).
+/// The front-facing records come first, so that raster has usually covered the tile before it
+/// reaches the back faces behind them, and can skip those without testing their pixels.
+pub const TILE_COUNT_WORDS: u32 = 4;
+/// Words a tile has in the tile-offsets buffer: where each part of its list starts (the list's
+/// start first; the large parts' words are bin_scatter's cursors, advanced atomically; a small
+/// record goes at its part's start plus the rank setup's count gave it).
+pub const TILE_OFFSET_WORDS: u32 = 4;
+// The kernels read a tile's counts and offsets as one RGBA32 texel each.
+const _: () = assert!(TILE_COUNT_WORDS == 4 && TILE_OFFSET_WORDS == 4);
 /// Invocations of the single prefix-sum workgroup.
 pub const SCAN_GROUP_SIZE: u32 = 1024;
 /// Subpixel bits of the snapped vertex positions (lavapipe's `subPixelPrecisionBits`).
@@ -217,6 +223,7 @@ pub const GLSL_DEFINES: &[(&str, u32)] = &[
     ("TILE_SIZE", TILE_SIZE),
     ("LINEAR_GROUP_SIZE", LINEAR_GROUP_SIZE),
     ("SCAN_GROUP_SIZE", SCAN_GROUP_SIZE),
+    ("TILE_COUNT_WORDS", TILE_COUNT_WORDS),
     ("TILE_OFFSET_WORDS", TILE_OFFSET_WORDS),
     ("RASTER_TILES_PER_GROUP", RASTER_TILES_PER_GROUP),
     ("DISPATCH_WORDS", DISPATCH_WORDS),

@@ -53,12 +53,20 @@ fn initial_list_entries(triangles: u32, tiles: u32) -> u32 {
         .max(1 << 16)
 }
 
+/// Most triangles of one chunk on any device: a triangle clipped against the near and far
+/// planes and the guard band leaves at most seven pieces besides its own (empty) record, so a
+/// chunk has fewer than 2^24 records, and a record's rank in a tile's count fits the 24 bits
+/// its bin entry keeps for it (`binning.glsl`, `bin_record`).
+const MAX_CHUNK_TRIANGLES: u32 = (1 << 21) - 1;
+
 /// Most triangles one chunk may hold so that its records (with the initial piece
 /// capacity) fit in one storage buffer of `limit` bytes.
 fn chunk_triangle_limit(limit: u64) -> u32 {
     let records = limit / TRI_RECORD_SIZE;
     let triangles = records * 16 / 17;
-    u32::try_from(triangles.saturating_sub(u64::from(MIN_PIECES))).unwrap_or(u32::MAX)
+    u32::try_from(triangles.saturating_sub(u64::from(MIN_PIECES)))
+        .unwrap_or(u32::MAX)
+        .min(MAX_CHUNK_TRIANGLES)
 }
 
 /// The part of the scene one submission works on.

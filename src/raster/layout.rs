@@ -107,8 +107,8 @@ impl GpuUniformBlock {
 
 /// Size of `VertexOut` in GLSL (four vec4).
 pub const VERTEX_OUT_SIZE: u64 = 64;
-/// Size of `TriRecord` in GLSL.
-pub const TRI_RECORD_SIZE: u64 = 96;
+/// Size of `TriRecord` in GLSL (six uvec4 of geometry, one of bin entry).
+pub const TRI_RECORD_SIZE: u64 = 112;
 
 const _: () = assert!(std::mem::size_of::<GpuFrameParams>() == 256);
 const _: () = assert!(std::mem::size_of::<GpuVertexIn>() == 32);
