@@ -31,7 +31,6 @@
 #extension GL_KHR_shader_subgroup_basic : require
 #extension GL_KHR_shader_subgroup_ballot : require
 #extension GL_KHR_shader_subgroup_shuffle : require
-#extension GL_KHR_shader_subgroup_vote : require
 #extension GL_EXT_control_flow_attributes : require
 #include "common.glsl"
 
@@ -72,6 +71,18 @@ ivec3 local_edge(int a, int b, int64_t c, int origin_x, int origin_y) {
 uint64_t best_key[TILE_SIZE];
 uint front_hits[TILE_SIZE];
 uint back_hits[TILE_SIZE];
+
+// The largest v of the subgroup's lanes. On a subgroup of TILE_SIZE = 8 lanes (llvmpipe on a
+// 256-bit CPU) by three exchanges between lanes, each a vector permute there; subgroupMax is
+// a loop over the lanes through memory.
+uint lanes_max(uint v) {
+    if (gl_SubgroupSize == TILE_SIZE && TILE_SIZE == 8u) {
+        v = max(v, subgroupShuffleXor(v, 1u));
+        v = max(v, subgroupShuffleXor(v, 2u));
+        return max(v, subgroupShuffleXor(v, 4u));
+    }
+    return subgroupMax(v);
+}
 
 void main() {
     // Read once for the workgroup's tiles (from the uniform block itself: `params` names the
@@ -134,9 +145,11 @@ void main() {
         count = (offset < list_capacity) ? min(count, list_capacity - offset) : 0u;
 
         // The columns of this subgroup, for the ballot; its width (a subgroup may be wider than
-        // the workgroup on a GPU, or narrower on a 128-bit CPU).
-        int group_x0 = subgroupMin(lx);
-        int group_x1 = subgroupMax(lx);
+        // the workgroup on a GPU, or narrower on a 128-bit CPU). A subgroup at least a tile wide
+        // holds the whole workgroup, and the reductions fold away.
+        bool whole_tile = gl_SubgroupSize >= TILE_SIZE;
+        int group_x0 = whole_tile ? 0 : subgroupMin(lx);
+        int group_x1 = whole_tile ? int(TILE_SIZE) - 1 : subgroupMax(lx);
         uint lane = gl_SubgroupInvocationID;
         uint lanes = min(gl_SubgroupSize, TILE_SIZE);
 
@@ -153,7 +166,7 @@ void main() {
                     uint kept = uint(best_key[ly] >> 32u);
                     far_bits = max(far_bits, (column_in_image && ly < rows) ? kept : 0u);
                 }
-                far_bits = subgroupMax(far_bits);
+                far_bits = lanes_max(far_bits);
             }
             ivec4 m_edge0 = ivec4(0);    // A, B, q of edge 0, packed local box (x0 | y0<<8 | x1<<16 | y1<<24)
             ivec4 m_edge12 = ivec4(0);   // A, B, q of edge 1, A of edge 2

@@ -194,6 +194,12 @@ void shade_pixel(uint px, uint py, uvec2 key_words, float ndc_x, ShadeTriangle t
 // once: defined by the kernel that includes this.
 uvec2 tile_row_key(uint px, uint py0, uint ly);
 
+// True when `b` holds in every active lane of the subgroup. (llvmpipe compiles subgroupAll
+// to a loop over the lanes through memory, a ballot to a few vector operations.)
+bool every_lane(bool b) {
+    return subgroupBallot(!b) == uvec4(0u);
+}
+
 // Shades the first `rows` pixels of the tile column at (px, py0), top to bottom. With
 // REUSE_ROW_TRIANGLES a pixel's triangle is read once for a run of rows: while every lane's
 // next pixel lies on the triangle that lane holds (or needs none), the loaded values serve
@@ -225,9 +231,12 @@ void shade_tile_column(uint px, uint py0, uint rows, bool column_in_image) {
                 shade_pixel(px, py0 + ly, key, ndc_x, t);
             }
             ly++;
-            key = (column_in_image && ly < rows) ? tile_row_key(px, py0, ly) : no_key;
+            // Read unconditionally (a branch would be mask bookkeeping on llvmpipe): past the
+            // last row, or outside the image, the key read is not used.
+            uvec2 read = tile_row_key(px, py0, ly);
+            key = (column_in_image && ly < rows) ? read : no_key;
             uint next = shaded_triangle_of(key);
-            same = subgroupAll(next == NO_SHADED_TRIANGLE || next == held);
+            same = every_lane(next == NO_SHADED_TRIANGLE || next == held);
         } while (ly < rows && same);
     } while (ly < rows);
 }
