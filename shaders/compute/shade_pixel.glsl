@@ -1,6 +1,7 @@
 // Shade's per-pixel work (included by shade.comp and, for SHADE_IN_RASTER, raster.comp), after
 // common.glsl, group_uniforms.glsl, lighting.glsl, surface.glsl and geometry_out.glsl.
-// colour in [0, 1]: each channel floor(255 c + 0.5) in [0, 255], so r + 256 g + 65536 b is an
+
+// RGBA8 of a colour in [0, 1]: each channel floor(255 c + 0.5) in [0, 255], so r + 256 g + 65536 b is an
 // integer below 2^24, exact in f32, and one conversion packs all three (llvmpipe converts
 // lane by lane inside the per-lane store).
 uint pack_rgba8(vec3 colour) {

@@ -19,7 +19,7 @@ use super::plan::{shading_name, Case, SceneSpec, Shape, Terms};
 use crate::analytic::{AnalyticScene, AnalyticSurface};
 use crate::error::{Error, Result};
 use crate::frame::RenderOptions;
-use crate::raster::{SceneData, SceneFeatures};
+use crate::raster::{reuses_row_triangles, SceneData, SceneFeatures};
 use crate::scene::{
     auto_camera, load_mesh_scene, load_scene_file, world_bounds, Camera, DepthCue, Light,
     LightKind, Material, Scene, ShadingModel,
@@ -58,11 +58,18 @@ pub fn scene_file_case(path: &Path) -> Result<Case> {
 
 /// The compute kernels' specialization key of `scene` at `width × height`, from the same
 /// [`SceneFeatures`] the compute backend specialises on (the timed frames keep neither
-/// linear colour nor coverage counts): e.g. `models=phong lights=1 att=0 spec=1 cue=0
-/// affine=0 cull=0`.
+/// linear colour nor coverage counts), and whether shade reads a pixel's triangle once for a
+/// run of rows (`reuse`, from the image's pixels per triangle): e.g. `models=phong lights=1
+/// att=0 spec=1 cue=0 affine=0 cull=0 reuse=0`.
 pub fn scene_spec_key(scene: &Scene, width: u32, height: u32) -> Result<String> {
     let data = SceneData::new(scene, &RenderOptions::new(width, height))?;
-    Ok(spec_key(&data.features))
+    let triangles = (data.indices.len() / 3) as u64;
+    let reuse = reuses_row_triangles(u64::from(width) * u64::from(height), triangles);
+    Ok(format!(
+        "{} reuse={}",
+        spec_key(&data.features),
+        u8::from(reuse)
+    ))
 }
 
 /// The compact string of [`scene_spec_key`] for `features`.
@@ -350,7 +357,10 @@ mod tests {
         let key = scene_spec_key(&built.scene, 32, 24).expect("key");
         assert_eq!(
             key,
-            "models=gouraud lights=2 att=1 spec=0 cue=0 affine=0 cull=0"
+            "models=gouraud lights=2 att=1 spec=0 cue=0 affine=0 cull=0 reuse=0"
         );
+        // The same ~200 triangles on 1280×720 pixels: over 64 pixels a triangle.
+        let key = scene_spec_key(&built.scene, 1280, 720).expect("key");
+        assert!(key.ends_with(" reuse=1"), "{key}");
     }
 }

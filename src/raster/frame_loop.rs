@@ -196,9 +196,14 @@ impl ImagePlan {
 /// frame; on the 200k torus at 1920×1080, 10 pixels a triangle, the test per row costs 3 %.)
 const ROW_REUSE_PIXELS_PER_TRIANGLE: u64 = (TILE_SIZE * TILE_SIZE) as u64;
 
+/// Whether shading reuses a pixel's triangle for the rows below it by default, in a frame of
+/// `pixels` and `triangles`: from [`ROW_REUSE_PIXELS_PER_TRIANGLE`] pixels a triangle.
+pub fn reuses_row_triangles(pixels: u64, triangles: u64) -> bool {
+    pixels >= ROW_REUSE_PIXELS_PER_TRIANGLE * triangles.max(1)
+}
+
 /// Whether this frame's shading reuses a pixel's triangle for the rows below it: as the
-/// options say, or where the frame has at least [`ROW_REUSE_PIXELS_PER_TRIANGLE`] pixels
-/// per triangle of its chunks.
+/// options say, or [`reuses_row_triangles`] for the frame's pixels and its chunks' triangles.
 fn reuse_row_triangles(
     base: &GpuFrameParams,
     views: &[ChunkView<'_>],
@@ -206,8 +211,7 @@ fn reuse_row_triangles(
 ) -> bool {
     options.reuse_row_triangles.unwrap_or_else(|| {
         let triangles: u64 = views.iter().map(|v| u64::from(v.triangles())).sum();
-        let pixels = u64::from(base.width) * u64::from(base.height);
-        pixels >= ROW_REUSE_PIXELS_PER_TRIANGLE * triangles.max(1)
+        reuses_row_triangles(u64::from(base.width) * u64::from(base.height), triangles)
     })
 }
 

@@ -12,7 +12,7 @@ pub mod scene_data;
 mod stats;
 
 pub use buffers::BufferCache;
-pub use frame_loop::{run_frame, COMPUTE_PASSES};
+pub use frame_loop::{reuses_row_triangles, run_frame, COMPUTE_PASSES};
 pub use kernels::{KernelId, SpecValues};
 pub use scene_data::{SceneData, SceneFeatures};
 pub use stats::FrameStats;
