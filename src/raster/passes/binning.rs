@@ -1,6 +1,7 @@
 //! Binning (shaders/compute/bin_scan.comp, bin_scatter.comp): prefix-sum the record counts of
 //! the tiles into list offsets, scatter record indices into the tile lists. (Setup and the
-//! clip pass count the records of each tile as they write them, binning.glsl `count_tiles`.)
+//! clip pass count the records of each tile as they write them and keep a small record's
+//! ranks for bin_scatter, binning.glsl `bin_record`.)
 
 use super::linear_groups;
 use crate::error::Result;
