@@ -264,7 +264,7 @@ fn bench_peers_skip_a_missing_peer_with_a_note() {
     let key = json["cases"][0]["spec_key"].as_str().unwrap();
     assert_eq!(
         key,
-        "models=gouraud lights=1 att=1 spec=0 cue=0 affine=0 cull=0"
+        "models=gouraud lights=1 att=1 spec=0 cue=0 affine=0 cull=0 reuse=0"
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
