@@ -8,7 +8,8 @@ mod common;
 use common::*;
 use glam::{DVec4, Mat4, Vec3};
 use tileshade::{
-    Camera, ComputeBackend, Frame, FrameStats, Light, Mesh, Scene, ShadingModel, NO_TRIANGLE,
+    Camera, ComputeBackend, Frame, FrameStats, Light, Mesh, RenderOptions, Scene, ShadingModel,
+    NO_TRIANGLE,
 };
 
 /// World point on the plane `z = 0` seen by [`front_camera`] at framebuffer position
@@ -273,6 +274,90 @@ fn hundred_thousand_subpixel_triangles_in_one_tile() {
     // do reach the tile list and cover the 64 pixels between them.
     assert!(stats.culled_zero_area + stats.culled_no_pixel_centre >= 99_000);
     assert!(stats.tile_list_entries >= 64);
+}
+
+/// 70,000 copies of one small triangle at 70,000 depths, each covering the six pixel centres
+/// around the corner the four tiles at (8, 8) share: four tile lists of 70,000 records, more
+/// than one raster workgroup can walk on llvmpipe before its cap on loop iterations stops it
+/// (silently: a tile's list was cut after about 40,000 entries and three of the tiles lost
+/// their nearest triangle or all of them). The frame must come out whole — it is rendered
+/// again in smaller chunks (`COUNTER_RASTER_RECORDS`) — with every record listed exactly once
+/// in each of its tiles (the coverage counts test every listed record) and the nearest copy,
+/// the last, visible.
+#[test]
+fn seventy_thousand_records_in_four_tiles() {
+    let mut r = gpu_or_skip!();
+    let size = (16, 16);
+    let cam = front_camera();
+    let n = 70_000usize;
+    let eye = cam.eye_world;
+    // Centres (x + 0.5, y + 0.5) inside: x, y >= 7 and x + y <= 16, at least 0.2 px from
+    // every edge.
+    let corners =
+        [(6.7, 6.7), (11.1, 6.7), (6.7, 11.1)].map(|(x, y)| fb_to_world(&cam, size, x, y));
+    let mut positions = Vec::with_capacity(3 * n);
+    for k in 0..n {
+        // Along each corner's ray from the eye: the same place on the screen, nearer for
+        // larger k (view depth 1 down to 0.3).
+        let t = 1.0 - 0.7 * k as f32 / n as f32;
+        positions.extend(corners.iter().map(|&q| eye + (q - eye) * t));
+    }
+    let tris: Vec<[u32; 3]> = (0..n as u32)
+        .map(|k| [3 * k, 3 * k + 1, 3 * k + 2])
+        .collect();
+    let s = one_instance_scene(flat_mesh(positions, tris), ShadingModel::Phong, cam);
+    let (gpu, _refr, stats) = check(&mut r, &s, size, "70k records in four tiles");
+    let ids = gpu.visibility.as_ref().unwrap();
+    for y in 0..16 {
+        for x in 0..16 {
+            let inside = x >= 7 && y >= 7 && x + y <= 16;
+            let expected = if inside { n as u32 } else { 0 };
+            assert_eq!(
+                coverage_of(&gpu, x, y),
+                expected,
+                "pixel ({x}, {y}) coverage"
+            );
+            let id = ids[idx(&gpu, x, y)];
+            let nearest = if inside { n as u32 - 1 } else { NO_TRIANGLE };
+            assert_eq!(id, nearest, "pixel ({x}, {y}) visible triangle");
+        }
+    }
+    assert_eq!(stats.tile_list_entries, 4 * n as u64);
+    assert!(stats.chunks > 1, "rendered in {} chunk(s)", stats.chunks);
+}
+
+/// Two triangles covering a whole 3840×2160 frame (129,600 tiles; the guard band clips
+/// them): every pixel covered. Each record's tile loops in setup and bin_scatter run over
+/// the whole frame, which llvmpipe's cap on a kernel's loop iterations once cut halfway
+/// (binning.glsl, `LARGE_RECORD_TILES_PER_STEP`): half the image stayed background.
+#[test]
+fn a_quad_covering_a_3840x2160_frame() {
+    let mut r = gpu_or_skip!();
+    let (w, h) = (3840u32, 2160u32);
+    let k = 10.0;
+    let positions = vec![
+        Vec3::new(-k, -k, 0.0),
+        Vec3::new(k, -k, 0.0),
+        Vec3::new(k, k, 0.0),
+        Vec3::new(-k, k, 0.0),
+    ];
+    let s = one_instance_scene(
+        flat_mesh(positions, vec![[0, 1, 2], [0, 2, 3]]),
+        ShadingModel::Flat,
+        front_camera(),
+    );
+    let (frame, stats) = r
+        .render(&s, &RenderOptions::new(w, h))
+        .expect("the 4K frame renders");
+    assert_no_validation_messages(&r);
+    assert_eq!(stats.pixels_shaded, u64::from(w) * u64::from(h));
+    // The background is black; the lit quad is not.
+    let background = frame
+        .rgba8
+        .chunks(4)
+        .filter(|p| p[..3] == [0, 0, 0])
+        .count();
+    assert_eq!(background, 0, "pixels left as background");
 }
 
 /// One triangle containing `[-k, k]²` of the plane `z = 0` (the screen is about

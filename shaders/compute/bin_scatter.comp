@@ -42,13 +42,17 @@ void main() {
         TriRecord rec = load_record(r);
         ivec4 tiles = tile_range(rec);
         uint cursor_word = front ? 1u : 3u;   // the large parts' cursors (common.glsl)
+        // Eight tiles of a row per iteration, as setup counted them (binning.glsl).
         for (int ty = tiles.y; ty <= tiles.w; ty++) {
-            for (int tx = tiles.x; tx <= tiles.z; tx++) {
-                if (tile_overlaps(rec, uint(tx), uint(ty))) {
-                    uint tile = uint(ty) * tiles_x + uint(tx);
-                    uint slot = atomicAdd(tile_offsets[TILE_OFFSET_WORDS * tile + cursor_word], 1u);
-                    if (slot < list_capacity) {
-                        tile_lists[slot] = r;
+            for (int tx0 = tiles.x; tx0 <= tiles.z; tx0 += LARGE_RECORD_TILES_PER_STEP) {
+                [[unroll]] for (int i = 0; i < LARGE_RECORD_TILES_PER_STEP; i++) {
+                    int tx = tx0 + i;
+                    if (tx <= tiles.z && tile_overlaps(rec, uint(tx), uint(ty))) {
+                        uint tile = uint(ty) * tiles_x + uint(tx);
+                        uint slot = atomicAdd(tile_offsets[TILE_OFFSET_WORDS * tile + cursor_word], 1u);
+                        if (slot < list_capacity) {
+                            tile_lists[slot] = r;
+                        }
                     }
                 }
             }

@@ -4,6 +4,14 @@
 // inside a loop that also stores to memory it reads it again in every iteration.
 #extension GL_EXT_control_flow_attributes : require
 
+// Tiles of a row a large record's tile loops test per iteration. llvmpipe ends a kernel's loops
+// once they have run 65,535 iterations in all (per SIMD row of invocations), silently: a loop
+// of one tile per iteration stopped halfway through the tiles of a triangle covering a
+// 3840×2160 frame (129,600 tiles). Eight a step keep a frame's tile loops to rows × (columns /
+// 8 + 1), under 20,000 for any frame lavapipe takes in one piece (at most 2^23 pixels,
+// `Backend::max_frame_pixels`).
+const int LARGE_RECORD_TILES_PER_STEP = 8;
+
 // True when some pixel centre of tile (tile_x, tile_y) may lie inside the record's triangle:
 // the tile must meet the pixel bounding box, and for each edge the largest edge value over
 // the tile's pixel centres (found at one corner) must be non-negative.
@@ -74,9 +82,12 @@ uvec4 bin_record(TriRecord rec) {
     }
     uint word = front ? TILE_COUNT_LARGE_FRONT : TILE_COUNT_LARGE_BACK;
     for (int ty = tiles.y; ty <= tiles.w; ty++) {
-        for (int tx = tiles.x; tx <= tiles.z; tx++) {
-            if (tile_overlaps(rec, uint(tx), uint(ty))) {
-                atomicAdd(tile_counts[TILE_COUNT_WORDS * (uint(ty) * tiles_x + uint(tx)) + word], 1u);
+        for (int tx0 = tiles.x; tx0 <= tiles.z; tx0 += LARGE_RECORD_TILES_PER_STEP) {
+            [[unroll]] for (int i = 0; i < LARGE_RECORD_TILES_PER_STEP; i++) {
+                int tx = tx0 + i;
+                if (tx <= tiles.z && tile_overlaps(rec, uint(tx), uint(ty))) {
+                    atomicAdd(tile_counts[TILE_COUNT_WORDS * (uint(ty) * tiles_x + uint(tx)) + word], 1u);
+                }
             }
         }
     }

@@ -100,6 +100,9 @@ void main() {
     // frame's count once per workgroup (every atomic on that one counter is a round trip of
     // its cache line between the cores).
     uint covered = 0u;
+    // Tile-list entries this workgroup walks, reported for llvmpipe's cap on loop iterations
+    // (src/raster/constants.rs, COUNTER_RASTER_RECORDS).
+    uint walked = 0u;
     for (uint slot = 0u; slot < RASTER_TILES_PER_GROUP; slot++) {
         uvec2 tile_xy;
         if (!active_tile_of_group(first_group + slot, tile_xy)) {
@@ -143,6 +146,7 @@ void main() {
         uint count = parts.x + parts.y + parts.z + parts.w;
         uint offset = texelFetch(tile_offset_texels, int(tile)).x;
         count = (offset < list_capacity) ? min(count, list_capacity - offset) : 0u;
+        walked += count;
 
         // The columns of this subgroup, for the ballot; its width (a subgroup may be wider than
         // the workgroup on a GPU, or narrower on a 128-bit CPU). A subgroup at least a tile wide
@@ -254,6 +258,9 @@ void main() {
                 }
             }
         }
+    }
+    if (subgroupElect()) {
+        atomicMax(counters[COUNTER_RASTER_RECORDS], walked);
     }
     if (!CHUNKED) {
         uint group_covered = subgroupAdd(covered);

@@ -71,7 +71,16 @@ pub const COUNTER_TILES_TOUCHED: u32 = 6;
 pub const COUNTER_PIXELS_COVERED: u32 = 7;
 /// Triangles (or pieces) too small to contain any pixel centre.
 pub const COUNTER_CULLED_NO_SAMPLE: u32 = 8;
-pub const COUNTER_SLOTS: u32 = 9;
+/// The most tile-list entries one raster workgroup walked (an `atomicMax` per workgroup):
+/// llvmpipe stops a kernel's loops once they have run 65,535 iterations in all (per SIMD row),
+/// silently, so a workgroup past [`RASTER_RECORD_BUDGET`] may have stopped early, and the
+/// frame is rendered again in smaller chunks (`frame_loop.rs`).
+pub const COUNTER_RASTER_RECORDS: u32 = 9;
+pub const COUNTER_SLOTS: u32 = 10;
+/// Tile-list entries a raster workgroup may walk: about 1.6 loop iterations each (the batch,
+/// ballot and record loops; measured where the cap cut a 70,000-record tile), so 32,000 stay
+/// well under llvmpipe's 65,535 with the rows' loops added.
+pub const RASTER_RECORD_BUDGET: u32 = 32_000;
 
 /// Bits of `GpuFrameParams::frame_flags`.
 /// Shade writes the background colour at uncovered pixels of the tiles it visits.
@@ -244,6 +253,7 @@ pub const GLSL_DEFINES: &[(&str, u32)] = &[
     ("COUNTER_TILES_TOUCHED", COUNTER_TILES_TOUCHED),
     ("COUNTER_PIXELS_COVERED", COUNTER_PIXELS_COVERED),
     ("COUNTER_CULLED_NO_SAMPLE", COUNTER_CULLED_NO_SAMPLE),
+    ("COUNTER_RASTER_RECORDS", COUNTER_RASTER_RECORDS),
     ("COUNTER_SLOTS", COUNTER_SLOTS),
     ("FRAME_WRITE_BACKGROUND", FRAME_WRITE_BACKGROUND),
     ("FRAME_SHADE_ALL_TILES", FRAME_SHADE_ALL_TILES),
