@@ -42,7 +42,7 @@ void main() {
         TriRecord rec = load_record(r);
         ivec4 tiles = tile_range(rec);
         uint cursor_word = front ? 1u : 3u;   // the large parts' cursors (common.glsl)
-        // Eight tiles of a row per iteration, as setup counted them (binning.glsl).
+        // A few tiles of a row per iteration, as setup counts them (binning.glsl).
         for (int ty = tiles.y; ty <= tiles.w; ty++) {
             for (int tx0 = tiles.x; tx0 <= tiles.z; tx0 += LARGE_RECORD_TILES_PER_STEP) {
                 [[unroll]] for (int i = 0; i < LARGE_RECORD_TILES_PER_STEP; i++) {

@@ -7,10 +7,16 @@
 // Tiles of a row a large record's tile loops test per iteration. llvmpipe ends a kernel's loops
 // once they have run 65,535 iterations in all (per SIMD row of invocations), silently: a loop
 // of one tile per iteration stopped halfway through the tiles of a triangle covering a
-// 3840×2160 frame (129,600 tiles). Eight a step keep a frame's tile loops to rows × (columns /
-// 8 + 1), under 20,000 for any frame lavapipe takes in one piece (at most 2^23 pixels,
-// `Backend::max_frame_pixels`).
-const int LARGE_RECORD_TILES_PER_STEP = 8;
+// 3840×2160 frame (129,600 tiles). Three a step keep a record's tile loops to rows ×
+// (columns / 3 + 1) iterations, under 48,000 for any frame lavapipe takes in one piece (at
+// most 2^23 pixels, `Backend::max_frame_pixels`; 43,470 at 3840×2160). Not more: fact 1 of
+// docs/PERFORMANCE.md runs one iteration of the loop, masked, on every row of small records
+// too. The clip pass, whose invocation counts up to seven pieces of one triangle one after
+// another, and which only clipped triangles reach, defines a larger step before including
+// this file.
+#ifndef LARGE_RECORD_TILES_PER_STEP
+#define LARGE_RECORD_TILES_PER_STEP 3
+#endif
 
 // True when some pixel centre of tile (tile_x, tile_y) may lie inside the record's triangle:
 // the tile must meet the pixel bounding box, and for each edge the largest edge value over

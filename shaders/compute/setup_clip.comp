@@ -27,6 +27,10 @@ layout(local_size_x = LINEAR_GROUP_SIZE) in;
 #define EMIT_VEC CLIP_VEC
 #define EMIT_FLOAT CLIP_FLOAT
 #include "setup_emit.glsl"
+// Up to seven pieces of one triangle are counted one after another by one invocation, each
+// possibly spanning the frame: 32 tiles a step keep them all under llvmpipe's cap on loop
+// iterations (binning.glsl).
+#define LARGE_RECORD_TILES_PER_STEP 32
 #include "binning.glsl"
 
 const uint MAX_POLY = 9u;
