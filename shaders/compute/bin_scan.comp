@@ -35,8 +35,7 @@ void main() {
     uint sum = 0u;
     uint touched = 0u;
     for (uint t = begin; t < end; t++) {
-        uvec4 parts = texelFetch(tile_count_texels, int(t));
-        uint c = parts.x + parts.y + parts.z + parts.w;
+        uint c = list_length(texelFetch(tile_count_texels, int(t)));
         sum += c;
         touched += (c != 0u) ? 1u : 0u;
     }
@@ -69,7 +68,7 @@ void main() {
     uint tile_y = begin / tiles_x;
     for (uint t = begin; t < end; t++) {
         uvec4 parts = texelFetch(tile_count_texels, int(t));
-        uint c = parts.x + parts.y + parts.z + parts.w;
+        uint c = list_length(parts);
         if (c != 0u) {
             // Only listed tiles are read: where each part of the list starts (the large
             // parts' words are bin_scatter's cursors).

@@ -30,7 +30,7 @@ void main() {
         if ((overlapped & (1u << k)) != 0u) {
             uint tile = first_tile + (k & 1u) + (k >> 1u) * tiles_x;
             uvec4 starts = texelFetch(tile_offset_texels, int(tile));
-            uint slot = (front ? starts.x : starts.z) + bin_rank(bin, k);
+            uint slot = starts[front ? TILE_PART_SMALL_FRONT : TILE_PART_SMALL_BACK] + bin_rank(bin, k);
             if (slot < list_capacity) {
                 tile_lists[slot] = r;
             }
@@ -41,7 +41,7 @@ void main() {
     if ((bin.x & BIN_LARGE) != 0u) {
         TriRecord rec = load_record(r);
         ivec4 tiles = tile_range(rec);
-        uint cursor_word = front ? 1u : 3u;   // the large parts' cursors (common.glsl)
+        uint cursor_word = front ? TILE_PART_LARGE_FRONT : TILE_PART_LARGE_BACK;
         // A few tiles of a row per iteration, as setup counts them (binning.glsl).
         for (int ty = tiles.y; ty <= tiles.w; ty++) {
             for (int tx0 = tiles.x; tx0 <= tiles.z; tx0 += LARGE_RECORD_TILES_PER_STEP) {

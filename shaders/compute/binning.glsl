@@ -71,7 +71,7 @@ uvec4 bin_record(TriRecord rec) {
     uint first_tile = uint(tiles.y) * tiles_x + uint(tiles.x);
     uint facing = front ? BIN_FRONT : 0u;
     if (tiles.z - tiles.x <= 1 && tiles.w - tiles.y <= 1) {
-        uint word = front ? TILE_COUNT_SMALL_FRONT : TILE_COUNT_SMALL_BACK;
+        uint word = front ? TILE_PART_SMALL_FRONT : TILE_PART_SMALL_BACK;
         uint overlapped = 0u;
         uint rank[4] = uint[4](0u, 0u, 0u, 0u);
         [[unroll]] for (uint k = 0u; k < 4u; k++) {
@@ -86,7 +86,7 @@ uvec4 bin_record(TriRecord rec) {
         return uvec4(first_tile | (overlapped << BIN_OVERLAP_SHIFT) | facing,
             rank[0] | (rank[1] << 24u), (rank[1] >> 8u) | (rank[2] << 16u), (rank[2] >> 16u) | (rank[3] << 8u));
     }
-    uint word = front ? TILE_COUNT_LARGE_FRONT : TILE_COUNT_LARGE_BACK;
+    uint word = front ? TILE_PART_LARGE_FRONT : TILE_PART_LARGE_BACK;
     for (int ty = tiles.y; ty <= tiles.w; ty++) {
         for (int tx0 = tiles.x; tx0 <= tiles.z; tx0 += LARGE_RECORD_TILES_PER_STEP) {
             [[unroll]] for (int i = 0; i < LARGE_RECORD_TILES_PER_STEP; i++) {

@@ -19,15 +19,19 @@ struct VertexOut {
     vec4 gouraud;            // lit colour at the vertex (Gouraud only)
 };
 
-// Edge e covers sample P (subpixel units) when edge_a[e] * P.x + edge_b[e] * P.y + edge_c_e >= 0.
-// A tile's counts (TILE_COUNT_WORDS words; the parts of its list, in this order) and its
-// offsets (TILE_OFFSET_WORDS words: the list's start, which is where its small front-facing
-// records go; the cursor of its large front-facing ones; the start of its small back-facing
-// ones; the cursor of its large back-facing ones). binning.glsl, bin_record.
-const uint TILE_COUNT_SMALL_FRONT = 0u;
-const uint TILE_COUNT_LARGE_FRONT = 1u;
-const uint TILE_COUNT_SMALL_BACK = 2u;
-const uint TILE_COUNT_LARGE_BACK = 3u;
+// The four parts of a tile's list, in list order, each a word of the tile's counts
+// (TILE_COUNT_WORDS) and the same word of its offsets (TILE_OFFSET_WORDS): where the part
+// starts — for a small part, where its records go at their ranks; for a large part, the
+// cursor bin_scatter advances. binning.glsl, bin_record.
+const uint TILE_PART_SMALL_FRONT = 0u;
+const uint TILE_PART_LARGE_FRONT = 1u;
+const uint TILE_PART_SMALL_BACK = 2u;
+const uint TILE_PART_LARGE_BACK = 3u;
+
+// Entries in a tile's list: the sum of its parts' counts.
+uint list_length(uvec4 part_counts) {
+    return part_counts.x + part_counts.y + part_counts.z + part_counts.w;
+}
 // A record's bin entry (TriRecord.bin): x holds the first tile of its tile range (low
 // BIN_OVERLAP_SHIFT bits), which of a small record's 2×2 tiles it overlaps (4 bits),
 // BIN_FRONT and BIN_LARGE; y, z, w a small record's rank in each of those tiles, 24 bits each
@@ -38,6 +42,7 @@ const uint BIN_FRONT = 1u << 27u;
 const uint BIN_LARGE = 1u << 28u;
 const uint BIN_RANK_MASK = 0xFFFFFFu;
 
+// Edge e covers sample P (subpixel units) when edge_a[e] * P.x + edge_b[e] * P.y + edge_c_e >= 0.
 struct TriRecord {
     ivec4 edge_a;            // A of the three edges, w: original triangle id
     ivec4 edge_b;            // B of the three edges, w: flags

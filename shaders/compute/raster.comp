@@ -142,8 +142,7 @@ void main() {
             }
         }
 
-        uvec4 parts = texelFetch(tile_count_texels, int(tile));
-        uint count = parts.x + parts.y + parts.z + parts.w;
+        uint count = list_length(texelFetch(tile_count_texels, int(tile)));
         uint offset = texelFetch(tile_offset_texels, int(tile)).x;
         count = (offset < list_capacity) ? min(count, list_capacity - offset) : 0u;
         walked += count;

@@ -101,7 +101,8 @@ ShadeTriangle load_shade_triangle(uint tri) {
 void shade_pixel(uint px, uint py, uvec2 key_words, float ndc_x, ShadeTriangle t) {
     uint pixel = py * params.width + px;
     bool empty = key_words.y == 0xFFFFFFFFu;
-    bool mine = !empty && key_words.x >= params.shade_begin && key_words.x < params.shade_end;
+    uint tri = shaded_triangle_of(key_words);
+    bool mine = tri != NO_SHADED_TRIANGLE;
     if (CHUNKED) {
         uint shaded = subgroupAdd(mine ? 1u : 0u);
         if (subgroupElect() && shaded != 0u) {
@@ -113,7 +114,6 @@ void shade_pixel(uint px, uint py, uvec2 key_words, float ndc_x, ShadeTriangle t
     }
     vec3 colour = params.background.xyz;
     if (mine) {
-        uint tri = key_words.x - params.triangle_base;
         uvec3 corner = t.corner;
         uint i0 = corner.x;
         VertexOut v0 = t.v0;
