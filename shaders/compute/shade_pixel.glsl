@@ -195,9 +195,17 @@ void shade_pixel(uint px, uint py, uvec2 key_words, float ndc_x, ShadeTriangle t
 // once: defined by the kernel that includes this.
 uvec2 tile_row_key(uint px, uint py0, uint ly);
 
-// True when `b` holds in every active lane of the subgroup. (llvmpipe compiles subgroupAll
-// to a loop over the lanes through memory, a ballot to a few vector operations.)
+// True when `b` holds in every lane of the subgroup (all of them active). On a subgroup of
+// TILE_SIZE = 8 lanes (llvmpipe on a 256-bit CPU) by three exchanges between lanes, each a
+// vector permute there; llvmpipe compiles a ballot to a loop over the lanes, and subgroupAll
+// to one through memory.
 bool every_lane(bool b) {
+    if (gl_SubgroupSize == TILE_SIZE && TILE_SIZE == 8u) {
+        uint v = b ? 1u : 0u;
+        v = min(v, subgroupShuffleXor(v, 1u));
+        v = min(v, subgroupShuffleXor(v, 2u));
+        return min(v, subgroupShuffleXor(v, 4u)) != 0u;
+    }
     return subgroupBallot(!b) == uvec4(0u);
 }
 
