@@ -259,7 +259,8 @@ void main() {
         }
     }
     if (subgroupElect()) {
-        atomicMax(counters[COUNTER_RASTER_RECORDS], walked);
+        // (Plus stored_colours_unset(), always 0: shade_pixel.glsl.)
+        atomicMax(counters[COUNTER_RASTER_RECORDS], walked + stored_colours_unset());
     }
     if (!CHUNKED) {
         uint group_covered = subgroupAdd(covered);

@@ -44,6 +44,9 @@ void main() {
     // Rows of the tile inside the image (the last tile row may be cut by the image edge).
     uint rows = min(TILE_SIZE, params.height - py0);
     shade_tile_column(px, py0, rows, px < params.width);
+    if (stored_colours_unset() != 0u) {
+        atomicAdd(counters[COUNTER_PIXELS_COVERED], 0u);   // never: see stored_colours
+    }
 }
 
 uvec2 tile_row_key(uint px, uint py0, uint ly) {

@@ -9,6 +9,18 @@ uint pack_rgba8(vec3 colour) {
     return uint(c.r + 256.0 * c.g + 65536.0 * c.b) | (255u << 24);
 }
 
+// The AND of the colours this invocation stored. Each has alpha 255, so bit 31 stays set and
+// stored_colours_unset() is 0, which the kernels add to a count they report anyway. It is
+// there to give the packed colours a use besides their store: with the store as their only
+// use, LLVM moves the packing into llvmpipe's loop over the lanes of the store, where it runs
+// lane by lane in scalar code, reading the channels back through memory (docs/PERFORMANCE.md,
+// seventh round).
+uint stored_colours = 0xFFFFFFFFu;
+
+uint stored_colours_unset() {
+    return (stored_colours >> 31u) ^ 1u;
+}
+
 uint shading_model_of(uint vertex_index) {
     // With one model in the scene the answer is a constant and the loads fold away.
     if (SHADING_MASK == (1u << SHADING_FLAT)) return SHADING_FLAT;
@@ -185,7 +197,9 @@ void shade_pixel(uint px, uint py, uvec2 key_words, float ndc_x, ShadeTriangle t
         }
     }
     colour = clamp(colour, 0.0, 1.0);
-    rgba8[pixel] = pack_rgba8(colour);
+    uint packed = pack_rgba8(colour);
+    stored_colours &= packed;
+    rgba8[pixel] = packed;
     if (KEEP_LINEAR) {
         linear_rgb[pixel] = vec4(colour, 1.0);
     }
