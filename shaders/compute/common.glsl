@@ -55,6 +55,11 @@ struct TriRecord {
     uint pad;
     uvec4 bin;               // where bin_scatter lists the record (bin_record, binning.glsl)
 };
+// In the record buffer a record is its first six uvec4 (96 bytes: RECORD_TEXELS of
+// record_texels), and the bin entries follow all records' geometry, one uvec4 each
+// (store_record): bin_scatter reads them alone, 16 bytes a record in a row, where a bin
+// entry inside each record would be a cache line of its own every record.
+const uint RECORD_TEXELS = 6u;
 
 int64_t edge_c(TriRecord rec, int e) {
     return e == 0 ? rec.edge_c0 : (e == 1 ? rec.edge_c1 : rec.edge_c2);
@@ -65,7 +70,7 @@ int64_t edge_c(TriRecord rec, int e) {
 // (On llvmpipe a storage-buffer load with a per-lane address is a loop over the lanes with a
 // bounds-checked branch per component; a texel fetch gathers without branches.)
 layout(binding = TEXEL_VERTICES_OUT) uniform samplerBuffer vertex_out_texels;    // 4 texels a vertex
-layout(binding = TEXEL_RECORDS) uniform usamplerBuffer record_texels;       // 7 texels a record
+layout(binding = TEXEL_RECORDS) uniform usamplerBuffer record_texels;       // RECORD_TEXELS a record, then the bin entries
 layout(binding = TEXEL_INDICES) uniform usamplerBuffer index_texels;
 layout(binding = TEXEL_TILE_LISTS) uniform usamplerBuffer tile_list_texels;
 layout(binding = TEXEL_VISIBILITY) uniform usamplerBuffer visibility_texels;   // (id, depth bits)
@@ -115,7 +120,7 @@ vec4 load_clip(uint i) {
 
 // The record's geometry: all but its bin entry (load_bin_entry).
 TriRecord load_record(uint r) {
-    int t = int(7u * r);
+    int t = int(RECORD_TEXELS * r);
     TriRecord rec;
     rec.edge_a = ivec4(texelFetch(record_texels, t));
     rec.edge_b = ivec4(texelFetch(record_texels, t + 1));
@@ -130,11 +135,6 @@ TriRecord load_record(uint r) {
     rec.pad = c2y.w;
     rec.bin = uvec4(0u);
     return rec;
-}
-
-// The record's bin entry, the one texel bin_scatter reads of a record (binning.glsl).
-uvec4 load_bin_entry(uint r) {
-    return texelFetch(record_texels, int(7u * r + 6u));
 }
 
 uvec3 load_triangle(uint tri) {
@@ -189,7 +189,32 @@ Instance load_instance(uint i) {
 #define SCENE_LIGHT(i) ((NUM_LIGHTS <= MAX_UNIFORM_LIGHTS) ? uniform_lights[i] : lights[i])
 #include "scene_inputs.glsl"
 layout(std430, binding = BINDING_VERTICES_OUT) buffer VertexOutBuf { VertexOut vertices_out[]; };
-layout(std430, binding = BINDING_RECORDS) buffer RecordBuf { TriRecord records[]; };
+// The records as uvec4s: RECORD_TEXELS of geometry a record, then the bin entries (store_record).
+layout(std430, binding = BINDING_RECORDS) buffer RecordBuf { uvec4 record_words[]; };
+
+// The first uvec4 of the bin entries in the record buffer: after the geometry of the
+// chunk's records (its triangles and its pieces' capacity; the buffer holds at least as many
+// records, src/raster/layout.rs, TRI_RECORD_SIZE).
+uint bin_entries_start() {
+    return RECORD_TEXELS * (params.num_triangles + params.piece_capacity);
+}
+
+// The record's bin entry, what bin_scatter reads of a small record (binning.glsl).
+uvec4 load_bin_entry(uint r) {
+    return texelFetch(record_texels, int(bin_entries_start() + r));
+}
+
+// Writes `rec` as record r (load_record and load_bin_entry read it back).
+void store_record(uint r, TriRecord rec) {
+    uint w = RECORD_TEXELS * r;
+    record_words[w] = uvec4(rec.edge_a);
+    record_words[w + 1u] = uvec4(rec.edge_b);
+    record_words[w + 2u] = floatBitsToUint(rec.depth);
+    record_words[w + 3u] = uvec4(rec.bbox);
+    record_words[w + 4u] = uvec4(unpackUint2x32(uint64_t(rec.edge_c0)), unpackUint2x32(uint64_t(rec.edge_c1)));
+    record_words[w + 5u] = uvec4(unpackUint2x32(uint64_t(rec.edge_c2)), floatBitsToUint(rec.depth_origin_y), rec.pad);
+    record_words[bin_entries_start() + r] = rec.bin;
+}
 layout(std430, binding = BINDING_FLAT_COLORS) buffer FlatColorBuf { vec4 flat_colors[]; };
 layout(std430, binding = BINDING_COUNTERS) buffer CounterBuf { uint counters[]; };
 layout(std430, binding = BINDING_TILE_COUNTS) buffer TileCountBuf { uint tile_counts[]; };   // TILE_COUNT_WORDS a tile

@@ -102,7 +102,7 @@ void main() {
         rec = empty_record(params.triangle_base + tri);
     }
     rec.bin = bin_record(rec);
-    records[tri] = rec;
+    store_record(tri, rec);
     if (reason != SETUP_KEPT) {
         uint slot = atomicAdd(counters[reason], 1u);
         if (reason == COUNTER_CLIPPED) {
