@@ -72,10 +72,9 @@ void main() {
         if (c != 0u) {
             // Only listed tiles are read: where each part of the list starts (the large
             // parts' words are bin_scatter's cursors).
-            tile_offsets[TILE_OFFSET_WORDS * t] = running;
-            tile_offsets[TILE_OFFSET_WORDS * t + 1u] = running + parts.x;
-            tile_offsets[TILE_OFFSET_WORDS * t + 2u] = running + parts.x + parts.y;
-            tile_offsets[TILE_OFFSET_WORDS * t + 3u] = running + parts.x + parts.y + parts.z;
+            uint front_large = running + parts.x;
+            uint back_small = front_large + parts.y;
+            tile_offsets[t] = uvec4(running, front_large, back_small, back_small + parts.z);
             active_tiles[active_slot++] = tile_x | (tile_y << ACTIVE_TILE_ROW_SHIFT);
         }
         running += c;

@@ -49,7 +49,7 @@ void main() {
                     int tx = tx0 + i;
                     if (tx <= tiles.z && tile_overlaps(rec, uint(tx), uint(ty))) {
                         uint tile = uint(ty) * tiles_x + uint(tx);
-                        uint slot = atomicAdd(tile_offsets[TILE_OFFSET_WORDS * tile + cursor_word], 1u);
+                        uint slot = atomicAdd(tile_offsets[tile][cursor_word], 1u);
                         if (slot < list_capacity) {
                             tile_lists[slot] = r;
                         }

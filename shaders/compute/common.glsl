@@ -218,7 +218,9 @@ void store_record(uint r, TriRecord rec) {
 layout(std430, binding = BINDING_FLAT_COLORS) buffer FlatColorBuf { vec4 flat_colors[]; };
 layout(std430, binding = BINDING_COUNTERS) buffer CounterBuf { uint counters[]; };
 layout(std430, binding = BINDING_TILE_COUNTS) buffer TileCountBuf { uint tile_counts[]; };   // TILE_COUNT_WORDS a tile
-layout(std430, binding = BINDING_TILE_OFFSETS) buffer TileOffsetBuf { uint tile_offsets[]; };
+// Where each of a tile's TILE_OFFSET_WORDS list parts starts, one uvec4 a tile (bin_scan writes a
+// tile's four with one store: llvmpipe stores lane by lane, one step per store a lane).
+layout(std430, binding = BINDING_TILE_OFFSETS) buffer TileOffsetBuf { uvec4 tile_offsets[]; };
 layout(std430, binding = BINDING_TILE_LISTS) buffer TileListBuf { uint tile_lists[]; };
 layout(std430, binding = BINDING_VISIBILITY) buffer VisibilityBuf { uint64_t visibility[]; };
 layout(std430, binding = BINDING_RGBA8) buffer Rgba8Buf { uint rgba8[]; };
