@@ -211,8 +211,15 @@ void store_record(uint r, TriRecord rec) {
     record_words[w + 1u] = uvec4(rec.edge_b);
     record_words[w + 2u] = floatBitsToUint(rec.depth);
     record_words[w + 3u] = uvec4(rec.bbox);
-    record_words[w + 4u] = uvec4(unpackUint2x32(uint64_t(rec.edge_c0)), unpackUint2x32(uint64_t(rec.edge_c1)));
-    record_words[w + 5u] = uvec4(unpackUint2x32(uint64_t(rec.edge_c2)), floatBitsToUint(rec.depth_origin_y), rec.pad);
+    uvec2 c0 = unpackUint2x32(uint64_t(rec.edge_c0));
+    uvec2 c1 = unpackUint2x32(uint64_t(rec.edge_c1));
+    uvec2 c2 = unpackUint2x32(uint64_t(rec.edge_c2));
+    record_words[w + 4u] = uvec4(c0, c1);
+    // The pad word holds the XOR of the three low words, which nothing reads: a second use of
+    // them, so that they are computed as vectors. Stored alone, LLVM folds each into the
+    // per-lane store loop as a read of the 64-bit value's low half from a spill of the whole
+    // 512-bit vector, a store-forwarding stall per lane (docs/PERFORMANCE.md, seventh round).
+    record_words[w + 5u] = uvec4(c2, floatBitsToUint(rec.depth_origin_y), c0.x ^ c1.x ^ c2.x);
     record_words[bin_entries_start() + r] = rec.bin;
 }
 layout(std430, binding = BINDING_FLAT_COLORS) buffer FlatColorBuf { vec4 flat_colors[]; };
