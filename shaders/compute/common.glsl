@@ -52,7 +52,7 @@ struct TriRecord {
     int64_t edge_c1;
     int64_t edge_c2;
     float depth_origin_y;    // y of vertex 0 (pixels)
-    uint pad;
+    uint pad;                // in the buffer: the XOR of the C low words (store_record); not read
     uvec4 bin;               // where bin_scatter lists the record (bin_record, binning.glsl)
 };
 // In the record buffer a record is its first six uvec4 (96 bytes: RECORD_TEXELS of

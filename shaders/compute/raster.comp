@@ -33,6 +33,7 @@
 #extension GL_KHR_shader_subgroup_shuffle : require
 #extension GL_EXT_control_flow_attributes : require
 #include "common.glsl"
+#include "lanes.glsl"
 
 // With SHADE_IN_RASTER raster also does shade's work for the pixels of its tiles.
 layout(constant_id = SPEC_SHADE_IN_RASTER) const bool SHADE_IN_RASTER = false;
@@ -71,18 +72,6 @@ ivec3 local_edge(int a, int b, int64_t c, int origin_x, int origin_y) {
 uint64_t best_key[TILE_SIZE];
 uint front_hits[TILE_SIZE];
 uint back_hits[TILE_SIZE];
-
-// The largest v of the subgroup's lanes. On a subgroup of TILE_SIZE = 8 lanes (llvmpipe on a
-// 256-bit CPU) by three exchanges between lanes, each a vector permute there; subgroupMax is
-// a loop over the lanes through memory.
-uint lanes_max(uint v) {
-    if (gl_SubgroupSize == TILE_SIZE && TILE_SIZE == 8u) {
-        v = max(v, subgroupShuffleXor(v, 1u));
-        v = max(v, subgroupShuffleXor(v, 2u));
-        return max(v, subgroupShuffleXor(v, 4u));
-    }
-    return subgroupMax(v);
-}
 
 void main() {
     // Read once for the workgroup's tiles (from the uniform block itself: `params` names the

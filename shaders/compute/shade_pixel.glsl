@@ -1,9 +1,9 @@
 // Shade's per-pixel work (included by shade.comp and, for SHADE_IN_RASTER, raster.comp), after
 // common.glsl, group_uniforms.glsl, lighting.glsl, surface.glsl and geometry_out.glsl.
+#include "lanes.glsl"
 
 // RGBA8 of a colour in [0, 1]: each channel floor(255 c + 0.5) in [0, 255], so r + 256 g + 65536 b is an
-// integer below 2^24, exact in f32, and one conversion packs all three (llvmpipe converts
-// lane by lane inside the per-lane store).
+// integer below 2^24, exact in f32, and one conversion packs all three.
 uint pack_rgba8(vec3 colour) {
     vec3 c = floor(colour * 255.0 + 0.5);
     return uint(c.r + 256.0 * c.g + 65536.0 * c.b) | (255u << 24);
@@ -209,18 +209,10 @@ void shade_pixel(uint px, uint py, uvec2 key_words, float ndc_x, ShadeTriangle t
 // once: defined by the kernel that includes this.
 uvec2 tile_row_key(uint px, uint py0, uint ly);
 
-// True when `b` holds in every lane of the subgroup (all of them active). On a subgroup of
-// TILE_SIZE = 8 lanes (llvmpipe on a 256-bit CPU) by three exchanges between lanes, each a
-// vector permute there; llvmpipe compiles a ballot to a loop over the lanes, and subgroupAll
-// to one through memory.
+// True when `b` holds in every lane of the subgroup (all of them active; lanes.glsl: llvmpipe
+// compiles subgroupAll to a loop over the lanes through memory).
 bool every_lane(bool b) {
-    if (gl_SubgroupSize == TILE_SIZE && TILE_SIZE == 8u) {
-        uint v = b ? 1u : 0u;
-        v = min(v, subgroupShuffleXor(v, 1u));
-        v = min(v, subgroupShuffleXor(v, 2u));
-        return min(v, subgroupShuffleXor(v, 4u)) != 0u;
-    }
-    return subgroupBallot(!b) == uvec4(0u);
+    return lanes_min(b ? 1u : 0u) != 0u;
 }
 
 // Shades the first `rows` pixels of the tile column at (px, py0), top to bottom. With
