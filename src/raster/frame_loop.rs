@@ -424,7 +424,7 @@ pub fn run_frame(
         chunk_triangle_limit(limit).min(max_chunk_triangles.unwrap_or(u32::MAX));
     let max_vertices = u32::try_from(limit / VERTEX_OUT_SIZE).unwrap_or(u32::MAX);
     let mut rechunks = 0;
-    'chunking: loop {
+    loop {
         let owned: Vec<Chunk>;
         let views: Vec<ChunkView<'_>> = if data.params.num_triangles <= max_triangles
             && data.params.num_vertices <= max_vertices
@@ -458,94 +458,130 @@ pub fn run_frame(
                 })
                 .collect()
         };
-        let mut capacity = data.params;
-        capacity.num_vertices = views.iter().map(ChunkView::vertex_count).max().unwrap_or(0);
-        capacity.num_triangles = views.iter().map(ChunkView::triangles).max().unwrap_or(0);
-        capacity.piece_capacity = initial_pieces(capacity.num_triangles);
-        capacity.list_capacity =
-            initial_list_entries(capacity.num_triangles, capacity.tiles_x * capacity.tiles_y);
-        let mut retries = 0;
-        loop {
-            let upload_start = std::time::Instant::now();
-            let wanted = BufferKey::new(data, &capacity, options);
-            let (key, mut buffers) = cache.take(ctx, wanted, data, &capacity, options)?;
-            capacity.piece_capacity = key.piece_capacity();
-            capacity.list_capacity = key.list_capacity();
-            let upload_seconds = upload_start.elapsed().as_secs_f64();
-            let attempt = run_attempt(ctx, kernels, data, &capacity, &views, &buffers, options)?;
-            // A one-chunk frame left the whole geometry in the upload buffers; chunks
-            // overwrite each other.
-            buffers.resident_geometry = (views.len() == 1).then_some(data.geometry_id());
-            if attempt.overflowed(&capacity) {
-                retries += 1;
-                if retries > MAX_RETRIES {
-                    return Err(Error::internal(
-                        "tile lists kept overflowing after growing them",
-                    ));
-                }
-                let pieces = attempt.pieces_needed;
-                if pieces > capacity.piece_capacity {
-                    capacity.piece_capacity = pieces.saturating_add(pieces / 4);
-                    // More pieces mean more list entries on the next run too.
-                    capacity.list_capacity = capacity.list_capacity.saturating_mul(2);
-                }
-                let entries = attempt.entries_needed;
-                capacity.list_capacity = capacity
-                    .list_capacity
-                    .max(entries.saturating_add(entries / 4));
-                continue;
-            }
-            if attempt.raster_records > RASTER_RECORD_BUDGET {
-                // A raster workgroup walked more entries than llvmpipe's cap on loop iterations
-                // lets it finish (COUNTER_RASTER_RECORDS): the image may miss triangles. Chunks
-                // of fewer triangles give shorter lists; each retry at least halves them.
+        match render_views(ctx, kernels, data, options, cache, &views, start)? {
+            ViewsRendered::Frame(done) => return Ok(*done),
+            ViewsRendered::ListsTooLong {
+                raster_records,
+                per_chunk,
+            } => {
+                // A raster workgroup walked more entries than llvmpipe's cap on loop
+                // iterations lets it finish (COUNTER_RASTER_RECORDS): the image may miss
+                // triangles. Chunks of fewer triangles give shorter lists; each retry at least
+                // halves them.
                 rechunks += 1;
-                let per_chunk = u64::from(capacity.num_triangles);
+                let per_chunk = u64::from(per_chunk);
                 if rechunks > MAX_RECHUNKS || per_chunk <= 1 {
                     return Err(Error::internal(
                         "a tile's triangle list stayed too long for one raster workgroup after \
-                     splitting the scene into smaller chunks",
+                         splitting the scene into smaller chunks",
                     ));
                 }
-                let fitting = per_chunk * u64::from(RASTER_RECORD_BUDGET)
-                    / (2 * u64::from(attempt.raster_records));
+                let fitting =
+                    per_chunk * u64::from(RASTER_RECORD_BUDGET) / (2 * u64::from(raster_records));
                 max_triangles = u32::try_from(fitting.clamp(1, per_chunk / 2)).unwrap_or(1);
-                cache.keep(key, buffers);
-                continue 'chunking;
             }
-            let readback_start = std::time::Instant::now();
-            let plan = ImagePlan::new(views.len() > 1, options);
-            let frame = read_frame(&buffers, &capacity, plan, options)?;
-            let readback_seconds = readback_start.elapsed().as_secs_f64();
-            let count = |slot: u32| attempt.counters[slot as usize];
-            let p = &data.params;
-            let stats = FrameStats {
-                device: ctx.info.name.clone(),
-                width: p.width,
-                height: p.height,
-                passes: attempt.timings,
-                triangles_in: u64::from(p.num_triangles),
-                chunks: views.len() as u32,
-                triangles_clipped: count(COUNTER_CLIPPED),
-                clipped_pieces: count(COUNTER_PIECES),
-                culled_zero_area: count(COUNTER_CULLED_ZERO_AREA),
-                culled_back_facing: count(COUNTER_CULLED_BACK),
-                culled_off_screen: count(COUNTER_CULLED_OFFSCREEN),
-                culled_no_pixel_centre: count(COUNTER_CULLED_NO_SAMPLE),
-                tiles_total: u64::from(p.tiles_x) * u64::from(p.tiles_y),
-                tiles_touched: count(COUNTER_TILES_TOUCHED),
-                tile_list_entries: count(COUNTER_LIST_ENTRIES),
-                pixels_shaded: count(COUNTER_PIXELS_COVERED),
-                retries,
-                wall_seconds: start.elapsed().as_secs_f64(),
-                upload_seconds,
-                readback_seconds,
-                gpu_buffer_bytes: buffers.total_bytes(),
-                texture_bytes: data.texture_bytes,
-            };
-            cache.keep(key, buffers);
-            return Ok((frame, stats));
         }
+    }
+}
+
+/// How rendering one split of the scene into chunks ended.
+enum ViewsRendered {
+    Frame(Box<(Frame, FrameStats)>),
+    /// A raster workgroup walked `raster_records` tile-list entries, more than
+    /// [`RASTER_RECORD_BUDGET`], with chunks of at most `per_chunk` triangles.
+    ListsTooLong {
+        raster_records: u32,
+        per_chunk: u32,
+    },
+}
+
+/// Renders the chunks `views` of `data`, growing the piece and list buffers and running again
+/// while they overflow; `start` is when the frame began (its wall time).
+fn render_views(
+    ctx: &GpuContext,
+    kernels: &mut KernelCache,
+    data: &SceneData,
+    options: &RenderOptions,
+    cache: &mut BufferCache,
+    views: &[ChunkView<'_>],
+    start: std::time::Instant,
+) -> Result<ViewsRendered> {
+    let mut capacity = data.params;
+    capacity.num_vertices = views.iter().map(ChunkView::vertex_count).max().unwrap_or(0);
+    capacity.num_triangles = views.iter().map(ChunkView::triangles).max().unwrap_or(0);
+    capacity.piece_capacity = initial_pieces(capacity.num_triangles);
+    capacity.list_capacity =
+        initial_list_entries(capacity.num_triangles, capacity.tiles_x * capacity.tiles_y);
+    let mut retries = 0;
+    loop {
+        let upload_start = std::time::Instant::now();
+        let wanted = BufferKey::new(data, &capacity, options);
+        let (key, mut buffers) = cache.take(ctx, wanted, data, &capacity, options)?;
+        capacity.piece_capacity = key.piece_capacity();
+        capacity.list_capacity = key.list_capacity();
+        let upload_seconds = upload_start.elapsed().as_secs_f64();
+        let attempt = run_attempt(ctx, kernels, data, &capacity, views, &buffers, options)?;
+        // A one-chunk frame left the whole geometry in the upload buffers; chunks
+        // overwrite each other.
+        buffers.resident_geometry = (views.len() == 1).then_some(data.geometry_id());
+        if attempt.overflowed(&capacity) {
+            retries += 1;
+            if retries > MAX_RETRIES {
+                return Err(Error::internal(
+                    "tile lists kept overflowing after growing them",
+                ));
+            }
+            let pieces = attempt.pieces_needed;
+            if pieces > capacity.piece_capacity {
+                capacity.piece_capacity = pieces.saturating_add(pieces / 4);
+                // More pieces mean more list entries on the next run too.
+                capacity.list_capacity = capacity.list_capacity.saturating_mul(2);
+            }
+            let entries = attempt.entries_needed;
+            capacity.list_capacity = capacity
+                .list_capacity
+                .max(entries.saturating_add(entries / 4));
+            continue;
+        }
+        if attempt.raster_records > RASTER_RECORD_BUDGET {
+            cache.keep(key, buffers);
+            return Ok(ViewsRendered::ListsTooLong {
+                raster_records: attempt.raster_records,
+                per_chunk: capacity.num_triangles,
+            });
+        }
+        let readback_start = std::time::Instant::now();
+        let plan = ImagePlan::new(views.len() > 1, options);
+        let frame = read_frame(&buffers, &capacity, plan, options)?;
+        let readback_seconds = readback_start.elapsed().as_secs_f64();
+        let count = |slot: u32| attempt.counters[slot as usize];
+        let p = &data.params;
+        let stats = FrameStats {
+            device: ctx.info.name.clone(),
+            width: p.width,
+            height: p.height,
+            passes: attempt.timings,
+            triangles_in: u64::from(p.num_triangles),
+            chunks: views.len() as u32,
+            triangles_clipped: count(COUNTER_CLIPPED),
+            clipped_pieces: count(COUNTER_PIECES),
+            culled_zero_area: count(COUNTER_CULLED_ZERO_AREA),
+            culled_back_facing: count(COUNTER_CULLED_BACK),
+            culled_off_screen: count(COUNTER_CULLED_OFFSCREEN),
+            culled_no_pixel_centre: count(COUNTER_CULLED_NO_SAMPLE),
+            tiles_total: u64::from(p.tiles_x) * u64::from(p.tiles_y),
+            tiles_touched: count(COUNTER_TILES_TOUCHED),
+            tile_list_entries: count(COUNTER_LIST_ENTRIES),
+            pixels_shaded: count(COUNTER_PIXELS_COVERED),
+            retries,
+            wall_seconds: start.elapsed().as_secs_f64(),
+            upload_seconds,
+            readback_seconds,
+            gpu_buffer_bytes: buffers.total_bytes(),
+            texture_bytes: data.texture_bytes,
+        };
+        cache.keep(key, buffers);
+        return Ok(ViewsRendered::Frame(Box::new((frame, stats))));
     }
 }
 
