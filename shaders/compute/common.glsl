@@ -46,23 +46,49 @@ const uint BIN_RANK_MASK = 0xFFFFFFu;
 struct TriRecord {
     ivec4 edge_a;            // A of the three edges, w: original triangle id
     ivec4 edge_b;            // B of the three edges, w: flags
-    vec4 depth;              // z at vertex 0, dz/dx, dz/dy (per pixel), x of vertex 0 (pixels)
+    ivec2 origin;            // vertex 0, snapped (subpixel units): the depth plane's origin
+    vec3 depth;              // z at vertex 0, dz/dx, dz/dy (per pixel)
     ivec4 bbox;              // min x, min y, max x, max y (pixels, inclusive)
-    int64_t edge_c0;         // C of the three edges (the top-left rule's bias folded in)
-    int64_t edge_c1;
-    int64_t edge_c2;
-    float depth_origin_y;    // y of vertex 0 (pixels)
-    uint pad;                // in the buffer: the XOR of the C low words (store_record); not read
+    int64_t edge_c0;         // C of the three edges (the top-left rule's bias folded in), which
+    int64_t edge_c1;         // the buffer does not hold: load_record rebuilds them from the
+    int64_t edge_c2;         // vertices (record_vertex) and the edges' A and B
     uvec4 bin;               // where bin_scatter lists the record (bin_record, binning.glsl)
 };
-// In the record buffer a record is its first six uvec4 (96 bytes: RECORD_TEXELS of
-// record_texels), and the bin entries follow all records' geometry, one uvec4 each
-// (store_record): bin_scatter reads them alone, 16 bytes a record in a row, where a bin
-// entry inside each record would be a cache line of its own every record.
-const uint RECORD_TEXELS = 6u;
+// In the record buffer a record is four uvec4 (64 bytes, one cache line: RECORD_TEXELS of
+// record_texels): A, B, then the origin, the depth plane and the packed box (store_record). The
+// bin entries follow all records' geometry, one uvec4 each: bin_scatter reads them alone, 16
+// bytes a record in a row, where a bin entry inside each record would be a cache line of its own
+// every record.
+const uint RECORD_TEXELS = 4u;
 
 int64_t edge_c(TriRecord rec, int e) {
     return e == 0 ? rec.edge_c0 : (e == 1 ? rec.edge_c1 : rec.edge_c2);
+}
+
+// Whether the edge with coefficients (a, b) = (-dy, dx) is a top or a left edge (RULES §4):
+// pixel centres on it are covered.
+bool top_left_edge(int a, int b) {
+    return a > 0 || (a == 0 && b > 0);
+}
+
+// Snapped vertex i (0..2) of the record: edge e runs from vertex e to vertex e + 1, so each
+// vertex is the one before plus that edge's (dx, dy) = (B, -A).
+ivec2 record_vertex(TriRecord rec, int i) {
+    ivec2 v = rec.origin;
+    if (i >= 1) {
+        v += ivec2(rec.edge_b.x, -rec.edge_a.x);
+    }
+    if (i >= 2) {
+        v += ivec2(rec.edge_b.y, -rec.edge_a.y);
+    }
+    return v;
+}
+
+// Edge (a, b) from vertex v, at subpixel point (x, y): a (x - v.x) + b (y - v.y), less one
+// unless the edge is top or left. Setup's C is this at (0, 0); the differences fit in 32 bits
+// (points and vertices lie within the guard band), the products are widening multiplies.
+int64_t edge_value(int a, int b, ivec2 v, int x, int y) {
+    return int64_t(a) * int64_t(x - v.x) + int64_t(b) * int64_t(y - v.y) - int64_t(top_left_edge(a, b) ? 0 : 1);
 }
 
 // Read-only views of storage buffers (declared below) as uniform texel buffers (src/gpu/texel.rs): the
@@ -124,15 +150,14 @@ TriRecord load_record(uint r) {
     TriRecord rec;
     rec.edge_a = ivec4(texelFetch(record_texels, t));
     rec.edge_b = ivec4(texelFetch(record_texels, t + 1));
-    rec.depth = uintBitsToFloat(texelFetch(record_texels, t + 2));
-    rec.bbox = ivec4(texelFetch(record_texels, t + 3));
-    uvec4 c01 = texelFetch(record_texels, t + 4);
-    uvec4 c2y = texelFetch(record_texels, t + 5);
-    rec.edge_c0 = packInt2x32(ivec2(c01.xy));
-    rec.edge_c1 = packInt2x32(ivec2(c01.zw));
-    rec.edge_c2 = packInt2x32(ivec2(c2y.xy));
-    rec.depth_origin_y = uintBitsToFloat(c2y.z);
-    rec.pad = c2y.w;
+    uvec4 plane = texelFetch(record_texels, t + 2);
+    uvec4 rest = texelFetch(record_texels, t + 3);
+    rec.origin = ivec2(plane.xy);
+    rec.depth = uintBitsToFloat(uvec3(plane.zw, rest.x));
+    rec.bbox = ivec4(rest.y & 0xFFFFu, rest.z & 0xFFFFu, rest.y >> 16u, rest.z >> 16u);
+    rec.edge_c0 = edge_value(rec.edge_a.x, rec.edge_b.x, record_vertex(rec, 0), 0, 0);
+    rec.edge_c1 = edge_value(rec.edge_a.y, rec.edge_b.y, record_vertex(rec, 1), 0, 0);
+    rec.edge_c2 = edge_value(rec.edge_a.z, rec.edge_b.z, record_vertex(rec, 2), 0, 0);
     rec.bin = uvec4(0u);
     return rec;
 }
@@ -204,22 +229,15 @@ uvec4 load_bin_entry(uint r) {
     return texelFetch(record_texels, int(bin_entries_start() + r));
 }
 
-// Writes `rec` as record r (load_record and load_bin_entry read it back).
+// Writes `rec` as record r (load_record and load_bin_entry read it back). The box's
+// coordinates are pixels of the image, below 2^16 (images up to 16384 pixels a side).
 void store_record(uint r, TriRecord rec) {
     uint w = RECORD_TEXELS * r;
     record_words[w] = uvec4(rec.edge_a);
     record_words[w + 1u] = uvec4(rec.edge_b);
-    record_words[w + 2u] = floatBitsToUint(rec.depth);
-    record_words[w + 3u] = uvec4(rec.bbox);
-    uvec2 c0 = unpackUint2x32(uint64_t(rec.edge_c0));
-    uvec2 c1 = unpackUint2x32(uint64_t(rec.edge_c1));
-    uvec2 c2 = unpackUint2x32(uint64_t(rec.edge_c2));
-    record_words[w + 4u] = uvec4(c0, c1);
-    // The pad word holds the XOR of the three low words, which nothing reads: a second use of
-    // them, so that they are computed as vectors. Stored alone, LLVM folds each into the
-    // per-lane store loop as a read of the 64-bit value's low half from a spill of the whole
-    // 512-bit vector, a store-forwarding stall per lane (docs/PERFORMANCE.md, seventh round).
-    record_words[w + 5u] = uvec4(c2, floatBitsToUint(rec.depth_origin_y), c0.x ^ c1.x ^ c2.x);
+    record_words[w + 2u] = uvec4(uvec2(rec.origin), floatBitsToUint(rec.depth.xy));
+    uvec4 box = uvec4(rec.bbox);
+    record_words[w + 3u] = uvec4(floatBitsToUint(rec.depth.z), box.x | (box.z << 16u), box.y | (box.w << 16u), 0u);
     record_words[bin_entries_start() + r] = rec.bin;
 }
 layout(std430, binding = BINDING_FLAT_COLORS) buffer FlatColorBuf { vec4 flat_colors[]; };

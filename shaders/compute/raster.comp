@@ -49,13 +49,13 @@ const int SCALE = int(1u << SUBPIXEL_BITS);
 // Relative margin of the hidden-record test: the rows' depths are within a few units in the
 // last place (2^-24) of the plane's largest term.
 const float DEPTH_SKIP_MARGIN = 1.0 / 1048576.0;
-// Tile-local form (A, B, q) of one edge, (0, 0, 0) when the edge is non-negative at every
-// pixel centre of the tile.
+// Tile-local form (A, B, q) of the edge (a, b) from vertex v, (0, 0, 0) when the edge is
+// non-negative at every pixel centre of the tile.
 // origin_x, origin_y: subpixel coordinates of the tile's first pixel centre (< 2^23, so
 // 32-bit: each product below is of two sign-extended 32-bit values, a single widening
 // multiply on a CPU without 64-bit vector multiplies).
-ivec3 local_edge(int a, int b, int64_t c, int origin_x, int origin_y) {
-    int64_t e_origin = int64_t(a) * int64_t(origin_x) + int64_t(b) * int64_t(origin_y) + c;
+ivec3 local_edge(int a, int b, ivec2 v, int origin_x, int origin_y) {
+    int64_t e_origin = edge_value(a, b, v, origin_x, origin_y);
     int64_t reach = int64_t(SCALE) * int64_t(TILE_SIZE - 1u);
     int64_t e_min = e_origin + (a < 0 ? int64_t(a) * reach : int64_t(0)) + (b < 0 ? int64_t(b) * reach : int64_t(0));
     if (!i64_negative(e_min)) {
@@ -167,12 +167,14 @@ void main() {
             bool relevant = false;
             if (lane < batch) {
                 TriRecord rec = load_record(texelFetch(tile_list_texels, int(offset + base + lane)).x);
-                ivec3 e0 = local_edge(rec.edge_a.x, rec.edge_b.x, rec.edge_c0, origin_x, origin_y);
-                ivec3 e1 = local_edge(rec.edge_a.y, rec.edge_b.y, rec.edge_c1, origin_x, origin_y);
-                ivec3 e2 = local_edge(rec.edge_a.z, rec.edge_b.z, rec.edge_c2, origin_x, origin_y);
+                ivec3 e0 = local_edge(rec.edge_a.x, rec.edge_b.x, record_vertex(rec, 0), origin_x, origin_y);
+                ivec3 e1 = local_edge(rec.edge_a.y, rec.edge_b.y, record_vertex(rec, 1), origin_x, origin_y);
+                ivec3 e2 = local_edge(rec.edge_a.z, rec.edge_b.z, record_vertex(rec, 2), origin_x, origin_y);
                 ivec4 box = clamp(rec.bbox - ivec4(tile_x0, tile_y0, tile_x0, tile_y0), ivec4(0), ivec4(int(TILE_SIZE) - 1));
-                float z_origin = rec.depth.x + rec.depth.y * (origin_fx - rec.depth.w)
-                    + rec.depth.z * (origin_fy - rec.depth_origin_y);
+                // The plane's origin in pixels (exact: the vertex is below 2^24 subpixel units).
+                vec2 plane_origin = vec2(rec.origin) / float(SCALE);
+                float z_origin = rec.depth.x + rec.depth.y * (origin_fx - plane_origin.x)
+                    + rec.depth.z * (origin_fy - plane_origin.y);
                 m_edge0 = ivec4(e0, box.x | (box.y << 8) | (box.z << 16) | (box.w << 24));
                 m_edge12 = ivec4(e1, e2.x);
                 m_edge2 = ivec4(e2.yz, rec.edge_a.w, rec.edge_b.w);

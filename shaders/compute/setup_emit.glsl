@@ -13,13 +13,12 @@ TriRecord empty_record(uint tri_id) {
     TriRecord rec;
     rec.edge_a = ivec4(0, 0, 0, int(tri_id));
     rec.edge_b = ivec4(0);
-    rec.depth = vec4(0.0);
+    rec.origin = ivec2(0);
+    rec.depth = vec3(0.0);
     rec.bbox = ivec4(1, 1, 0, 0);
     rec.edge_c0 = 0;
     rec.edge_c1 = 0;
     rec.edge_c2 = 0;
-    rec.depth_origin_y = 0.0;
-    rec.pad = 0u;
     rec.bin = uvec4(0u);
     return rec;
 }
@@ -119,22 +118,19 @@ uint set_up(uint tri_id, EMIT_VEC clip0, EMIT_VEC clip1, EMIT_VEC clip2, out Tri
         // Vertices lie inside the guard band, so edge deltas fit in 32 bits.
         int dx = int(sx[j] - sx[i]);
         int dy = int(sy[j] - sy[i]);
-        bool top_left = dy < 0 || (dy == 0 && dx > 0);
         edge_a[e] = -dy;
         edge_b[e] = dx;
-        edge_c[e] = int64_t(dy) * sx[i] - int64_t(dx) * sy[i] - int64_t(top_left ? 0 : 1);
+        edge_c[e] = int64_t(dy) * sx[i] - int64_t(dx) * sy[i] - int64_t(top_left_edge(-dy, dx) ? 0 : 1);
     }
     rec.edge_c0 = edge_c.x;
     rec.edge_c1 = edge_c.y;
     rec.edge_c2 = edge_c.z;
-    rec.pad = 0u;
+    rec.origin = ivec2(int(sx[0]), int(sy[0]));
     rec.bin = uvec4(0u);
     rec.edge_a = ivec4(edge_a, int(tri_id));
     rec.edge_b = ivec4(edge_b, int(front_facing ? RECORD_FRONT_FACING : 0u));
 
     // Depth plane through the snapped vertices, in pixels.
-    float x0 = float(sx[0]) / SUBPIXEL_SCALE;
-    float y0 = float(sy[0]) / SUBPIXEL_SCALE;
     float dx1 = float(sx[1] - sx[0]) / SUBPIXEL_SCALE;
     float dy1 = float(sy[1] - sy[0]) / SUBPIXEL_SCALE;
     float dx2 = float(sx[2] - sx[0]) / SUBPIXEL_SCALE;
@@ -144,8 +140,7 @@ uint set_up(uint tri_id, EMIT_VEC clip0, EMIT_VEC clip1, EMIT_VEC clip2, out Tri
     float area = abs(float(area2)) / (SUBPIXEL_SCALE * SUBPIXEL_SCALE);
     float dzdx = (dz1 * dy2 - dz2 * dy1) / area;
     float dzdy = (dx1 * dz2 - dx2 * dz1) / area;
-    rec.depth = vec4(depth_fb[0], dzdx, dzdy, x0);
-    rec.depth_origin_y = y0;
+    rec.depth = vec3(depth_fb[0], dzdx, dzdy);
     rec.bbox = ivec4(px0, py0, px1, py1);
     if (reason != SETUP_KEPT) {
         rec = empty_record(tri_id);
