@@ -180,3 +180,48 @@ fn a_tilted_back_face_wins_where_it_is_in_front() {
         "right of the crossing the back face wins"
     );
 }
+
+/// Entries raster passed over by depth level (without reading their records) in `scene`.
+fn entries_passed_over(r: &mut ComputeBackend, scene: &Scene) -> u64 {
+    let (w, h) = SIZE;
+    let (_, stats) = r
+        .render(scene, &ids_and_linear(w, h))
+        .unwrap_or_else(|e| panic!("GPU render failed: {e}"));
+    stats.entries_passed_over
+}
+
+/// A fine back-facing grid well behind the front grid: whole batches of its records lie levels
+/// beyond the covered tiles' depths and are passed over unread, and the frame still equals
+/// the one that tests every record.
+#[test]
+fn batches_far_behind_are_passed_over_unread() {
+    let mut r = gpu_or_skip!();
+    let s = two_layer_scene(grid(36, 1.5, |_| -0.5, false));
+    render_both(&mut r, &s, "grid far behind");
+    // 2 × 36² back faces, each listed in at least one tile.
+    let passed = entries_passed_over(&mut r, &s);
+    assert!(
+        passed >= 36 * 36,
+        "most of the far grid's entries should be passed over ({passed})"
+    );
+}
+
+/// A small far-away triangle widens the scene's depth window so much that the two layers share
+/// a level: nothing of the back grid is passed over, and the result is the same.
+#[test]
+fn a_coarse_depth_window_passes_nothing_over_and_changes_nothing() {
+    let mut r = gpu_or_skip!();
+    let mut s = two_layer_scene(grid(36, 1.5, |_| -0.01, false));
+    let far = mesh(
+        &[
+            Vec3::new(5.0, 5.0, -9.0),
+            Vec3::new(5.1, 5.0, -9.0),
+            Vec3::new(5.0, 5.1, -9.0),
+        ],
+        &[Vec3::Z; 3],
+        &[[0, 1, 2]],
+    );
+    s.instances.push(instance(far, ShadingModel::Flat));
+    render_both(&mut r, &s, "coarse window");
+    assert_eq!(entries_passed_over(&mut r, &s), 0);
+}

@@ -65,7 +65,9 @@ struct FrameParams {
     uint shade_end;
     uint frame_flags;
     // The pixel ray in camera-relative world space: forward_world + x_ndc ray_right +
-    // y_ndc ray_down reaches view depth 1; clip_range: near, far (z, w unused). With
+    // y_ndc ray_down reaches view depth 1; clip_range: near, far, and the depth window of
+    // the records' depth levels (z: its lowest depth, w: levels per unit depth; common.glsl,
+    // depth_level). With
     // ORTHOGRAPHIC the point at view depth d is d forward_world + x_ndc ray_right +
     // y_ndc ray_down.
     vec4 ray_right;

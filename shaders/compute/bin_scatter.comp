@@ -26,13 +26,15 @@ void main() {
     bool front = (bin.x & BIN_FRONT) != 0u;
     uint first_tile = bin.x & BIN_TILE_MASK;
     uint overlapped = (bin.x >> BIN_OVERLAP_SHIFT) & 15u;
+    // The list entry: the record and its depth level (common.glsl).
+    uint entry = r | ((bin.x >> BIN_LEVEL_SHIFT) << LIST_LEVEL_SHIFT);
     [[unroll]] for (uint k = 0u; k < 4u; k++) {
         if ((overlapped & (1u << k)) != 0u) {
             uint tile = first_tile + (k & 1u) + (k >> 1u) * tiles_x;
             uvec4 starts = texelFetch(tile_offset_texels, int(tile));
             uint slot = starts[front ? TILE_PART_SMALL_FRONT : TILE_PART_SMALL_BACK] + bin_rank(bin, k);
             if (slot < list_capacity) {
-                tile_lists[slot] = r;
+                tile_lists[slot] = entry;
             }
         }
     }
@@ -51,7 +53,7 @@ void main() {
                         uint tile = uint(ty) * tiles_x + uint(tx);
                         uint slot = atomicAdd(tile_offsets[tile][cursor_word], 1u);
                         if (slot < list_capacity) {
-                            tile_lists[slot] = r;
+                            tile_lists[slot] = entry;
                         }
                     }
                 }

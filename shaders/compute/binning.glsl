@@ -69,7 +69,7 @@ uvec4 bin_record(TriRecord rec) {
     uint tiles_x = params.tiles_x;
     bool front = (uint(rec.edge_b.w) & RECORD_FRONT_FACING) != 0u;
     uint first_tile = uint(tiles.y) * tiles_x + uint(tiles.x);
-    uint facing = front ? BIN_FRONT : 0u;
+    uint facing = (front ? BIN_FRONT : 0u) | (rec.depth_level << BIN_LEVEL_SHIFT);
     if (tiles.z - tiles.x <= 1 && tiles.w - tiles.y <= 1) {
         uint word = front ? TILE_PART_SMALL_FRONT : TILE_PART_SMALL_BACK;
         uint overlapped = 0u;

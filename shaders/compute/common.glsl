@@ -33,14 +33,33 @@ uint list_length(uvec4 part_counts) {
     return part_counts.x + part_counts.y + part_counts.z + part_counts.w;
 }
 // A record's bin entry (TriRecord.bin): x holds the first tile of its tile range (low
-// BIN_OVERLAP_SHIFT bits), which of a small record's 2×2 tiles it overlaps (4 bits),
-// BIN_FRONT and BIN_LARGE; y, z, w a small record's rank in each of those tiles, 24 bits each
+// BIN_OVERLAP_SHIFT bits: a frame has at most 2^23 pixels, so fewer than 2^22 tiles), which of
+// a small record's 2×2 tiles it overlaps (4 bits), BIN_FRONT, BIN_LARGE and its depth level
+// (depth_level, 4 bits); y, z, w a small record's rank in each of those tiles, 24 bits each
 // (a chunk has fewer than 2^24 records: src/raster/frame_loop.rs, MAX_CHUNK_TRIANGLES).
-const uint BIN_OVERLAP_SHIFT = 23u;
+const uint BIN_OVERLAP_SHIFT = 22u;
 const uint BIN_TILE_MASK = (1u << BIN_OVERLAP_SHIFT) - 1u;
-const uint BIN_FRONT = 1u << 27u;
-const uint BIN_LARGE = 1u << 28u;
+const uint BIN_FRONT = 1u << 26u;
+const uint BIN_LARGE = 1u << 27u;
+const uint BIN_LEVEL_SHIFT = 28u;
 const uint BIN_RANK_MASK = 0xFFFFFFu;
+
+// A tile-list entry: the record's index (below 2^24) and its depth level above it, so that
+// raster can tell a batch of records that lie behind everything its tile keeps without
+// reading them.
+const uint LIST_RECORD_MASK = 0xFFFFFFu;
+const uint LIST_LEVEL_SHIFT = 24u;
+
+// Depth levels: the frame's depth window (`window` = clip_range.zw: its lowest depth and
+// levels per unit depth, from the scene's bounds, src/raster/scene_data.rs) cut into
+// DEPTH_LEVELS levels, level floor((z - low) * scale) clamped. Any window will do: the level is a non-decreasing
+// function of z, so a record whose level exceeds the level of the farthest depth a tile
+// keeps lies behind it (raster.comp); the window only decides how often that is seen.
+uint depth_level(float z, vec2 window) {
+    float level = floor((z - window.x) * window.y);
+    // (A NaN is level 0: such a record is never skipped.)
+    return (level >= 0.0) ? uint(min(level, float(DEPTH_LEVELS - 1u))) : 0u;
+}
 
 // Edge e covers sample P (subpixel units) when edge_a[e] * P.x + edge_b[e] * P.y + edge_c_e >= 0.
 struct TriRecord {
@@ -52,6 +71,7 @@ struct TriRecord {
     int64_t edge_c0;         // C of the three edges (the top-left rule's bias folded in), which
     int64_t edge_c1;         // the buffer does not hold: load_record rebuilds them from the
     int64_t edge_c2;         // vertices (record_vertex) and the edges' A and B
+    uint depth_level;        // in registers only: depth_level of a bound below its depths (set_up)
     uvec4 bin;               // where bin_scatter lists the record (bin_record, binning.glsl)
 };
 // In the record buffer a record is four uvec4 (64 bytes, one cache line: RECORD_TEXELS of

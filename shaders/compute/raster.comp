@@ -92,6 +92,8 @@ void main() {
     // Tile-list entries this workgroup walks, reported for llvmpipe's cap on loop iterations
     // (src/raster/constants.rs, COUNTER_RASTER_RECORDS).
     uint walked = 0u;
+    // Entries it passed over by their depth level (COUNTER_PASSED_OVER).
+    uint passed = 0u;
     for (uint slot = 0u; slot < RASTER_TILES_PER_GROUP; slot++) {
         uvec2 tile_xy;
         if (!active_tile_of_group(first_group + slot, tile_xy)) {
@@ -145,8 +147,8 @@ void main() {
         uint lane = gl_SubgroupInvocationID;
         uint lanes = min(gl_SubgroupSize, TILE_SIZE);
 
+        vec2 depth_window = frame.clip_range.zw;
         for (uint base = 0u; base < count; base += lanes) {
-            uint batch = min(lanes, count - base);
             // The farthest depth the subgroup's pixels keep so far, as the key's depth bits: all
             // ones while one of them is empty. A record whose nearest point on the tile lies
             // beyond it cannot win a pixel (bin_scatter lists the back faces last, so they
@@ -160,13 +162,32 @@ void main() {
                 }
                 far_bits = lanes_max(far_bits);
             }
+            // Batches whose records all lie a depth level (common.glsl, depth_level) beyond
+            // that depth are passed over reading only their list entries: a record's level
+            // bounds its depths from below, so a level above the farthest kept depth's level
+            // loses every pixel. (A loop over the batches: on llvmpipe only a loop's trip
+            // count saves work, docs/PERFORMANCE.md fact 1.)
+            uint level_far = (far_bits == 0xFFFFFFFFu) ? DEPTH_LEVELS : depth_level(uintBitsToFloat(far_bits), depth_window);
+            uint entry = 0u;
+            bool may_win = false;
+            bool passed_over;
+            do {
+                uint left = count - min(base, count);
+                entry = (lane < left) ? texelFetch(tile_list_texels, int(offset + base + lane)).x : 0u;
+                may_win = lane < left && (entry >> LIST_LEVEL_SHIFT) <= level_far;
+                passed_over = lanes_max(may_win ? 1u : 0u) == 0u && left > lanes;
+                base += passed_over ? lanes : 0u;
+                passed += passed_over ? lanes : 0u;
+            } while (passed_over);
+            uint batch = count - min(base, count);
+            batch = min(lanes, batch);
             ivec4 m_edge0 = ivec4(0);    // A, B, q of edge 0, packed local box (x0 | y0<<8 | x1<<16 | y1<<24)
             ivec4 m_edge12 = ivec4(0);   // A, B, q of edge 1, A of edge 2
             ivec4 m_edge2 = ivec4(0);    // B, q of edge 2, triangle id, flags
             vec4 m_depth = vec4(0.0);    // z at the tile's first pixel centre, dz/dx, dz/dy
             bool relevant = false;
-            if (lane < batch) {
-                TriRecord rec = load_record(texelFetch(tile_list_texels, int(offset + base + lane)).x);
+            if (may_win) {
+                TriRecord rec = load_record(entry & LIST_RECORD_MASK);
                 ivec3 e0 = local_edge(rec.edge_a.x, rec.edge_b.x, record_vertex(rec, 0), origin_x, origin_y);
                 ivec3 e1 = local_edge(rec.edge_a.y, rec.edge_b.y, record_vertex(rec, 1), origin_x, origin_y);
                 ivec3 e2 = local_edge(rec.edge_a.z, rec.edge_b.z, record_vertex(rec, 2), origin_x, origin_y);
@@ -252,6 +273,9 @@ void main() {
     if (subgroupElect()) {
         // (Plus stored_colours_unset(), always 0: shade_pixel.glsl.)
         atomicMax(counters[COUNTER_RASTER_RECORDS], walked + stored_colours_unset());
+        if (passed != 0u) {
+            atomicAdd(counters[COUNTER_PASSED_OVER], passed);
+        }
     }
     if (!CHUNKED) {
         uint group_covered = subgroupAdd(covered);

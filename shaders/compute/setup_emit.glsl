@@ -7,6 +7,9 @@
 const float SUBPIXEL_SCALE = float(1u << SUBPIXEL_BITS);
 const int64_t HALF_SUBPIXEL = int64_t(1u << (SUBPIXEL_BITS - 1u));
 const float GUARD = float(GUARD_BAND);
+// Relative margin of a record's depth bound: f32 rounding of a few terms is some 2^-22 of the
+// largest.
+const float DEPTH_BOUND_MARGIN = 1.0 / 262144.0;
 
 // The record of a triangle that covers nothing (culled, or replaced by clipped pieces).
 TriRecord empty_record(uint tri_id) {
@@ -19,6 +22,7 @@ TriRecord empty_record(uint tri_id) {
     rec.edge_c0 = 0;
     rec.edge_c1 = 0;
     rec.edge_c2 = 0;
+    rec.depth_level = 0u;
     rec.bin = uvec4(0u);
     return rec;
 }
@@ -141,6 +145,17 @@ uint set_up(uint tri_id, EMIT_VEC clip0, EMIT_VEC clip1, EMIT_VEC clip2, out Tri
     float dzdx = (dz1 * dy2 - dz2 * dy1) / area;
     float dzdy = (dx1 * dz2 - dx2 * dz1) / area;
     rec.depth = vec3(depth_fb[0], dzdx, dzdy);
+    // A bound below every depth raster computes for the record (raster.comp): the plane's least
+    // value over the pixel centres of its box, less a margin far above the rounding of the
+    // plane's terms there and over the tiles the box meets.
+    float x0 = float(sx[0]) / SUBPIXEL_SCALE;
+    float y0 = float(sy[0]) / SUBPIXEL_SCALE;
+    vec2 box_x = vec2(float(px0), float(px1)) + 0.5 - x0;   // from vertex 0, exact
+    vec2 box_y = vec2(float(py0), float(py1)) + 0.5 - y0;
+    float plane_min = depth_fb[0] + min(dzdx * box_x.x, dzdx * box_x.y) + min(dzdy * box_y.x, dzdy * box_y.y);
+    float terms = abs(depth_fb[0]) + abs(dzdx) * (max(abs(box_x.x), abs(box_x.y)) + float(TILE_SIZE))
+        + abs(dzdy) * (max(abs(box_y.x), abs(box_y.y)) + float(TILE_SIZE));
+    rec.depth_level = depth_level(clamp(plane_min - terms * DEPTH_BOUND_MARGIN, 0.0, 1.0), params.clip_range.zw);
     rec.bbox = ivec4(px0, py0, px1, py1);
     if (reason != SETUP_KEPT) {
         rec = empty_record(tri_id);

@@ -62,6 +62,7 @@ impl BackendStats {
                 ("tiles_total", s.tiles_total),
                 ("tiles_touched", s.tiles_touched),
                 ("tile_list_entries", s.tile_list_entries),
+                ("entries_passed_over", s.entries_passed_over),
                 ("pixels_shaded", s.pixels_shaded),
                 ("retries", u64::from(s.retries)),
                 ("gpu_buffer_bytes", s.gpu_buffer_bytes),

@@ -6,6 +6,9 @@
 
 /// Edge of a square screen tile in pixels; one raster workgroup owns one tile.
 pub const TILE_SIZE: u32 = 8;
+/// Depth levels of a frame's depth window (`depth_window.rs`; `common.glsl`, `depth_level`):
+/// four bits of a record's bin entry and of its tile-list entries.
+pub const DEPTH_LEVELS: u32 = 16;
 /// Invocations per workgroup of the one-dimensional kernels (vertex, setup, binning).
 pub const LINEAR_GROUP_SIZE: u32 = 64;
 /// Most workgroups of the clipping kernel, which stride over the list of triangles to
@@ -76,7 +79,10 @@ pub const COUNTER_CULLED_NO_SAMPLE: u32 = 8;
 /// silently, so a workgroup past [`RASTER_RECORD_BUDGET`] may have stopped early, and the
 /// frame is rendered again in smaller chunks (`frame_loop.rs`).
 pub const COUNTER_RASTER_RECORDS: u32 = 9;
-pub const COUNTER_SLOTS: u32 = 10;
+/// Tile-list entries raster passed over by their depth level, without reading their records
+/// (`depth_window.rs`).
+pub const COUNTER_PASSED_OVER: u32 = 10;
+pub const COUNTER_SLOTS: u32 = 11;
 /// Tile-list entries a raster workgroup may walk: about 1.6 loop iterations each (the batch,
 /// ballot and record loops; measured where the cap cut a 70,000-record tile), so 32,000 stay
 /// well under llvmpipe's 65,535 with the rows' loops added.
@@ -230,6 +236,7 @@ pub const SURFACE_TEXELS_PER_MATERIAL: u32 = 5;
 /// Every constant above, as handed to GLSL.
 pub const GLSL_DEFINES: &[(&str, u32)] = &[
     ("TILE_SIZE", TILE_SIZE),
+    ("DEPTH_LEVELS", DEPTH_LEVELS),
     ("LINEAR_GROUP_SIZE", LINEAR_GROUP_SIZE),
     ("SCAN_GROUP_SIZE", SCAN_GROUP_SIZE),
     ("TILE_COUNT_WORDS", TILE_COUNT_WORDS),
@@ -254,6 +261,7 @@ pub const GLSL_DEFINES: &[(&str, u32)] = &[
     ("COUNTER_PIXELS_COVERED", COUNTER_PIXELS_COVERED),
     ("COUNTER_CULLED_NO_SAMPLE", COUNTER_CULLED_NO_SAMPLE),
     ("COUNTER_RASTER_RECORDS", COUNTER_RASTER_RECORDS),
+    ("COUNTER_PASSED_OVER", COUNTER_PASSED_OVER),
     ("COUNTER_SLOTS", COUNTER_SLOTS),
     ("FRAME_WRITE_BACKGROUND", FRAME_WRITE_BACKGROUND),
     ("FRAME_SHADE_ALL_TILES", FRAME_SHADE_ALL_TILES),

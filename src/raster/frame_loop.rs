@@ -572,6 +572,7 @@ fn render_views(
             tiles_total: u64::from(p.tiles_x) * u64::from(p.tiles_y),
             tiles_touched: count(COUNTER_TILES_TOUCHED),
             tile_list_entries: count(COUNTER_LIST_ENTRIES),
+            entries_passed_over: count(COUNTER_PASSED_OVER),
             pixels_shaded: count(COUNTER_PIXELS_COVERED),
             retries,
             wall_seconds: start.elapsed().as_secs_f64(),

@@ -35,7 +35,8 @@ pub struct GpuFrameParams {
     pub ray_right: [f32; 4],
     /// Camera down · tan(fov/2).
     pub ray_down: [f32; 4],
-    /// near, far
+    /// near, far, and the depth window (lowest depth, levels per unit depth:
+    /// `depth_window.rs`)
     pub clip_range: [f32; 4],
     /// x, y of this frame's first pixel in the whole image, the image's width, height
     /// (a screen tile renders a window of the image; `[0, 0, width, height]` otherwise).

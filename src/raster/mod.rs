@@ -4,6 +4,7 @@
 mod buffers;
 mod chunks;
 pub mod constants;
+mod depth_window;
 mod frame_loop;
 pub mod kernels;
 pub mod layout;

@@ -2,6 +2,7 @@
 //! scene needs (the specialization constants).
 
 use super::constants::*;
+use super::depth_window::depth_window;
 use super::kernels::SpecValues;
 use super::layout::{GpuFrameParams, GpuInstance, GpuLight, GpuMaterial, GpuVertexIn};
 use crate::error::{Error, Result};
@@ -108,6 +109,8 @@ pub struct SceneData {
     /// [`SceneData::new`] and kept by [`SceneData::set_camera`], so buffers that hold the
     /// geometry of one id need not be written again for another view of it.
     geometry_id: u64,
+    /// The scene's world-space bounding box (for the depth window of each view).
+    world_bounds: Option<(glam::Vec3, glam::Vec3)>,
 }
 
 /// The source of [`SceneData`] geometry ids.
@@ -276,6 +279,7 @@ impl SceneData {
             needs_uvs,
             features,
             geometry_id: NEXT_GEOMETRY_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
+            world_bounds: crate::scene::world_bounds(&scene.instances),
         };
         data.set_camera(scene, &scene.camera, options)?;
         Ok(data)
@@ -298,6 +302,9 @@ impl SceneData {
         let vertices = self.vertices.len() as u32;
         let triangles = (self.indices.len() / 3) as u32;
         self.params = frame_params(scene, camera, options, vertices, triangles);
+        let [window_low, window_scale] = depth_window(self.world_bounds, camera);
+        self.params.clip_range[2] = window_low;
+        self.params.clip_range[3] = window_scale;
         self.features.orthographic = camera.ortho_height.is_some();
         if self.features.checker {
             (self.surfaces, self.texture_bytes) = surface_words(scene, eye)?;
@@ -416,16 +423,8 @@ fn frame_params(
         frame_flags: FRAME_WRITE_BACKGROUND,
         ray_right: vec4(ray_right, 0.0),
         ray_down: vec4(ray_down, 0.0),
-        clip_range: [
-            camera.near,
-            camera.far,
-            if camera.ortho_height.is_some() {
-                1.0
-            } else {
-                0.0
-            },
-            0.0,
-        ],
+        // z, w: the depth window (set_camera).
+        clip_range: [camera.near, camera.far, 0.0, 0.0],
         image_window: [window.x, window.y, options.width, options.height],
     }
 }

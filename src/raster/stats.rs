@@ -23,6 +23,9 @@ pub struct FrameStats {
     pub tiles_total: u64,
     pub tiles_touched: u64,
     pub tile_list_entries: u64,
+    /// Of those, entries raster passed over by their depth level: behind everything their
+    /// tile kept, their records were not read.
+    pub entries_passed_over: u64,
     pub pixels_shaded: u64,
     /// Frames re-run because a tile-list or piece buffer was too small (then grown).
     pub retries: u32,
@@ -90,8 +93,8 @@ impl fmt::Display for FrameStats {
         }
         writeln!(
             f,
-            "tiles: {} of {} touched, {} tile-list entries",
-            self.tiles_touched, self.tiles_total, self.tile_list_entries
+            "tiles: {} of {} touched, {} tile-list entries ({} passed over by depth level)",
+            self.tiles_touched, self.tiles_total, self.tile_list_entries, self.entries_passed_over
         )?;
         if self.texture_bytes > 0 {
             writeln!(
