@@ -37,7 +37,8 @@ pub fn depth_window(bounds: Option<(Vec3, Vec3)>, camera: &Camera) -> [f32; 2] {
     }
     let z_lo = buffer_depth(camera, near_depth);
     let z_hi = buffer_depth(camera, far_depth);
-    if !(z_hi > z_lo) {
+    if z_hi <= z_lo {
+        // (neither is a NaN: buffer_depth)
         return [0.0, 0.0];
     }
     [
