@@ -793,7 +793,7 @@ pub fn passes(report: &Report, path: &Path) -> Result<()> {
     })
 }
 
-/// The peers' times on a frame-time axis (ms): PyVista's median frame, f3d's median
+/// The peers' times on a frame-time axis (ms): PyVista's frame (best round), f3d's median
 /// whole process; the case id is added when several cases have peers.
 pub fn peer_lines(report: &Report) -> Vec<VLine> {
     let with: Vec<&CaseResult> = report.cases.iter().filter(|c| c.peers.is_some()).collect();
@@ -805,7 +805,7 @@ pub fn peer_lines(report: &Report) -> Vec<VLine> {
         } else {
             String::new()
         };
-        if let Some(ms) = p.pyvista.as_ref().and_then(|v| v.median_ms) {
+        if let Some(ms) = p.pyvista_frame_ms() {
             out.push(VLine {
                 x: ms,
                 label: format!("PyVista frame{suffix}"),
@@ -822,8 +822,8 @@ pub fn peer_lines(report: &Report) -> Vec<VLine> {
 }
 
 /// One bar per measured time of each case with peers (log scale, ms): tileshade's GPU
-/// frame, render call, whole process (median and cold) beside PyVista's frame and process
-/// and f3d's process.
+/// frame (best round of the frame comparison), render call, whole process (median and cold)
+/// beside PyVista's frame (best round) and process and f3d's process.
 pub fn peers_chart(report: &Report, path: &Path) -> Result<()> {
     let text = font_available();
     let mut bars: Vec<(String, f64, RGBColor)> = Vec::new();
@@ -837,21 +837,17 @@ pub fn peers_chart(report: &Report, path: &Path) -> Result<()> {
                 bars.push((format!("{}: {what}", c.scene), v, colour));
             }
         };
-        push(
-            "tileshade GPU frame",
-            c.compute.as_ref().map(|b| b.gpu_ms.median),
-            tileshade,
-        );
+        // (Without PyVista there are no rounds: the case's own median.)
+        let gpu_frame = p
+            .tileshade_frame_ms()
+            .or(c.compute.as_ref().map(|b| b.gpu_ms.median));
+        push("tileshade GPU frame", gpu_frame, tileshade);
         push(
             "tileshade render call",
             c.compute.as_ref().map(|b| b.wall_ms.median),
             tileshade,
         );
-        push(
-            "PyVista frame",
-            p.pyvista.as_ref().and_then(|v| v.median_ms),
-            pyvista,
-        );
+        push("PyVista frame", p.pyvista_frame_ms(), pyvista);
         push(
             "tileshade process",
             p.tileshade_proc_s.as_ref().map(|s| s.median * 1e3),

@@ -90,6 +90,19 @@ pub struct F3dRun {
     pub height: u32,
 }
 
+/// Rounds of the frame comparison with PyVista: in each, tileshade's timed frames and then a
+/// PyVista process's, so that both meet the machine's quiet and busy spells alike (on a shared
+/// machine the times of one minute can be twice those of the next); each side's best round
+/// (least median) is compared.
+pub const FRAME_ROUNDS: usize = 3;
+
+/// One round of the frame comparison: each side's median frame, ms.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct FrameRound {
+    pub tileshade_ms: Option<f64>,
+    pub pyvista_ms: Option<f64>,
+}
+
 /// The peers of one case and tileshade's whole-process time for the same scene file.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct PeerResult {
@@ -97,11 +110,14 @@ pub struct PeerResult {
     pub tileshade_proc_s: Option<Spread>,
     /// The first of those runs, seconds (reported apart: cold caches).
     pub tileshade_proc_cold_s: Option<f64>,
+    /// The first round's PyVista run (versions, process time).
     pub pyvista: Option<PyvistaRun>,
     pub f3d: Option<F3dRun>,
-    /// Compute median GPU ms / PyVista median frame ms.
+    /// The rounds of the frame comparison ([`FRAME_ROUNDS`]).
+    pub frame_rounds: Vec<FrameRound>,
+    /// Best tileshade round / best PyVista round (median GPU frame ms / median frame ms).
     pub frame_over_pyvista: Option<f64>,
-    /// Compute median wall ms (render call) / PyVista median frame ms.
+    /// Compute median wall ms (render call) / PyVista's best round.
     pub wall_over_pyvista: Option<f64>,
     /// tileshade median process s / PyVista process s.
     pub proc_over_pyvista: Option<f64>,
@@ -109,6 +125,22 @@ pub struct PeerResult {
     pub proc_over_f3d: Option<f64>,
     /// Skipped or failed peers.
     pub notes: Vec<String>,
+}
+
+impl PeerResult {
+    /// tileshade's least median GPU frame time over the rounds, ms.
+    pub fn tileshade_frame_ms(&self) -> Option<f64> {
+        least(self.frame_rounds.iter().filter_map(|r| r.tileshade_ms))
+    }
+
+    /// PyVista's least median frame time over the rounds, ms.
+    pub fn pyvista_frame_ms(&self) -> Option<f64> {
+        least(self.frame_rounds.iter().filter_map(|r| r.pyvista_ms))
+    }
+}
+
+fn least(values: impl Iterator<Item = f64>) -> Option<f64> {
+    values.filter(|v| v.is_finite()).reduce(f64::min)
 }
 
 /// Parses `pyvista_frame.py`'s JSON.
@@ -279,13 +311,15 @@ fn f3d(config: &PeersConfig, scene: &Path, stem: &str) -> Result<F3dRun, String>
     parse_f3d(&text).map_err(|e| format!("f3d: {}: {e}", json.display()))
 }
 
-/// Runs tileshade's own process, then PyVista, then f3d on the scene file `scene` of the
+/// Runs tileshade's own process, then [`FRAME_ROUNDS`] rounds of `time_frames` (tileshade's
+/// median GPU frame, ms, timed again) and PyVista, then f3d on the scene file `scene` of the
 /// case whose compute result is `compute`; files are named after `stem`.
 pub fn run_peers(
     config: &PeersConfig,
     scene: &Path,
     stem: &str,
     compute: Option<&BackendResult>,
+    time_frames: &mut dyn FnMut() -> Option<f64>,
 ) -> PeerResult {
     let mut r = PeerResult::default();
     if let Err(e) = std::fs::create_dir_all(&config.work_dir) {
@@ -303,17 +337,31 @@ pub fn run_peers(
         }
         Err(e) => r.notes.push(format!("tileshade process: {e}")),
     }
-    match pyvista(config, scene, stem) {
-        Ok(p) => r.pyvista = Some(p),
-        Err(e) => r.notes.push(e),
+    for round in 0..FRAME_ROUNDS {
+        let tileshade_ms = time_frames();
+        match pyvista(config, scene, stem) {
+            Ok(p) => {
+                r.frame_rounds.push(FrameRound {
+                    tileshade_ms,
+                    pyvista_ms: p.median_ms,
+                });
+                if round == 0 {
+                    r.pyvista = Some(p);
+                }
+            }
+            Err(e) => {
+                r.notes.push(e);
+                break; // not installed, or cannot draw the scene: the same every round
+            }
+        }
     }
     match f3d(config, scene, stem) {
         Ok(f) => r.f3d = Some(f),
         Err(e) => r.notes.push(e),
     }
     let proc = r.tileshade_proc_s.as_ref().map(|s| s.median);
-    let frame = r.pyvista.as_ref().and_then(|p| p.median_ms);
-    r.frame_over_pyvista = ratio(compute.map(|c| c.gpu_ms.median), frame);
+    let frame = r.pyvista_frame_ms();
+    r.frame_over_pyvista = ratio(r.tileshade_frame_ms(), frame);
     r.wall_over_pyvista = ratio(compute.map(|c| c.wall_ms.median), frame);
     r.proc_over_pyvista = ratio(proc, r.pyvista.as_ref().map(|p| p.process_s));
     r.proc_over_f3d = ratio(proc, r.f3d.as_ref().map(|f| f.median_s));

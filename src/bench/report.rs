@@ -1,5 +1,6 @@
 //! The report writers: a table for stdout, CSV and JSON files (written atomically).
 
+use super::peers::FrameRound;
 use super::plan::shading_name;
 use super::results::{pass_unit, CaseResult, ErrorSummary, Report};
 use crate::error::{Error, Result};
@@ -54,9 +55,12 @@ fn cost_names(report: &Report) -> Vec<String> {
     names
 }
 
-const PEER_COLUMNS: [&str; 12] = [
+const PEER_COLUMNS: [&str; 15] = [
     "tileshade_proc_s_median",
     "tileshade_proc_s_cold",
+    "tileshade_frame_ms_best",
+    "pyvista_frame_ms_best",
+    "frame_rounds",
     "pyvista_frame_ms_median",
     "pyvista_proc_s",
     "f3d_proc_s_median",
@@ -76,6 +80,9 @@ fn peer_cells(c: &CaseResult) -> Vec<String> {
     vec![
         optnum(p.tileshade_proc_s.as_ref().map(|s| s.median)),
         optnum(p.tileshade_proc_cold_s),
+        optnum(p.tileshade_frame_ms()),
+        optnum(p.pyvista_frame_ms()),
+        frame_rounds_cell(&p.frame_rounds),
         optnum(p.pyvista.as_ref().and_then(|v| v.median_ms)),
         optnum(p.pyvista.as_ref().map(|v| v.process_s)),
         optnum(p.f3d.as_ref().map(|f| f.median_s)),
@@ -87,6 +94,16 @@ fn peer_cells(c: &CaseResult) -> Vec<String> {
         opt(p.f3d.as_ref().and_then(|f| f.f3d_version.clone())),
         p.notes.join("; "),
     ]
+}
+
+/// The rounds of the frame comparison as `tileshade/pyvista` medians (ms), `;`-separated.
+fn frame_rounds_cell(rounds: &[FrameRound]) -> String {
+    let value = |v: Option<f64>| v.map(|v| format!("{v:.2}")).unwrap_or_else(|| "-".into());
+    rounds
+        .iter()
+        .map(|r| format!("{}/{}", value(r.tileshade_ms), value(r.pyvista_ms)))
+        .collect::<Vec<_>>()
+        .join("; ")
 }
 
 fn csv_field(text: &str) -> String {
@@ -469,9 +486,9 @@ pub fn table(report: &Report) -> String {
     if !with_peers.is_empty() {
         let header: Vec<String> = [
             "peers",
-            "gpu ms",
+            "gpu ms (best)",
             "wall ms",
-            "pyvista ms",
+            "pyvista ms (best)",
             "frame/pyvista",
             "tileshade proc s",
             "cold s",
@@ -494,9 +511,10 @@ pub fn table(report: &Report) -> String {
                 let p = c.peers.as_ref()?;
                 Some(vec![
                     c.id.clone(),
-                    ms(c.compute.as_ref().map(|b| b.gpu_ms.median)),
+                    ms(p.tileshade_frame_ms()
+                        .or(c.compute.as_ref().map(|b| b.gpu_ms.median))),
                     ms(c.compute.as_ref().map(|b| b.wall_ms.median)),
-                    ms(p.pyvista.as_ref().and_then(|v| v.median_ms)),
+                    ms(p.pyvista_frame_ms()),
                     sec(p.frame_over_pyvista),
                     sec(p.tileshade_proc_s.as_ref().map(|s| s.median)),
                     sec(p.tileshade_proc_cold_s),
@@ -509,6 +527,13 @@ pub fn table(report: &Report) -> String {
             })
             .collect();
         out.push_str(&grid(&header, &rows));
+        let _ = writeln!(
+            out,
+            "peers: gpu ms (best) and pyvista ms (best) are each side's least median over {} \
+             rounds of tileshade's timed frames followed by a PyVista process \
+             (frame/pyvista is their ratio; CSV frame_rounds lists the rounds)",
+            super::peers::FRAME_ROUNDS
+        );
     }
     let _ = writeln!(
         out,
@@ -775,7 +800,7 @@ pub(crate) mod tests {
 
     /// The sample report with peers on its first case.
     pub(crate) fn sample_with_peers() -> Report {
-        use crate::bench::peers::{F3dRun, PeerResult, PyvistaRun};
+        use crate::bench::peers::{F3dRun, FrameRound, PeerResult, PyvistaRun};
         let mut report = sample_report();
         report.cases[0].peers = Some(PeerResult {
             tileshade_proc_s: Some(Spread::of(&[0.5, 0.75])),
@@ -787,6 +812,16 @@ pub(crate) mod tests {
                 ..PyvistaRun::default()
             }),
             f3d: None,
+            frame_rounds: vec![
+                FrameRound {
+                    tileshade_ms: Some(2.5),
+                    pyvista_ms: Some(4.0),
+                },
+                FrameRound {
+                    tileshade_ms: Some(2.0),
+                    pyvista_ms: Some(5.0),
+                },
+            ],
             frame_over_pyvista: Some(0.5),
             wall_over_pyvista: Some(2.0),
             proc_over_pyvista: Some(0.25),
@@ -820,6 +855,9 @@ pub(crate) mod tests {
         assert_eq!(first[col("tileshade_proc_s_median")], "0.625000");
         assert_eq!(first[col("tileshade_proc_s_cold")], "1.250000");
         assert_eq!(first[col("pyvista_frame_ms_median")], "4.000000");
+        assert_eq!(first[col("tileshade_frame_ms_best")], "2.000000");
+        assert_eq!(first[col("pyvista_frame_ms_best")], "4.000000");
+        assert_eq!(first[col("frame_rounds")], "2.50/4.00; 2.00/5.00");
         assert_eq!(first[col("pyvista_proc_s")], "2.500000");
         assert_eq!(first[col("f3d_proc_s_median")], "");
         assert_eq!(first[col("ratio_frame_over_pyvista")], "0.500000");

@@ -126,11 +126,7 @@ fn measure(
     case: &Case,
     frames: u32,
 ) -> Result<(BackendResult, Frame)> {
-    backend.render(scene, &options_plain(case))?;
-    let mut runs: Vec<RenderStats> = Vec::with_capacity(frames as usize);
-    for _ in 0..frames.max(1) {
-        runs.push(backend.render(scene, &options_plain(case))?.1);
-    }
+    let runs = time_frames(backend, scene, case, frames)?;
     let timed_passes = RenderOptions {
         time_passes: true,
         ..options_plain(case)
@@ -143,6 +139,21 @@ fn measure(
     let mut result = summarize(&runs);
     result.passes = summarize(&pass_runs).passes;
     Ok((result, frame))
+}
+
+/// The stats of `frames` timed frames of `case` (at least one) after one warm-up frame.
+fn time_frames(
+    backend: &mut dyn Backend,
+    scene: &crate::scene::Scene,
+    case: &Case,
+    frames: u32,
+) -> Result<Vec<RenderStats>> {
+    backend.render(scene, &options_plain(case))?;
+    let mut runs: Vec<RenderStats> = Vec::with_capacity(frames as usize);
+    for _ in 0..frames.max(1) {
+        runs.push(backend.render(scene, &options_plain(case))?.1);
+    }
+    Ok(runs)
 }
 
 /// Spreads of the GPU, per-pass and wall times of `runs` (passes matched by name, in
@@ -390,7 +401,18 @@ pub fn run(config: &RunConfig) -> Result<Report> {
         if let (Some(peers), SceneSpec::File { path }) = (&config.peers, &case.scene) {
             bar.set_message(format!("{}: peers", case.id()));
             let stem = case.scene.to_string();
-            r.peers = Some(run_peers(peers, path, &stem, r.compute.as_ref()));
+            let mut retime = || {
+                time_frames(compute.as_mut(), &built.scene, case, sweep.frames)
+                    .ok()
+                    .map(|runs| summarize(&runs).gpu_ms.median)
+            };
+            r.peers = Some(run_peers(
+                peers,
+                path,
+                &stem,
+                r.compute.as_ref(),
+                &mut retime,
+            ));
         }
         results.push(r);
         bar.inc(1);
