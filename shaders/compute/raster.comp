@@ -73,6 +73,26 @@ uint64_t best_key[TILE_SIZE];
 uint front_hits[TILE_SIZE];
 uint back_hits[TILE_SIZE];
 
+// The farthest depth the column's pixels keep, as the key's depth bits, the largest over the
+// subgroup: all ones while one of them is empty (and with coverage counts, which test every
+// record).
+uint kept_far_bits(bool column_in_image, uint rows) {
+    if (COUNT_COVERAGE) {
+        return 0xFFFFFFFFu;
+    }
+    uint far_bits = 0u;
+    [[unroll]] for (uint ly = 0u; ly < TILE_SIZE; ly++) {
+        uint kept = uint(best_key[ly] >> 32u);
+        far_bits = max(far_bits, (column_in_image && ly < rows) ? kept : 0u);
+    }
+    return lanes_max(far_bits);
+}
+
+// The depth level of the far depth bits: above every level while a pixel is empty.
+uint far_level(uint far_bits, vec2 depth_window) {
+    return (far_bits == 0xFFFFFFFFu) ? DEPTH_LEVELS : depth_level(uintBitsToFloat(far_bits), depth_window);
+}
+
 void main() {
     // Read once for the workgroup's tiles (from the uniform block itself: `params` names the
     // workgroup's copy, which only a shading raster reads).
@@ -148,39 +168,17 @@ void main() {
         uint lanes = min(gl_SubgroupSize, TILE_SIZE);
 
         vec2 depth_window = frame.clip_range.zw;
-        for (uint base = 0u; base < count; base += lanes) {
-            // The farthest depth the subgroup's pixels keep so far, as the key's depth bits: all
-            // ones while one of them is empty. A record whose nearest point on the tile lies
-            // beyond it cannot win a pixel (bin_scatter lists the back faces last, so they
-            // usually meet a covered tile); with coverage counts every record is tested.
-            uint far_bits = 0xFFFFFFFFu;
-            if (!COUNT_COVERAGE) {
-                far_bits = 0u;
-                [[unroll]] for (uint ly = 0u; ly < TILE_SIZE; ly++) {
-                    uint kept = uint(best_key[ly] >> 32u);
-                    far_bits = max(far_bits, (column_in_image && ly < rows) ? kept : 0u);
-                }
-                far_bits = lanes_max(far_bits);
-            }
-            // Batches whose records all lie a depth level (common.glsl, depth_level) beyond
-            // that depth are passed over reading only their list entries: a record's level
-            // bounds its depths from below, so a level above the farthest kept depth's level
-            // loses every pixel. (A loop over the batches: on llvmpipe only a loop's trip
-            // count saves work, docs/PERFORMANCE.md fact 1.)
-            uint level_far = (far_bits == 0xFFFFFFFFu) ? DEPTH_LEVELS : depth_level(uintBitsToFloat(far_bits), depth_window);
-            uint entry = 0u;
-            bool may_win = false;
-            bool passed_over;
-            do {
-                uint left = count - min(base, count);
-                entry = (lane < left) ? texelFetch(tile_list_texels, int(offset + base + lane)).x : 0u;
-                may_win = lane < left && (entry >> LIST_LEVEL_SHIFT) <= level_far;
-                passed_over = lanes_max(may_win ? 1u : 0u) == 0u && left > lanes;
-                base += passed_over ? lanes : 0u;
-                passed += passed_over ? lanes : 0u;
-            } while (passed_over);
-            uint batch = count - min(base, count);
-            batch = min(lanes, batch);
+        // The farthest depth the subgroup's pixels keep so far (kept_far_bits) and its depth
+        // level (common.glsl, depth_level): a record whose nearest point on the tile lies
+        // beyond it cannot win a pixel, and neither can one whose level lies above it.
+        uint far_bits = kept_far_bits(column_in_image, rows);
+        uint level_far = far_level(far_bits, depth_window);
+        // The list entries of the first batch, and whether each may win a pixel by its level.
+        uint entry = (lane < count) ? texelFetch(tile_list_texels, int(offset + lane)).x : 0u;
+        bool may_win = lane < count && (entry >> LIST_LEVEL_SHIFT) <= level_far;
+        uint base = 0u;
+        while (base < count) {
+            uint batch = min(lanes, count - base);
             ivec4 m_edge0 = ivec4(0);    // A, B, q of edge 0, packed local box (x0 | y0<<8 | x1<<16 | y1<<24)
             ivec4 m_edge12 = ivec4(0);   // A, B, q of edge 1, A of edge 2
             ivec4 m_edge2 = ivec4(0);    // B, q of edge 2, triangle id, flags
@@ -246,6 +244,22 @@ void main() {
                     }
                 }
             }
+            base += lanes;
+            far_bits = kept_far_bits(column_in_image, rows);
+            level_far = far_level(far_bits, depth_window);
+            // Batches whose records all lie above the far depth's level are passed over,
+            // reading only their list entries (the records behind a covered tile, most of the
+            // back faces, are never read). A loop over the batches: on llvmpipe only a loop's
+            // trip count saves work (docs/PERFORMANCE.md, fact 1).
+            bool passed_over;
+            do {
+                uint left = count - min(base, count);
+                entry = (lane < left) ? texelFetch(tile_list_texels, int(offset + base + lane)).x : 0u;
+                may_win = lane < left && (entry >> LIST_LEVEL_SHIFT) <= level_far;
+                passed_over = left > 0u && lanes_max(may_win ? 1u : 0u) == 0u;
+                base += passed_over ? lanes : 0u;
+                passed += passed_over ? min(lanes, left) : 0u;
+            } while (passed_over);
         }
 
         if (!CHUNKED) {
