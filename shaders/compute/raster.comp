@@ -17,7 +17,8 @@
 // The three edge tests alone decide coverage (the pixel box only drops records for a subgroup
 // narrower than the tile). Depth is interpolated from the tile origin; the smallest (depth,
 // triangle id) wins, so the result does not depend on the order of the list. Records that lie
-// behind everything the tile keeps are not tested (bin_scatter lists the back faces last).
+// behind everything the tile keeps are not tested (bin_scatter lists the back faces last),
+// and whole batches of them, told by the depth level in their list entries, are not read.
 // With SHADE_IN_RASTER the workgroup then shades the tile's pixels from the keys in its
 // registers (shade_pixel.glsl) instead of storing them for shade.
 //

@@ -84,7 +84,8 @@ pub const COUNTER_RASTER_RECORDS: u32 = 9;
 pub const COUNTER_PASSED_OVER: u32 = 10;
 pub const COUNTER_SLOTS: u32 = 11;
 /// Tile-list entries a raster workgroup may walk: about 1.6 loop iterations each (the batch,
-/// ballot and record loops; measured where the cap cut a 70,000-record tile), so 32,000 stay
+/// ballot and record loops; measured where the cap cut a 70,000-record tile), and at most one
+/// more for every eight since (the loop that passes over hidden batches), so 32,000 stay
 /// well under llvmpipe's 65,535 with the rows' loops added.
 pub const RASTER_RECORD_BUDGET: u32 = 32_000;
 
