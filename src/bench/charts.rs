@@ -837,11 +837,7 @@ pub fn peers_chart(report: &Report, path: &Path) -> Result<()> {
                 bars.push((format!("{}: {what}", c.scene), v, colour));
             }
         };
-        // (Without PyVista there are no rounds: the case's own median.)
-        let gpu_frame = p
-            .tileshade_frame_ms()
-            .or(c.compute.as_ref().map(|b| b.gpu_ms.median));
-        push("tileshade GPU frame", gpu_frame, tileshade);
+        push("tileshade GPU frame", c.peer_frame_ms(), tileshade);
         push(
             "tileshade render call",
             c.compute.as_ref().map(|b| b.wall_ms.median),

@@ -90,8 +90,8 @@ pub struct F3dRun {
     pub height: u32,
 }
 
-/// Rounds of the frame comparison with PyVista: in each, tileshade's timed frames and then a
-/// PyVista process's, so that both meet the machine's quiet and busy spells alike (on a shared
+/// Rounds of the frame comparison with PyVista: in each, a PyVista process's timed frames and
+/// then tileshade's, so that both meet the machine's quiet and busy spells alike (on a shared
 /// machine the times of one minute can be twice those of the next); each side's best round
 /// (least median) is compared.
 pub const FRAME_ROUNDS: usize = 3;
@@ -311,8 +311,8 @@ fn f3d(config: &PeersConfig, scene: &Path, stem: &str) -> Result<F3dRun, String>
     parse_f3d(&text).map_err(|e| format!("f3d: {}: {e}", json.display()))
 }
 
-/// Runs tileshade's own process, then [`FRAME_ROUNDS`] rounds of `time_frames` (tileshade's
-/// median GPU frame, ms, timed again) and PyVista, then f3d on the scene file `scene` of the
+/// Runs tileshade's own process, then [`FRAME_ROUNDS`] rounds of PyVista and `time_frames`
+/// (tileshade's median GPU frame, ms, timed again), then f3d on the scene file `scene` of the
 /// case whose compute result is `compute`; files are named after `stem`.
 pub fn run_peers(
     config: &PeersConfig,
@@ -338,11 +338,11 @@ pub fn run_peers(
         Err(e) => r.notes.push(format!("tileshade process: {e}")),
     }
     for round in 0..FRAME_ROUNDS {
-        let tileshade_ms = time_frames();
+        // PyVista first: when it is missing, no tileshade frames are timed for nothing.
         match pyvista(config, scene, stem) {
             Ok(p) => {
                 r.frame_rounds.push(FrameRound {
-                    tileshade_ms,
+                    tileshade_ms: time_frames(),
                     pyvista_ms: p.median_ms,
                 });
                 if round == 0 {

@@ -511,8 +511,7 @@ pub fn table(report: &Report) -> String {
                 let p = c.peers.as_ref()?;
                 Some(vec![
                     c.id.clone(),
-                    ms(p.tileshade_frame_ms()
-                        .or(c.compute.as_ref().map(|b| b.gpu_ms.median))),
+                    ms(c.peer_frame_ms()),
                     ms(c.compute.as_ref().map(|b| b.wall_ms.median)),
                     ms(p.pyvista_frame_ms()),
                     sec(p.frame_over_pyvista),
@@ -530,7 +529,7 @@ pub fn table(report: &Report) -> String {
         let _ = writeln!(
             out,
             "peers: gpu ms (best) and pyvista ms (best) are each side's least median over {} \
-             rounds of tileshade's timed frames followed by a PyVista process \
+             rounds of a PyVista process followed by tileshade's timed frames \
              (frame/pyvista is their ratio; CSV frame_rounds lists the rounds)",
             super::peers::FRAME_ROUNDS
         );

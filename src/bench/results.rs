@@ -255,6 +255,15 @@ impl CaseResult {
             errors: Vec::new(),
         }
     }
+
+    /// tileshade's GPU frame beside the peers, ms: its best round of the frame comparison with
+    /// PyVista, or (without PyVista, so without rounds) the case's own median.
+    pub fn peer_frame_ms(&self) -> Option<f64> {
+        self.peers
+            .as_ref()
+            .and_then(|p| p.tileshade_frame_ms())
+            .or(self.compute.as_ref().map(|b| b.gpu_ms.median))
+    }
 }
 
 /// Where and how a run was made.
