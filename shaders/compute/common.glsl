@@ -51,10 +51,11 @@ const uint LIST_RECORD_MASK = 0xFFFFFFu;
 const uint LIST_LEVEL_SHIFT = 24u;
 
 // Depth levels: the frame's depth window (`window` = clip_range.zw: its lowest depth and
-// levels per unit depth, from the scene's bounds, src/raster/scene_data.rs) cut into
-// DEPTH_LEVELS levels, level floor((z - low) * scale) clamped. Any window will do: the level is a non-decreasing
-// function of z, so a record whose level exceeds the level of the farthest depth a tile
-// keeps lies behind it (raster.comp); the window only decides how often that is seen.
+// levels per unit depth, from the scene's bounds, src/raster/depth_window.rs) cut into
+// DEPTH_LEVELS levels, level floor((z - low) * scale) clamped. Any window will do: the level
+// is a non-decreasing function of z, so a record whose level exceeds the level of the
+// farthest depth a tile keeps lies behind it (raster.comp); the window only decides how often
+// that is seen.
 uint depth_level(float z, vec2 window) {
     float level = floor((z - window.x) * window.y);
     // (A NaN is level 0: such a record is never skipped.)

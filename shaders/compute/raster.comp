@@ -89,6 +89,16 @@ uint kept_far_bits(bool column_in_image, uint rows) {
     return lanes_max(far_bits);
 }
 
+// The list entry of this lane in the batch at `base` of the tile's list (0 past its end), and
+// whether its record may win a pixel by its depth level.
+uint batch_entry(uint offset, uint base, uint count, uint level_far, out bool may_win) {
+    uint lane = gl_SubgroupInvocationID;
+    uint left = count - min(base, count);
+    uint entry = (lane < left) ? texelFetch(tile_list_texels, int(offset + base + lane)).x : 0u;
+    may_win = lane < left && (entry >> LIST_LEVEL_SHIFT) <= level_far;
+    return entry;
+}
+
 // The depth level of the far depth bits: above every level while a pixel is empty.
 uint far_level(uint far_bits, vec2 depth_window) {
     return (far_bits == 0xFFFFFFFFu) ? DEPTH_LEVELS : depth_level(uintBitsToFloat(far_bits), depth_window);
@@ -175,8 +185,8 @@ void main() {
         uint far_bits = kept_far_bits(column_in_image, rows);
         uint level_far = far_level(far_bits, depth_window);
         // The list entries of the first batch, and whether each may win a pixel by its level.
-        uint entry = (lane < count) ? texelFetch(tile_list_texels, int(offset + lane)).x : 0u;
-        bool may_win = lane < count && (entry >> LIST_LEVEL_SHIFT) <= level_far;
+        bool may_win;
+        uint entry = batch_entry(offset, 0u, count, level_far, may_win);
         uint base = 0u;
         while (base < count) {
             uint batch = min(lanes, count - base);
@@ -254,12 +264,10 @@ void main() {
             // trip count saves work (docs/PERFORMANCE.md, fact 1).
             bool passed_over;
             do {
-                uint left = count - min(base, count);
-                entry = (lane < left) ? texelFetch(tile_list_texels, int(offset + base + lane)).x : 0u;
-                may_win = lane < left && (entry >> LIST_LEVEL_SHIFT) <= level_far;
-                passed_over = left > 0u && lanes_max(may_win ? 1u : 0u) == 0u;
+                entry = batch_entry(offset, base, count, level_far, may_win);
+                passed_over = base < count && lanes_max(may_win ? 1u : 0u) == 0u;
+                passed += passed_over ? min(lanes, count - base) : 0u;
                 base += passed_over ? lanes : 0u;
-                passed += passed_over ? min(lanes, left) : 0u;
             } while (passed_over);
         }
 

@@ -124,7 +124,8 @@ uint set_up(uint tri_id, EMIT_VEC clip0, EMIT_VEC clip1, EMIT_VEC clip2, out Tri
         int dy = int(sy[j] - sy[i]);
         edge_a[e] = -dy;
         edge_b[e] = dx;
-        edge_c[e] = int64_t(dy) * sx[i] - int64_t(dx) * sy[i] - int64_t(top_left_edge(-dy, dx) ? 0 : 1);
+        // C: the edge's value at (0, 0), as raster and load_record rebuild it (edge_value).
+        edge_c[e] = edge_value(-dy, dx, ivec2(int(sx[i]), int(sy[i])), 0, 0);
     }
     rec.edge_c0 = edge_c.x;
     rec.edge_c1 = edge_c.y;
