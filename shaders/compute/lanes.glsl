@@ -16,14 +16,10 @@ uint lanes_max(uint v) {
     return subgroupMax(v);
 }
 
-// The smallest v of the subgroup's lanes.
+// The smallest v of the subgroup's lanes: complementing reverses the order of uints, so it is
+// the complement of the largest complement.
 uint lanes_min(uint v) {
-    if (gl_SubgroupSize == TILE_SIZE && TILE_SIZE == 8u) {
-        v = min(v, subgroupShuffleXor(v, 1u));
-        v = min(v, subgroupShuffleXor(v, 2u));
-        return min(v, subgroupShuffleXor(v, 4u));
-    }
-    return subgroupMin(v);
+    return ~lanes_max(~v);
 }
 
 #endif
