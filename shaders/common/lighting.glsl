@@ -34,12 +34,13 @@ vec3 illuminate_terms(vec3 p_world_rel, vec3 n_world, uint material_index, vec3 
         Light light = SCENE_LIGHT(i);
         vec3 l;
         float f_att = 1.0;
+        // A point light on the surface itself has no direction: skipped. (A flag, not a
+        // `continue`: with one, lavapipe keeps the loop and reads the lights per lane.)
+        bool has_direction = true;
         if (light.position.w != 0.0) {
             vec3 to_light = light.position.xyz - p_world_rel;
             float d = length(to_light);
-            if (!(d > 0.0)) {
-                continue;   // a point light on the surface itself has no direction: skipped
-            }
+            has_direction = d > 0.0;
             l = to_light / d;
             if (HAS_ATTENUATION) {
                 vec3 c = light.attenuation.xyz;
@@ -49,7 +50,7 @@ vec3 illuminate_terms(vec3 p_world_rel, vec3 n_world, uint material_index, vec3 
             l = light.position.xyz;
         }
         float n_dot_l = dot(n_world, l);
-        if (n_dot_l > 0.0) {
+        if (has_direction && n_dot_l > 0.0) {
             vec3 term = m.diffuse.xyz * n_dot_l;
             if (HAS_SPECULAR) {
                 vec3 r = 2.0 * n_world * n_dot_l - l;
