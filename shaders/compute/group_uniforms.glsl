@@ -22,7 +22,11 @@ void read_group_uniforms() {
     group_material = uniform_first_material;
     if (NUM_LIGHTS <= MAX_UNIFORM_LIGHTS) {
         [[unroll]] for (uint i = 0u; i < NUM_LIGHTS; i++) {
-            group_lights[i] = uniform_lights[i];
+            // At an offset lavapipe cannot fold (the dispatches are two-dimensional, so
+            // gl_WorkGroupID.z is 0): a light read at a constant offset and tested in a branch
+            // makes lavapipe compile the kernel again with the block's values inlined, and it
+            // did so in every frame of the Gouraud vertex pass (docs/PERFORMANCE.md, ninth round).
+            group_lights[i] = uniform_lights[i + gl_WorkGroupID.z];
         }
     }
 }
