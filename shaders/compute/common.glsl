@@ -75,12 +75,16 @@ struct TriRecord {
     uint depth_level;        // in registers only: depth_level of a bound below its depths (set_up)
     uvec4 bin;               // where bin_scatter lists the record (bin_record, binning.glsl)
 };
-// In the record buffer a record is four uvec4 (64 bytes, one cache line: RECORD_TEXELS of
-// record_texels): A, B, then the origin, the depth plane and the packed box (store_record). The
-// bin entries follow all records' geometry, one uvec4 each: bin_scatter reads them alone, 16
-// bytes a record in a row, where a bin entry inside each record would be a cache line of its own
-// every record.
-const uint RECORD_TEXELS = 4u;
+// In the record buffer a record is three uvec4 (48 bytes: RECORD_TEXELS of record_texels): the
+// three snapped vertices, the id, the depth plane, and the box in 16-bit halves with the
+// front-facing flag in the top bit (store_record). An edge's A and B are the differences of
+// its vertices, the same integers setup computed, so load_record rebuilds them. The bin
+// entries follow all records' geometry, one uvec4 each: bin_scatter reads them alone, 16 bytes
+// a record in a row, where a bin entry inside each record would be a line of its own.
+const uint RECORD_TEXELS = 3u;
+// The front-facing flag's bit in the record's last word, above the box's last coordinate
+// (below 2^14: images up to 16384 pixels a side).
+const uint RECORD_FRONT_BIT = 31u;
 
 int64_t edge_c(TriRecord rec, int e) {
     return e == 0 ? rec.edge_c0 : (e == 1 ? rec.edge_c1 : rec.edge_c2);
@@ -169,13 +173,19 @@ vec4 load_clip(uint i) {
 TriRecord load_record(uint r) {
     int t = int(RECORD_TEXELS * r);
     TriRecord rec;
-    rec.edge_a = ivec4(texelFetch(record_texels, t));
-    rec.edge_b = ivec4(texelFetch(record_texels, t + 1));
-    uvec4 plane = texelFetch(record_texels, t + 2);
-    uvec4 rest = texelFetch(record_texels, t + 3);
-    rec.origin = ivec2(plane.xy);
-    rec.depth = uintBitsToFloat(uvec3(plane.zw, rest.x));
-    rec.bbox = ivec4(rest.y & 0xFFFFu, rest.z & 0xFFFFu, rest.y >> 16u, rest.z >> 16u);
+    ivec4 v01 = ivec4(texelFetch(record_texels, t));
+    uvec4 v2_id_z = texelFetch(record_texels, t + 1);
+    uvec4 rest = texelFetch(record_texels, t + 2);
+    ivec2 v0 = v01.xy;
+    ivec2 v1 = v01.zw;
+    ivec2 v2 = ivec2(v2_id_z.xy);
+    // Edge e from vertex e to vertex e + 1: (A, B) = (-dy, dx), as setup set them up.
+    rec.edge_a = ivec4(v0.y - v1.y, v1.y - v2.y, v2.y - v0.y, int(v2_id_z.z));
+    rec.edge_b = ivec4(v1.x - v0.x, v2.x - v1.x, v0.x - v2.x, int(rest.w >> RECORD_FRONT_BIT));
+    rec.origin = v0;
+    rec.depth = vec3(uintBitsToFloat(v2_id_z.w), uintBitsToFloat(rest.xy));
+    uint box_y1 = rest.w & ~(1u << RECORD_FRONT_BIT);
+    rec.bbox = ivec4(rest.z & 0xFFFFu, box_y1 & 0xFFFFu, rest.z >> 16u, box_y1 >> 16u);
     rec.edge_c0 = edge_value(rec.edge_a.x, rec.edge_b.x, record_vertex(rec, 0), 0, 0);
     rec.edge_c1 = edge_value(rec.edge_a.y, rec.edge_b.y, record_vertex(rec, 1), 0, 0);
     rec.edge_c2 = edge_value(rec.edge_a.z, rec.edge_b.z, record_vertex(rec, 2), 0, 0);
@@ -254,11 +264,14 @@ uvec4 load_bin_entry(uint r) {
 // coordinates are pixels of the image, below 2^16 (images up to 16384 pixels a side).
 void store_record(uint r, TriRecord rec) {
     uint w = RECORD_TEXELS * r;
-    record_words[w] = uvec4(rec.edge_a);
-    record_words[w + 1u] = uvec4(rec.edge_b);
-    record_words[w + 2u] = uvec4(uvec2(rec.origin), floatBitsToUint(rec.depth.xy));
+    uvec2 v1 = uvec2(record_vertex(rec, 1));
+    uvec2 v2 = uvec2(record_vertex(rec, 2));
+    record_words[w] = uvec4(uvec2(rec.origin), v1);
+    record_words[w + 1u] = uvec4(v2, uint(rec.edge_a.w), floatBitsToUint(rec.depth.x));
     uvec4 box = uvec4(rec.bbox);
-    record_words[w + 3u] = uvec4(floatBitsToUint(rec.depth.z), box.x | (box.z << 16u), box.y | (box.w << 16u), 0u);
+    uint front = uint(rec.edge_b.w) & RECORD_FRONT_FACING;
+    record_words[w + 2u] = uvec4(floatBitsToUint(rec.depth.yz), box.x | (box.z << 16u),
+        box.y | (box.w << 16u) | (front << RECORD_FRONT_BIT));
     record_words[bin_entries_start() + r] = rec.bin;
 }
 layout(std430, binding = BINDING_FLAT_COLORS) buffer FlatColorBuf { vec4 flat_colors[]; };

@@ -108,9 +108,9 @@ impl GpuUniformBlock {
 
 /// Size of `VertexOut` in GLSL (four vec4).
 pub const VERTEX_OUT_SIZE: u64 = 64;
-/// Bytes a record takes in the record buffer: four uvec4 of geometry, and one of bin entry in
+/// Bytes a record takes in the record buffer: three uvec4 of geometry, and one of bin entry in
 /// the region after all records' geometry (`shaders/compute/common.glsl`, `store_record`).
-pub const TRI_RECORD_SIZE: u64 = 80;
+pub const TRI_RECORD_SIZE: u64 = 64;
 
 const _: () = assert!(std::mem::size_of::<GpuFrameParams>() == 256);
 const _: () = assert!(std::mem::size_of::<GpuVertexIn>() == 32);
