@@ -261,7 +261,8 @@ uvec4 load_bin_entry(uint r) {
 }
 
 // Writes `rec` as record r (load_record and load_bin_entry read it back). The box's
-// coordinates are pixels of the image, below 2^16 (images up to 16384 pixels a side).
+// coordinates are pixels of the image, below 2^14 (images up to 16384 pixels a side), so each
+// fits a 16-bit half and the last half's top bit is free for the front-facing flag.
 void store_record(uint r, TriRecord rec) {
     uint w = RECORD_TEXELS * r;
     uvec2 v1 = uvec2(record_vertex(rec, 1));
