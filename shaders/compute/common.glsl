@@ -71,7 +71,7 @@ struct TriRecord {
     ivec4 bbox;              // min x, min y, max x, max y (pixels, inclusive)
     int64_t edge_c0;         // C of the three edges (the top-left rule's bias folded in), which
     int64_t edge_c1;         // the buffer does not hold: load_record rebuilds them from the
-    int64_t edge_c2;         // vertices (record_vertex) and the edges' A and B
+    int64_t edge_c2;         // stored vertices and the edges' A and B (edge_value)
     uint depth_level;        // in registers only: depth_level of a bound below its depths (set_up)
     uvec4 bin;               // where bin_scatter lists the record (bin_record, binning.glsl)
 };
@@ -186,9 +186,9 @@ TriRecord load_record(uint r) {
     rec.depth = vec3(uintBitsToFloat(v2_id_z.w), uintBitsToFloat(rest.xy));
     uint box_y1 = rest.w & ~(1u << RECORD_FRONT_BIT);
     rec.bbox = ivec4(rest.z & 0xFFFFu, box_y1 & 0xFFFFu, rest.z >> 16u, box_y1 >> 16u);
-    rec.edge_c0 = edge_value(rec.edge_a.x, rec.edge_b.x, record_vertex(rec, 0), 0, 0);
-    rec.edge_c1 = edge_value(rec.edge_a.y, rec.edge_b.y, record_vertex(rec, 1), 0, 0);
-    rec.edge_c2 = edge_value(rec.edge_a.z, rec.edge_b.z, record_vertex(rec, 2), 0, 0);
+    rec.edge_c0 = edge_value(rec.edge_a.x, rec.edge_b.x, v0, 0, 0);
+    rec.edge_c1 = edge_value(rec.edge_a.y, rec.edge_b.y, v1, 0, 0);
+    rec.edge_c2 = edge_value(rec.edge_a.z, rec.edge_b.z, v2, 0, 0);
     rec.bin = uvec4(0u);
     return rec;
 }
