@@ -5,6 +5,7 @@ use super::constants::*;
 use super::depth_window::depth_window;
 use super::kernels::SpecValues;
 use super::layout::{GpuFrameParams, GpuInstance, GpuLight, GpuMaterial, GpuVertexIn};
+use super::vertex_order::VertexOrder;
 use crate::error::{Error, Result};
 use crate::frame::RenderOptions;
 use crate::scene::{
@@ -154,14 +155,17 @@ impl SceneData {
         for inst in &scene.instances {
             let mesh = &inst.mesh;
             let colours = mesh.colors_object.as_ref().map_or(0, Vec::len);
-            if mesh.normals_object.len() != mesh.positions_object.len()
-                || (mesh.colors_object.is_some() && colours != mesh.positions_object.len())
+            let uvs = mesh.uvs_object.as_ref().map_or(0, Vec::len);
+            let positions = mesh.positions_object.len();
+            if mesh.normals_object.len() != positions
+                || (mesh.colors_object.is_some() && colours != positions)
+                || (mesh.uvs_object.is_some() && uvs != positions)
             {
                 return Err(Error::invalid(format!(
-                    "mesh '{}': {} positions, {} normals, {colours} vertex colours \
-                     (normals and colours must be one per position)",
+                    "mesh '{}': {positions} positions, {} normals, {colours} vertex colours, \
+                     {uvs} texture coordinates (normals, colours and texture coordinates \
+                     must be one per position)",
                     mesh.name,
-                    mesh.positions_object.len(),
                     mesh.normals_object.len(),
                 )));
             }
@@ -191,33 +195,35 @@ impl SceneData {
             let base = count_u32(vertices.len(), "vertices")?;
             let instance_id = count_u32(instance_index, "instances")?;
             let mesh = &inst.mesh;
-            vertices.extend(mesh.positions_object.iter().zip(&mesh.normals_object).map(
-                |(p, n)| GpuVertexIn {
-                    position_object: p.to_array(),
+            let order = VertexOrder::by_first_use(&mesh.triangles, mesh.positions_object.len());
+            vertices.extend(order.old_of_new.iter().map(|&old| {
+                let old = old as usize;
+                GpuVertexIn {
+                    position_object: mesh.positions_object[old].to_array(),
                     instance: instance_id,
-                    normal_object: n.to_array(),
+                    normal_object: mesh.normals_object[old].to_array(),
                     material: mesh.material,
-                },
-            ));
+                }
+            }));
             if has_vertex_colors {
                 match &mesh.colors_object {
-                    Some(c) => vertex_colors.extend(c.iter().map(|&c| vec4(c, 1.0))),
+                    Some(c) => vertex_colors.extend(order.reorder(c).map(|&c| vec4(c, 1.0))),
                     None => vertex_colors
                         .extend(std::iter::repeat_n([1.0; 4], mesh.positions_object.len())),
                 }
             }
             for tri in &mesh.triangles {
                 for &i in tri {
-                    indices.push(base + i);
+                    indices.push(base + order.new_index(i));
                 }
             }
             if needs_uvs {
                 match &mesh.uvs_object {
-                    Some(t) => uvs.extend(t.iter().map(|t| t.to_array())),
+                    Some(t) => uvs.extend(order.reorder(t).map(|t| t.to_array())),
                     None => uvs.extend(std::iter::repeat_n([0.0; 2], mesh.positions_object.len())),
                 }
             }
-            polygons.add_instance(inst, base);
+            polygons.add_instance(inst, base, &order);
         }
         let (polygon_flat, scanline) = (polygons.flat, polygons.scanline);
         let polygons = polygons.finish();
@@ -466,7 +472,9 @@ impl PolygonWords {
         }
     }
 
-    fn add_instance(&mut self, inst: &MeshInstance, vertex_base: u32) {
+    /// `order`: the instance's vertex renumbering (its corners are numbered as its
+    /// triangles' are).
+    fn add_instance(&mut self, inst: &MeshInstance, vertex_base: u32, order: &VertexOrder) {
         if !self.wanted {
             return;
         }
@@ -484,7 +492,7 @@ impl PolygonWords {
                     let start = *start_of.entry(p).or_insert_with(|| {
                         let start = self.corners.len() as u32;
                         self.corners
-                            .extend(corners.iter().map(|&v| vertex_base + v));
+                            .extend(corners.iter().map(|&v| vertex_base + order.new_index(v)));
                         start
                     });
                     self.pairs.extend([start, corners.len() as u32]);
