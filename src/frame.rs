@@ -26,6 +26,11 @@ pub struct RenderOptions {
     /// too (the same image either way). `None`: the renderer decides, on where the image
     /// has at least 64 pixels per triangle (a tile's worth).
     pub reuse_row_triangles: Option<bool>,
+    /// Whether the compute rasterizer drops the back faces of a frame in which none can be
+    /// seen: every mesh closes a solid facing outward and lies beyond the near plane (the
+    /// same image; off, they are set up, binned and passed over as in any frame). Never with
+    /// `count_coverage`, which counts them.
+    pub cull_hidden_back_faces: bool,
 }
 
 /// A rectangle of pixels of an image: columns `x .. x + width`, rows `y .. y + height`.
@@ -67,6 +72,7 @@ impl RenderOptions {
             region: None,
             time_passes: false,
             reuse_row_triangles: None,
+            cull_hidden_back_faces: true,
         }
     }
 

@@ -57,6 +57,10 @@ impl BackendStats {
                 ("clipped_pieces", s.clipped_pieces),
                 ("culled_zero_area", s.culled_zero_area),
                 ("culled_back_facing", s.culled_back_facing),
+                (
+                    "hidden_back_faces_culled",
+                    u64::from(s.hidden_back_faces_culled),
+                ),
                 ("culled_off_screen", s.culled_off_screen),
                 ("culled_no_pixel_centre", s.culled_no_pixel_centre),
                 ("tiles_total", s.tiles_total),

@@ -185,6 +185,7 @@ pub fn csv(report: &Report) -> String {
     header.push("compute_shade_ns_per_covered_pixel".into());
     header.push("compute_triangles_in".into());
     header.push("compute_pixels_shaded".into());
+    header.push("compute_hidden_back_faces_culled".into());
     for col in PEER_COLUMNS {
         header.push(col.into());
     }
@@ -265,6 +266,11 @@ pub fn csv(report: &Report) -> String {
         row.push(optnum(c.shade_ns_per_covered_pixel));
         row.push(opt(c.compute.as_ref().and_then(|b| b.triangles_in)));
         row.push(opt(c.compute.as_ref().and_then(|b| b.pixels_shaded)));
+        row.push(opt(c
+            .compute
+            .as_ref()
+            .and_then(|b| b.hidden_back_faces_culled)
+            .map(u8::from)));
         row.extend(peer_cells(c));
         row.push(optnum(c.gpu_ratio));
         row.push(optnum(c.gpu_ratio_draw_only));
@@ -627,6 +633,7 @@ pub(crate) mod tests {
             gpu_buffer_bytes: Some(1 << 20),
             pixels_shaded: Some(1000),
             triangles_in: None,
+            hidden_back_faces_culled: None,
         };
         let results = cases
             .iter()

@@ -70,6 +70,9 @@ pub struct BackendResult {
     pub pixels_shaded: Option<u64>,
     /// Triangles the frame took in (compute backend's `FrameStats::triangles_in`).
     pub triangles_in: Option<u64>,
+    /// The compute frame culled the back faces because none can be seen
+    /// (`FrameStats::hidden_back_faces_culled`).
+    pub hidden_back_faces_culled: Option<bool>,
 }
 
 /// One compute pass's median time divided by the items it works on.

@@ -197,6 +197,10 @@ pub fn summarize(runs: &[RenderStats]) -> BackendResult {
             BackendStats::Compute(f) => Some(f.triangles_in),
             _ => None,
         }),
+        hidden_back_faces_culled: runs.last().and_then(|r| match &r.detail {
+            BackendStats::Compute(f) => Some(f.hidden_back_faces_culled),
+            _ => None,
+        }),
     }
 }
 

@@ -567,6 +567,7 @@ fn render_views(
             clipped_pieces: count(COUNTER_PIECES),
             culled_zero_area: count(COUNTER_CULLED_ZERO_AREA),
             culled_back_facing: count(COUNTER_CULLED_BACK),
+            hidden_back_faces_culled: data.hidden_back_faces_culled,
             culled_off_screen: count(COUNTER_CULLED_OFFSCREEN),
             culled_no_pixel_centre: count(COUNTER_CULLED_NO_SAMPLE),
             tiles_total: u64::from(p.tiles_x) * u64::from(p.tiles_y),

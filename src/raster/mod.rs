@@ -6,6 +6,7 @@ mod chunks;
 pub mod constants;
 mod depth_window;
 mod frame_loop;
+mod hidden_back_faces;
 pub mod kernels;
 pub mod layout;
 pub mod passes;

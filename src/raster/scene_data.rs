@@ -3,6 +3,7 @@
 
 use super::constants::*;
 use super::depth_window::depth_window;
+use super::hidden_back_faces::{back_faces_hidden, solid_of, Solid};
 use super::kernels::SpecValues;
 use super::layout::{GpuFrameParams, GpuInstance, GpuLight, GpuMaterial, GpuVertexIn};
 use super::vertex_order::VertexOrder;
@@ -112,6 +113,11 @@ pub struct SceneData {
     geometry_id: u64,
     /// The scene's world-space bounding box (for the depth window of each view).
     world_bounds: Option<(glam::Vec3, glam::Vec3)>,
+    /// The solid each instance's mesh bounds, if it closes one (hidden_back_faces.rs).
+    solids: Vec<Option<Solid>>,
+    /// The view culls the back faces although the scene does not ask to: none can be seen
+    /// ([`RenderOptions::cull_hidden_back_faces`]).
+    pub hidden_back_faces_culled: bool,
 }
 
 /// The source of [`SceneData`] geometry ids.
@@ -286,6 +292,15 @@ impl SceneData {
             features,
             geometry_id: NEXT_GEOMETRY_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
             world_bounds: crate::scene::world_bounds(&scene.instances),
+            solids: if options.cull_hidden_back_faces
+                && !options.count_coverage
+                && !scene.cull_back_faces
+            {
+                scene.instances.iter().map(|i| solid_of(&i.mesh)).collect()
+            } else {
+                Vec::new()
+            },
+            hidden_back_faces_culled: false,
         };
         data.set_camera(scene, &scene.camera, options)?;
         Ok(data)
@@ -312,6 +327,11 @@ impl SceneData {
         self.params.clip_range[2] = window_low;
         self.params.clip_range[3] = window_scale;
         self.features.orthographic = camera.ortho_height.is_some();
+        self.hidden_back_faces_culled = !scene.cull_back_faces
+            && options.cull_hidden_back_faces
+            && !options.count_coverage
+            && back_faces_hidden(&scene.instances, &self.solids, camera);
+        self.features.cull_back = scene.cull_back_faces || self.hidden_back_faces_culled;
         if self.features.checker {
             (self.surfaces, self.texture_bytes) = surface_words(scene, eye)?;
         }

@@ -17,6 +17,9 @@ pub struct FrameStats {
     pub clipped_pieces: u64,
     pub culled_zero_area: u64,
     pub culled_back_facing: u64,
+    /// The back faces were culled although the scene does not ask to: every mesh closes a
+    /// solid seen from outside, so none can show (`RenderOptions::cull_hidden_back_faces`).
+    pub hidden_back_faces_culled: bool,
     pub culled_off_screen: u64,
     /// Triangles (or clipped pieces) whose box holds no pixel centre.
     pub culled_no_pixel_centre: u64,
@@ -84,6 +87,12 @@ impl fmt::Display for FrameStats {
             self.culled_off_screen,
             self.culled_no_pixel_centre
         )?;
+        if self.hidden_back_faces_culled {
+            writeln!(
+                f,
+                "back faces: culled, none can be seen (every mesh closes a solid seen from outside)"
+            )?;
+        }
         if self.chunks > 1 {
             writeln!(
                 f,
