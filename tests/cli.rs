@@ -268,3 +268,52 @@ fn bench_peers_skip_a_missing_peer_with_a_note() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn keep_back_faces_renders_the_same_image_without_the_cull() {
+    if !have_vulkan() {
+        return;
+    }
+    let dir = scratch_dir("keep-back-faces");
+    let mesh = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/bunny-lowres.obj");
+    let run = |name: &str, extra: &[&str]| {
+        let png = dir.join(name);
+        let out = tileshade()
+            .arg("render")
+            .arg(&mesh)
+            .args(["--size", "160x120", "--stats"])
+            .args(extra)
+            .arg("-o")
+            .arg(&png)
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", stderr(&out));
+        let stats = String::from_utf8_lossy(&out.stdout).to_string();
+        (std::fs::read(&png).unwrap(), stats)
+    };
+    let (culled, culled_stats) = run("auto.png", &[]);
+    let (kept, kept_stats) = run("kept.png", &["--keep-back-faces"]);
+    let note = "back faces: culled, none can be seen";
+    assert!(
+        culled_stats.contains(note),
+        "the closed bunny's back faces: {culled_stats}"
+    );
+    assert!(
+        !kept_stats.contains(note),
+        "--keep-back-faces still culled: {kept_stats}"
+    );
+    assert!(culled == kept, "--keep-back-faces changed the image");
+    let both = tileshade()
+        .arg("render")
+        .arg(&mesh)
+        .args(["--keep-back-faces", "--cull-back-faces", "-o"])
+        .arg(dir.join("both.png"))
+        .output()
+        .unwrap();
+    assert_fails_naming(
+        &both,
+        &["--keep-back-faces", "--cull-back-faces"],
+        &dir.join("both.png"),
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

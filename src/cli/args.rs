@@ -126,6 +126,14 @@ pub struct RenderArgs {
     #[arg(long)]
     pub cull_back_faces: bool,
 
+    /// Set up and rasterize back faces even where none can be seen. By default the compute
+    /// backend drops them when every mesh closes a solid (each edge shared by two triangles
+    /// wound alike, positive volume) lying wholly beyond the near plane: the same image,
+    /// sooner. For a closed mesh that passes through itself turned inside out, where a back
+    /// face can be the nearest surface.
+    #[arg(long, conflicts_with = "cull_back_faces")]
+    pub keep_back_faces: bool,
+
     /// Crease angle in degrees for computed normals of MESH: edges sharper than this
     /// keep separate normals (hard edges). Without it normals are smooth everywhere.
     #[arg(long, value_name = "DEG", value_parser = parse_crease, allow_hyphen_values = true)]

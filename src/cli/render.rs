@@ -159,6 +159,7 @@ pub(super) fn image_request(args: &RenderArgs, (width, height): (u32, u32)) -> I
         keep_linear: args.png_bits == 16,
         // What the statistics print; on lavapipe a timestamp after each pass costs ~0.1 ms.
         time_passes: args.stats || args.stats_json.is_some(),
+        keep_back_faces: args.keep_back_faces,
         ..ImageRequest::new(width, height)
     }
 }

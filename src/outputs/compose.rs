@@ -30,6 +30,9 @@ pub struct ImageRequest {
     pub tile_side: Option<u32>,
     /// Time every GPU pass ([`RenderOptions::time_passes`]; `--stats`, `--stats-json`).
     pub time_passes: bool,
+    /// Rasterize back faces even where none can be seen
+    /// (`!`[`RenderOptions::cull_hidden_back_faces`]; `--keep-back-faces`).
+    pub keep_back_faces: bool,
 }
 
 impl ImageRequest {
@@ -44,6 +47,7 @@ impl ImageRequest {
             keep_linear: false,
             tile_side: None,
             time_passes: false,
+            keep_back_faces: false,
         }
     }
 
@@ -78,6 +82,7 @@ impl ImageRequest {
             keep_geometry: self.needs_geometry(),
             region,
             time_passes: self.time_passes,
+            cull_hidden_back_faces: !self.keep_back_faces,
             ..RenderOptions::new(self.width * self.ssaa, self.height * self.ssaa)
         }
     }

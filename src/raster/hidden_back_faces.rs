@@ -3,16 +3,19 @@
 //!
 //! A mesh whose triangles close a surface (every edge `a → b` of a triangle is the edge
 //! `b → a` of exactly one other) and wind counter-clockwise seen from outside (its signed
-//! volume is positive) bounds a solid. A ray from outside the solid crosses its surface
-//! alternately inwards, through a front face, and outwards, through a back face, starting
-//! with a front face. So when the solid lies wholly beyond the near plane, every pixel a
+//! volume is positive) bounds a solid. Along a ray, crossing a front face goes one level
+//! deeper into the solid and crossing a back face one level out; from outside (level 0),
+//! the first face a ray meets is a front face unless the surface is somewhere turned
+//! inside out (a level below 0: a modelling error; solids that overlap or pass through
+//! each other are fine). So when the solid lies wholly beyond the near plane, every pixel a
 //! back face covers is covered by a nearer front face of the same mesh, and raster keeps
 //! the front face there; the covered pixels and every pixel's triangle are the same without
 //! the back faces. (Where a back face and a front face meet at a silhouette, their planes'
 //! f32 depths could tie at a pixel centre on the shared edge; the front face is the one the
-//! f64 reference keeps.) On a closed mesh about half the triangles are back faces: binning
-//! them, listing them and passing over them in raster is about a sixth of the frame
-//! (docs/PERFORMANCE.md, tenth round).
+//! f64 reference keeps.) `--keep-back-faces` keeps them for the surface turned inside out.
+//! On a closed mesh about half the triangles are back faces: binning them, listing them and
+//! passing over them in raster is a tenth to a sixth of the frame (docs/PERFORMANCE.md,
+//! tenth round).
 
 use crate::scene::{Camera, Mesh, MeshInstance};
 use glam::{Mat4, Vec3};
@@ -157,10 +160,12 @@ pub fn back_faces_hidden(
                 return false;
             }
             let mirrored = m.determinant() < 0.0;
-            let beyond_near = corners(solid.lo, solid.hi).all(|c| {
-                let world = m.transform_point3(c).as_dvec3();
-                (world - eye).dot(forward) > nearest
-            });
+            let beyond = |p: Vec3| (m.transform_point3(p).as_dvec3() - eye).dot(forward) > nearest;
+            // The box's corners first; where the near plane cuts the box (an automatic
+            // camera's lies just before the nearest vertex), the vertices themselves: the
+            // solid lies in their convex hull.
+            let beyond_near = corners(solid.lo, solid.hi).all(beyond)
+                || inst.mesh.positions_object.iter().all(|&p| beyond(p));
             solid.outward != mirrored && beyond_near
         })
 }
@@ -283,6 +288,49 @@ mod tests {
             &at(Mat4::IDENTITY),
             &solids,
             &camera(Vec3::new(0.5, 0.5, 0.6), 0.01)
+        ));
+        // An octahedron inside the unit box, seen along a diagonal: the near plane cuts the
+        // box's nearest corner but lies before every vertex.
+        let octahedron = Mesh {
+            name: "octahedron".into(),
+            positions_object: vec![
+                Vec3::new(0.5, 0.5, 0.0),
+                Vec3::new(0.5, 0.5, 1.0),
+                Vec3::new(0.0, 0.5, 0.5),
+                Vec3::new(1.0, 0.5, 0.5),
+                Vec3::new(0.5, 0.0, 0.5),
+                Vec3::new(0.5, 1.0, 0.5),
+            ],
+            normals_object: vec![Vec3::Z; 6],
+            triangles: vec![
+                [1, 3, 5],
+                [1, 5, 2],
+                [1, 2, 4],
+                [1, 4, 3],
+                [0, 5, 3],
+                [0, 2, 5],
+                [0, 4, 2],
+                [0, 3, 4],
+            ],
+            ..Mesh::default()
+        };
+        let solid = solid_of(&octahedron);
+        assert!(
+            solid.is_some_and(|s| s.outward),
+            "the octahedron winds outward"
+        );
+        // Seen from (3, 3, 3): the box's corner (1, 1, 1) is 3.46 from the eye along the
+        // view axis, the nearest vertices 4.04.
+        let inst = [instance(octahedron, Mat4::IDENTITY)];
+        assert!(back_faces_hidden(
+            &inst,
+            &[solid],
+            &camera(Vec3::splat(3.0), 3.6)
+        ));
+        assert!(!back_faces_hidden(
+            &inst,
+            &[solid],
+            &camera(Vec3::splat(3.0), 4.1)
         ));
         // A mirroring transform turns the outside's winding clockwise.
         let mirror = Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0));
