@@ -12,7 +12,6 @@ pub mod layout;
 pub mod passes;
 pub mod scene_data;
 mod stats;
-mod vertex_order;
 
 pub use buffers::BufferCache;
 pub use frame_loop::{reuses_row_triangles, run_frame, COMPUTE_PASSES};

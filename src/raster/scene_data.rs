@@ -6,7 +6,6 @@ use super::depth_window::depth_window;
 use super::hidden_back_faces::{back_faces_hidden, solid_of, Solid};
 use super::kernels::SpecValues;
 use super::layout::{GpuFrameParams, GpuInstance, GpuLight, GpuMaterial, GpuVertexIn};
-use super::vertex_order::VertexOrder;
 use crate::error::{Error, Result};
 use crate::frame::RenderOptions;
 use crate::scene::{
@@ -201,35 +200,33 @@ impl SceneData {
             let base = count_u32(vertices.len(), "vertices")?;
             let instance_id = count_u32(instance_index, "instances")?;
             let mesh = &inst.mesh;
-            let order = VertexOrder::by_first_use(&mesh.triangles, mesh.positions_object.len());
-            vertices.extend(order.old_of_new.iter().map(|&old| {
-                let old = old as usize;
-                GpuVertexIn {
-                    position_object: mesh.positions_object[old].to_array(),
+            vertices.extend(mesh.positions_object.iter().zip(&mesh.normals_object).map(
+                |(p, n)| GpuVertexIn {
+                    position_object: p.to_array(),
                     instance: instance_id,
-                    normal_object: mesh.normals_object[old].to_array(),
+                    normal_object: n.to_array(),
                     material: mesh.material,
-                }
-            }));
+                },
+            ));
             if has_vertex_colors {
                 match &mesh.colors_object {
-                    Some(c) => vertex_colors.extend(order.reorder(c).map(|&c| vec4(c, 1.0))),
+                    Some(c) => vertex_colors.extend(c.iter().map(|&c| vec4(c, 1.0))),
                     None => vertex_colors
                         .extend(std::iter::repeat_n([1.0; 4], mesh.positions_object.len())),
                 }
             }
             for tri in &mesh.triangles {
                 for &i in tri {
-                    indices.push(base + order.new_index(i));
+                    indices.push(base + i);
                 }
             }
             if needs_uvs {
                 match &mesh.uvs_object {
-                    Some(t) => uvs.extend(order.reorder(t).map(|t| t.to_array())),
+                    Some(t) => uvs.extend(t.iter().map(|t| t.to_array())),
                     None => uvs.extend(std::iter::repeat_n([0.0; 2], mesh.positions_object.len())),
                 }
             }
-            polygons.add_instance(inst, base, &order);
+            polygons.add_instance(inst, base);
         }
         let (polygon_flat, scanline) = (polygons.flat, polygons.scanline);
         let polygons = polygons.finish();
@@ -492,9 +489,7 @@ impl PolygonWords {
         }
     }
 
-    /// `order`: the instance's vertex renumbering (its corners are numbered as its
-    /// triangles' are).
-    fn add_instance(&mut self, inst: &MeshInstance, vertex_base: u32, order: &VertexOrder) {
+    fn add_instance(&mut self, inst: &MeshInstance, vertex_base: u32) {
         if !self.wanted {
             return;
         }
@@ -512,7 +507,7 @@ impl PolygonWords {
                     let start = *start_of.entry(p).or_insert_with(|| {
                         let start = self.corners.len() as u32;
                         self.corners
-                            .extend(corners.iter().map(|&v| vertex_base + order.new_index(v)));
+                            .extend(corners.iter().map(|&v| vertex_base + v));
                         start
                     });
                     self.pairs.extend([start, corners.len() as u32]);
@@ -581,4 +576,27 @@ fn surface_words(scene: &Scene, eye: DVec3) -> Result<(Vec<u32>, u64)> {
     }
     words.resize(words.len().next_multiple_of(4), 0);
     Ok((words, texture_bytes))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn per_vertex_arrays_of_the_wrong_length_are_an_error_naming_the_mesh() {
+        let options = RenderOptions::new(64, 48);
+        let mut scene = crate::scene::demo::demo_scene();
+        SceneData::new(&scene, &options).expect("the demo scene is valid");
+        let mesh = &mut scene.instances[0].mesh;
+        mesh.uvs_object = Some(vec![glam::Vec2::ZERO; mesh.positions_object.len() + 1]);
+        let name = mesh.name.clone();
+        let e = SceneData::new(&scene, &options)
+            .err()
+            .expect("one texture coordinate too many")
+            .to_string();
+        assert!(
+            e.contains(&name) && e.contains("texture coordinates"),
+            "{e}"
+        );
+    }
 }
