@@ -8,6 +8,9 @@
 // both sides of a branch under a mask: inlined here, the rarely taken clipping loops cost
 // every triangle.)
 #extension GL_GOOGLE_include_directive : require
+#extension GL_KHR_shader_subgroup_arithmetic : require
+#extension GL_KHR_shader_subgroup_basic : require
+#extension GL_EXT_control_flow_attributes : require
 #include "common.glsl"
 #include "lighting.glsl"
 
@@ -50,6 +53,31 @@ void flat_colour(uint tri, uint i0, uint i1, uint i2) {
     uint material = floatBitsToUint(v0.normal_world.w);
     vec3 colour = (vertex_colour(i0) + vertex_colour(i1) + vertex_colour(i2)) / 3.0;
     flat_colors[tri] = vec4(illuminate(p_centroid, n_face, material, colour), 1.0);
+}
+
+// The culled reasons, a byte each in count_culled's sum.
+const uint CULLED_REASONS[4] = uint[4](COUNTER_CULLED_ZERO_AREA, COUNTER_CULLED_BACK,
+    COUNTER_CULLED_OFFSCREEN, COUNTER_CULLED_NO_SAMPLE);
+
+// Adds the subgroup's culled triangles to the counts of their reasons: one atomic per reason
+// that occurs, by one lane. (An atomic per culled lane on the one counter of its reason
+// kept that cache line moving between the cores, and in a frame whose back faces are culled
+// half the triangles take it; docs/PERFORMANCE.md, tenth round.) A subgroup has at most 128
+// lanes, so each byte of the sum holds its count.
+void count_culled(uint reason) {
+    uint one = 0u;
+    [[unroll]] for (uint k = 0u; k < 4u; k++) {
+        one |= (reason == CULLED_REASONS[k]) ? (1u << (8u * k)) : 0u;
+    }
+    uint counts = subgroupAdd(one);
+    if (counts != 0u && subgroupElect()) {
+        [[unroll]] for (uint k = 0u; k < 4u; k++) {
+            uint n = (counts >> (8u * k)) & 0xFFu;
+            if (n != 0u) {
+                atomicAdd(counters[CULLED_REASONS[k]], n);
+            }
+        }
+    }
 }
 
 void main() {
@@ -103,15 +131,14 @@ void main() {
     }
     rec.bin = bin_record(rec);
     store_record(tri, rec);
-    if (reason != SETUP_KEPT) {
-        uint slot = atomicAdd(counters[reason], 1u);
-        if (reason == COUNTER_CLIPPED) {
-            clip_list[slot] = tri;
-            // One clip workgroup for every LINEAR_GROUP_SIZE listed triangles (they stride
-            // over the list past CLIP_MAX_GROUPS).
-            if (slot % LINEAR_GROUP_SIZE == 0u && slot < CLIP_MAX_GROUPS * LINEAR_GROUP_SIZE) {
-                atomicAdd(raster_dispatch[CLIP_DISPATCH_WORD], 1u);
-            }
+    if (reason == COUNTER_CLIPPED) {
+        uint slot = atomicAdd(counters[COUNTER_CLIPPED], 1u);
+        clip_list[slot] = tri;
+        // One clip workgroup for every LINEAR_GROUP_SIZE listed triangles (they stride
+        // over the list past CLIP_MAX_GROUPS).
+        if (slot % LINEAR_GROUP_SIZE == 0u && slot < CLIP_MAX_GROUPS * LINEAR_GROUP_SIZE) {
+            atomicAdd(raster_dispatch[CLIP_DISPATCH_WORD], 1u);
         }
     }
+    count_culled(reason);
 }
