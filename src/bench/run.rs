@@ -184,6 +184,11 @@ pub fn summarize(runs: &[RenderStats]) -> BackendResult {
             }
         })
         .collect();
+    // The compute backend's statistics of the last run (the other backends have none).
+    let compute = runs.last().and_then(|r| match &r.detail {
+        BackendStats::Compute(f) => Some(f),
+        _ => None,
+    });
     let gpu_ms = Spread::of(&gpu);
     let wall_ms = Spread::of(&wall);
     BackendResult {
@@ -193,14 +198,8 @@ pub fn summarize(runs: &[RenderStats]) -> BackendResult {
         wall_ms,
         gpu_buffer_bytes: runs.last().and_then(|r| r.gpu_buffer_bytes),
         pixels_shaded: runs.last().and_then(|r| r.pixels_shaded),
-        triangles_in: runs.last().and_then(|r| match &r.detail {
-            BackendStats::Compute(f) => Some(f.triangles_in),
-            _ => None,
-        }),
-        hidden_back_faces_culled: runs.last().and_then(|r| match &r.detail {
-            BackendStats::Compute(f) => Some(f.hidden_back_faces_culled),
-            _ => None,
-        }),
+        triangles_in: compute.map(|f| f.triangles_in),
+        hidden_back_faces_culled: compute.map(|f| f.hidden_back_faces_culled),
     }
 }
 

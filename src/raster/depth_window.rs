@@ -8,8 +8,8 @@
 //! an object from its near side.
 
 use super::constants::DEPTH_LEVELS;
-use crate::scene::Camera;
-use glam::{DVec3, Vec3};
+use crate::scene::{box_corners, Camera};
+use glam::Vec3;
 
 /// `[lowest depth, levels per unit depth]` of the box `bounds` (world space) seen by
 /// `camera`: the kernels' `clip_range.zw`. `[0, 0]` (every record at level 0, so none is
@@ -20,18 +20,11 @@ pub fn depth_window(bounds: Option<(Vec3, Vec3)>, camera: &Camera) -> [f32; 2] {
     };
     let eye = camera.eye_world.as_dvec3();
     let forward = camera.forward_world().as_dvec3();
-    let (lo, hi) = (lo.as_dvec3(), hi.as_dvec3());
     // View depth is affine in the point, so its extremes over the box are at corners, and the
     // depth-buffer value is non-decreasing in view depth.
     let (mut near_depth, mut far_depth) = (f64::INFINITY, f64::NEG_INFINITY);
-    for corner in 0..8u32 {
-        let pick = |bit: u32, a: f64, b: f64| if corner & bit == 0 { a } else { b };
-        let p = DVec3::new(
-            pick(1, lo.x, hi.x),
-            pick(2, lo.y, hi.y),
-            pick(4, lo.z, hi.z),
-        );
-        let d = (p - eye).dot(forward);
+    for corner in box_corners(lo, hi) {
+        let d = (corner.as_dvec3() - eye).dot(forward);
         near_depth = near_depth.min(d);
         far_depth = far_depth.max(d);
     }

@@ -17,7 +17,7 @@
 //! passing over them in raster is a tenth to a sixth of the frame (docs/PERFORMANCE.md,
 //! tenth round).
 
-use crate::scene::{Camera, Mesh, MeshInstance};
+use crate::scene::{box_corners, Camera, Mesh, MeshInstance};
 use glam::{Mat4, Vec3};
 use std::collections::HashMap;
 
@@ -164,7 +164,7 @@ pub fn back_faces_hidden(
             // The box's corners first; where the near plane cuts the box (an automatic
             // camera's lies just before the nearest vertex), the vertices themselves: the
             // solid lies in their convex hull.
-            let beyond_near = corners(solid.lo, solid.hi).all(beyond)
+            let beyond_near = box_corners(solid.lo, solid.hi).all(beyond)
                 || inst.mesh.positions_object.iter().all(|&p| beyond(p));
             solid.outward != mirrored && beyond_near
         })
@@ -172,16 +172,6 @@ pub fn back_faces_hidden(
 
 fn is_affine(m: Mat4) -> bool {
     m.row(3) == glam::Vec4::new(0.0, 0.0, 0.0, 1.0)
-}
-
-fn corners(lo: Vec3, hi: Vec3) -> impl Iterator<Item = Vec3> {
-    (0..8).map(move |k| {
-        Vec3::new(
-            if k & 1 == 0 { lo.x } else { hi.x },
-            if k & 2 == 0 { lo.y } else { hi.y },
-            if k & 4 == 0 { lo.z } else { hi.z },
-        )
-    })
 }
 
 #[cfg(test)]

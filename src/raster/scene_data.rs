@@ -112,7 +112,9 @@ pub struct SceneData {
     geometry_id: u64,
     /// The scene's world-space bounding box (for the depth window of each view).
     world_bounds: Option<(glam::Vec3, glam::Vec3)>,
-    /// The solid each instance's mesh bounds, if it closes one (hidden_back_faces.rs).
+    /// The solid each instance's mesh bounds, if it closes one (hidden_back_faces.rs); empty
+    /// where the hidden back faces are not culled in any view (the options turn it off or
+    /// count coverage, or the scene culls its back faces anyway).
     solids: Vec<Option<Solid>>,
     /// The view culls the back faces although the scene does not ask to: none can be seen
     /// ([`RenderOptions::cull_hidden_back_faces`]).
@@ -324,10 +326,8 @@ impl SceneData {
         self.params.clip_range[2] = window_low;
         self.params.clip_range[3] = window_scale;
         self.features.orthographic = camera.ortho_height.is_some();
-        self.hidden_back_faces_culled = !scene.cull_back_faces
-            && options.cull_hidden_back_faces
-            && !options.count_coverage
-            && back_faces_hidden(&scene.instances, &self.solids, camera);
+        self.hidden_back_faces_culled =
+            !self.solids.is_empty() && back_faces_hidden(&scene.instances, &self.solids, camera);
         self.features.cull_back = scene.cull_back_faces || self.hidden_back_faces_culled;
         if self.features.checker {
             (self.surfaces, self.texture_bytes) = surface_words(scene, eye)?;

@@ -21,6 +21,18 @@ pub const AUTO_VIEW_DIRECTION: Vec3 = Vec3::new(0.3, 0.35, 1.0);
 /// Extra room around the bounding sphere (1.05 = 5 % margin).
 const MARGIN: f32 = 1.05;
 
+/// The eight corners of the axis-aligned box `lo ..= hi`.
+pub fn box_corners(lo: Vec3, hi: Vec3) -> impl Iterator<Item = Vec3> {
+    (0..8u32).map(move |k| {
+        let pick = |bit: u32, a: f32, b: f32| if k & bit == 0 { a } else { b };
+        Vec3::new(
+            pick(1, lo.x, hi.x),
+            pick(2, lo.y, hi.y),
+            pick(4, lo.z, hi.z),
+        )
+    })
+}
+
 /// Axis-aligned world-space bounds `(min, max)` of every vertex of every instance, or
 /// `None` when there are no vertices. Non-finite transformed positions are skipped.
 pub fn world_bounds(instances: &[MeshInstance]) -> Option<(Vec3, Vec3)> {

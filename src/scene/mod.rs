@@ -33,7 +33,7 @@ pub mod validate;
 pub use demo::{demo_scene, DEMO_SIZE};
 pub use file::{load_scene_file, parse_scene, LoadedScene, DEFAULT_IMAGE_SIZE};
 pub use framing::{
-    auto_camera, frame_camera, turntable_azimuth, world_bounds, Framing, UpAxis, View,
+    auto_camera, box_corners, frame_camera, turntable_azimuth, world_bounds, Framing, UpAxis, View,
 };
 pub use load::{load_model, LoadedModel, LoadedPart};
 pub use mesh_scene::{default_lights, load_mesh_scene, load_mesh_scene_with, MeshSceneOptions};
