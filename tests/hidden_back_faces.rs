@@ -10,7 +10,7 @@ mod common;
 use common::*;
 use glam::{Mat4, Vec3};
 use tileshade::analytic::{tessellate, AnalyticSurface};
-use tileshade::{ComputeBackend, FrameStats, RenderOptions, Scene, ShadingModel};
+use tileshade::{ComputeBackend, RenderOptions, Scene, ShadingModel};
 
 const SIZE: (u32, u32) = (160, 120);
 
@@ -46,28 +46,21 @@ fn lit_scene(mesh: tileshade::scene::Mesh, shading: ShadingModel, eye: Vec3, nea
     scene
 }
 
-fn frame_and_stats(
-    r: &mut ComputeBackend,
-    scene: &Scene,
-    options: &RenderOptions,
-) -> (tileshade::Frame, FrameStats) {
-    let (frame, stats) = r
-        .render(scene, options)
-        .unwrap_or_else(|e| panic!("render failed: {e}"));
-    assert_no_validation_messages(r);
-    (frame, stats)
+/// Pixels whose RGBA8 colour differs between two images of one size.
+fn changed_pixels(a: &[u8], b: &[u8]) -> usize {
+    a.chunks(4).zip(b.chunks(4)).filter(|(p, q)| p != q).count()
 }
 
 /// Renders `scene` with the hidden back faces culled and kept: the same bytes and the same
 /// triangle at every pixel; returns whether they were culled.
 fn culls_without_changing_the_image(r: &mut ComputeBackend, scene: &Scene, what: &str) -> bool {
     let options = ids_and_linear(SIZE.0, SIZE.1);
-    let (auto, auto_stats) = frame_and_stats(r, scene, &options);
+    let (auto, auto_stats) = render_with_stats(r, scene, &options);
     let kept_options = RenderOptions {
         cull_hidden_back_faces: false,
         ..options
     };
-    let (kept, kept_stats) = frame_and_stats(r, scene, &kept_options);
+    let (kept, kept_stats) = render_with_stats(r, scene, &kept_options);
     assert!(
         !kept_stats.hidden_back_faces_culled,
         "{what}: culled although asked not to"
@@ -76,26 +69,19 @@ fn culls_without_changing_the_image(r: &mut ComputeBackend, scene: &Scene, what:
         kept_stats.culled_back_facing, 0,
         "{what}: kept frame culled back faces"
     );
-    let changed = auto
-        .rgba8
-        .chunks(4)
-        .zip(kept.rgba8.chunks(4))
-        .filter(|(a, b)| a != b)
-        .count();
+    let changed = changed_pixels(&auto.rgba8, &kept.rgba8);
     assert_eq!(changed, 0, "{what}: {changed} pixels changed colour");
-    let (auto_ids, kept_ids) = (
-        auto.visibility.expect("ids"),
-        kept.visibility.clone().expect("ids"),
-    );
+    let (auto_ids, kept_ids) = (auto.visibility.expect("ids"), kept.visibility.expect("ids"));
     let moved = auto_ids
         .iter()
         .zip(&kept_ids)
         .filter(|(a, b)| a != b)
         .count();
     assert_eq!(moved, 0, "{what}: {moved} pixels changed triangle");
-    let covered = kept.visibility.as_ref().map_or(0, |v| {
-        v.iter().filter(|&&t| t != tileshade::NO_TRIANGLE).count()
-    });
+    let covered = kept_ids
+        .iter()
+        .filter(|&&t| t != tileshade::NO_TRIANGLE)
+        .count();
     assert!(
         covered > 1000,
         "{what}: only {covered} pixels covered: nothing to compare"
@@ -141,27 +127,26 @@ fn closed_meshes_seen_from_outside_lose_their_back_faces_and_nothing_else() {
     assert!(culls_without_changing_the_image(&mut r, &two, "two tori"));
 }
 
-/// Culling `scene`'s back faces (as `cull_back_faces` asks) changes its image: they show.
-fn back_faces_show(r: &mut ComputeBackend, scene: &Scene, what: &str) {
+/// `scene`'s back faces show (culling them, as `cull_back_faces` asks, changes the image),
+/// and the frame keeps them.
+fn keeps_back_faces_that_show(r: &mut ComputeBackend, scene: &Scene, what: &str) {
     let options = RenderOptions {
         cull_hidden_back_faces: false,
         ..RenderOptions::new(SIZE.0, SIZE.1)
     };
-    let (kept, _) = frame_and_stats(r, scene, &options);
+    let (kept, _) = render_with_stats(r, scene, &options);
     let culled_scene = Scene {
         cull_back_faces: true,
         ..scene.clone()
     };
-    let (culled, _) = frame_and_stats(r, &culled_scene, &options);
-    let changed = kept
-        .rgba8
-        .chunks(4)
-        .zip(culled.rgba8.chunks(4))
-        .filter(|(a, b)| a != b)
-        .count();
+    let (culled, _) = render_with_stats(r, &culled_scene, &options);
     assert!(
-        changed > 0,
+        changed_pixels(&kept.rgba8, &culled.rgba8) > 0,
         "{what}: no back face shows, so this case tests nothing"
+    );
+    assert!(
+        !culls_without_changing_the_image(r, scene, what),
+        "{what}: culled back faces that show"
     );
 }
 
@@ -169,23 +154,12 @@ fn back_faces_show(r: &mut ComputeBackend, scene: &Scene, what: &str) {
 fn frames_where_back_faces_may_show_keep_them() {
     let Some(mut r) = gpu() else { return };
     // The eye inside the torus's tube, looking along it.
-    let inside = lit_scene(torus(), ShadingModel::Phong, Vec3::new(0.0, 0.0, 1.0), 0.01);
-    let mut inside = inside;
+    let mut inside = lit_scene(torus(), ShadingModel::Phong, Vec3::new(0.0, 0.0, 1.0), 0.01);
     inside.camera.target_world = Vec3::new(1.0, 0.0, 1.0);
-    back_faces_show(&mut r, &inside, "eye inside");
-    assert!(!culls_without_changing_the_image(
-        &mut r,
-        &inside,
-        "eye inside"
-    ));
+    keeps_back_faces_that_show(&mut r, &inside, "eye inside");
     // The near plane through the torus: its cut shows the inside of the tube.
     let cut = lit_scene(torus(), ShadingModel::Phong, Vec3::new(0.0, 0.0, 3.2), 2.0);
-    back_faces_show(&mut r, &cut, "near plane through it");
-    assert!(!culls_without_changing_the_image(
-        &mut r,
-        &cut,
-        "near plane through it"
-    ));
+    keeps_back_faces_that_show(&mut r, &cut, "near plane through it");
     // An open mesh (the teapot has holes at its lid and spout).
     let teapot = mesh_scene(
         &data_path("teapot.obj"),
@@ -201,15 +175,10 @@ fn frames_where_back_faces_may_show_keep_them() {
     // A mirroring transform winds the outside clockwise: its front faces are the back.
     let mut mirrored = lit_scene(torus(), ShadingModel::Phong, Vec3::new(0.3, 1.8, 3.2), 0.1);
     mirrored.instances[0].object_to_world = Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0));
-    back_faces_show(&mut r, &mirrored, "mirrored torus");
-    assert!(!culls_without_changing_the_image(
-        &mut r,
-        &mirrored,
-        "mirrored torus"
-    ));
+    keeps_back_faces_that_show(&mut r, &mirrored, "mirrored torus");
     // Coverage counts count the back faces.
     let closed = lit_scene(torus(), ShadingModel::Phong, Vec3::new(0.3, 1.8, 3.2), 0.1);
-    let (frame, stats) = frame_and_stats(&mut r, &closed, &all_outputs(SIZE.0, SIZE.1));
+    let (frame, stats) = render_with_stats(&mut r, &closed, &all_outputs(SIZE.0, SIZE.1));
     assert!(
         !stats.hidden_back_faces_culled,
         "culled with coverage counts"

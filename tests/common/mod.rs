@@ -93,7 +93,16 @@ pub fn assert_no_validation_messages(renderer: &impl Backend) {
 
 /// Renders on the GPU and checks the validation layer afterwards.
 pub fn render(renderer: &mut ComputeBackend, scene: &Scene, options: &RenderOptions) -> Frame {
-    let (frame, _stats) = renderer
+    render_with_stats(renderer, scene, options).0
+}
+
+/// [`render`], with the frame's statistics.
+pub fn render_with_stats(
+    renderer: &mut ComputeBackend,
+    scene: &Scene,
+    options: &RenderOptions,
+) -> (Frame, tileshade::FrameStats) {
+    let (frame, stats) = renderer
         .render(scene, options)
         .unwrap_or_else(|e| panic!("GPU render failed: {e}"));
     assert_no_validation_messages(renderer);
@@ -102,7 +111,7 @@ pub fn render(renderer: &mut ComputeBackend, scene: &Scene, options: &RenderOpti
         frame.rgba8.len(),
         (options.width * options.height * 4) as usize
     );
-    frame
+    (frame, stats)
 }
 
 /// Renders with the f64 reference renderer.
