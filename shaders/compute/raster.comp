@@ -66,13 +66,24 @@ ivec3 local_edge(int a, int b, ivec2 v, int origin_x, int origin_y) {
     return ivec3(a, b, int(q));
 }
 
-// The nearest key of each pixel of this invocation's column, depth bits in the high word and
-// triangle id in the low (the visibility buffer's layout, common.glsl): the smaller key is the
-// nearer triangle, and of two at the same depth the one with the smaller id, so one 64-bit
-// minimum per row keeps both; and its front / back coverage counts (COUNT_COVERAGE).
-uint64_t best_key[TILE_SIZE];
+// The nearest (depth, triangle id) of each pixel of this invocation's column: the visibility
+// key (common.glsl: depth bits in the high word, id in the low) as two 32-bit words, the depth
+// bits as a signed integer (non-negative: the sign bit is cleared) and EMPTY_DEPTH while no
+// triangle covers the pixel. The smaller pair is the nearer triangle, and of two at the same
+// depth the one with the smaller id, as the 64-bit key's minimum; on a CPU without 64-bit
+// vector compares (AVX2) that minimum is emulated, the pair's two 32-bit compares are not.
+// And its front / back coverage counts (COUNT_COVERAGE).
+const int EMPTY_DEPTH = 0x7FFFFFFF;
+const int EMPTY_ID = 0x7FFFFFFF;   // above every triangle id (below 2^31)
+int best_depth[TILE_SIZE];
+int best_id[TILE_SIZE];
 uint front_hits[TILE_SIZE];
 uint back_hits[TILE_SIZE];
+
+// The visibility key of row ly of the column (EMPTY_KEY while no triangle covers it).
+uint64_t tile_key(uint ly) {
+    return (best_id[ly] == EMPTY_ID) ? EMPTY_KEY : packUint2x32(uvec2(uint(best_id[ly]), uint(best_depth[ly])));
+}
 
 // The farthest depth the column's pixels keep, as the key's depth bits, the largest over the
 // subgroup: all ones while one of them is empty (and with coverage counts, which test every
@@ -83,7 +94,7 @@ uint kept_far_bits(bool column_in_image, uint rows) {
     }
     uint far_bits = 0u;
     [[unroll]] for (uint ly = 0u; ly < TILE_SIZE; ly++) {
-        uint kept = uint(best_key[ly] >> 32u);
+        uint kept = (best_id[ly] == EMPTY_ID) ? 0xFFFFFFFFu : uint(best_depth[ly]);
         far_bits = max(far_bits, (column_in_image && ly < rows) ? kept : 0u);
     }
     return lanes_max(far_bits);
@@ -147,7 +158,8 @@ void main() {
         float origin_fy = float(tile_y0) + 0.5;
 
         [[unroll]] for (uint ly = 0u; ly < TILE_SIZE; ly++) {
-            best_key[ly] = EMPTY_KEY;
+            best_depth[ly] = EMPTY_DEPTH;
+            best_id[ly] = EMPTY_ID;
             front_hits[ly] = 0u;
             back_hits[ly] = 0u;
             if (CHUNKED && column_in_image && ly < rows) {
@@ -155,7 +167,10 @@ void main() {
                 // buffer starts cleared to the empty key). A frame of one chunk starts from the
                 // empty key: its buffer is not cleared, and only tiles raster wrote are read.
                 uint pixel = (py0 + ly) * image_width + px;
-                best_key[ly] = visibility[pixel];
+                uvec2 kept = unpackUint2x32(visibility[pixel]);
+                bool kept_empty = kept.y == 0xFFFFFFFFu;
+                best_depth[ly] = kept_empty ? EMPTY_DEPTH : int(kept.y);
+                best_id[ly] = kept_empty ? EMPTY_ID : int(kept.x);
                 if (COUNT_COVERAGE) {
                     uvec2 hits = coverage[pixel];
                     front_hits[ly] = hits.x;
@@ -233,8 +248,7 @@ void main() {
                     int v0 = e0.x * lx + e0.z;
                     int v1 = e12.x * lx + e12.z;
                     int v2 = e12.w * lx + e2.y;
-                    uint id = uint(e2.z);
-                    uint64_t id_key = uint64_t(id);
+                    int id = e2.z;
                     bool front = (uint(e2.w) & RECORD_FRONT_FACING) != 0u;
                     [[unroll]] for (int ly = 0; ly < int(TILE_SIZE); ly++) {
                         // The three edge tests alone decide coverage (a pixel centre inside all
@@ -242,9 +256,17 @@ void main() {
                         // branches: llvmpipe turns each branch into mask bookkeeping.
                         bool covered = (v0 | v1 | v2) >= 0;
                         float depth = plane.x + plane.y * float(lx) + plane.z * float(ly);
-                        uint depth_bits = floatBitsToUint(clamp(depth, 0.0, 1.0)) & 0x7FFFFFFFu;
-                        uint64_t key = (uint64_t(depth_bits) << 32) | id_key;
-                        best_key[ly] = min(best_key[ly], covered ? key : EMPTY_KEY);
+                        int depth_bits = floatBitsToInt(clamp(depth, 0.0, 1.0)) & 0x7FFFFFFF;
+                        // The smaller of the kept pair and this record's, in the 64-bit key's
+                        // order: a nearer depth takes its id, an equal one the smaller id. Only
+                        // selects on compares (LLVM packs combined booleans to 16 bits).
+                        int depth_in = covered ? depth_bits : EMPTY_DEPTH;
+                        int id_in = covered ? id : EMPTY_ID;
+                        int kept_depth = best_depth[ly];
+                        int kept_id = best_id[ly];
+                        int tied_id = (depth_in == kept_depth) ? min(id_in, kept_id) : kept_id;
+                        best_id[ly] = (depth_in < kept_depth) ? id_in : tied_id;
+                        best_depth[ly] = min(kept_depth, depth_in);
                         if (COUNT_COVERAGE) {
                             front_hits[ly] += (covered && front) ? 1u : 0u;
                             back_hits[ly] += (covered && !front) ? 1u : 0u;
@@ -273,7 +295,7 @@ void main() {
 
         if (!CHUNKED) {
             [[unroll]] for (uint ly = 0u; ly < TILE_SIZE; ly++) {
-                covered += (column_in_image && ly < rows && best_key[ly] != EMPTY_KEY) ? 1u : 0u;
+                covered += (column_in_image && ly < rows && best_id[ly] != EMPTY_ID) ? 1u : 0u;
             }
         }
         if (SHADE_IN_RASTER) {
@@ -285,7 +307,7 @@ void main() {
             if (column_in_image && ly < rows) {
                 uint pixel = (py0 + ly) * image_width + px;
                 if (!SHADE_IN_RASTER) {
-                    visibility[pixel] = best_key[ly];
+                    visibility[pixel] = tile_key(ly);
                 }
                 if (COUNT_COVERAGE) {
                     coverage[pixel] = uvec2(front_hits[ly], back_hits[ly]);
@@ -312,9 +334,11 @@ void main() {
 // up one. (Indexing best_key by the row would be a per-lane load from the array's memory on
 // llvmpipe; constant indices keep it in registers.)
 uvec2 tile_row_key(uint px, uint py0, uint ly) {
-    uvec2 key = unpackUint2x32(best_key[0]);
+    bool empty = best_id[0] == EMPTY_ID;
+    uvec2 key = empty ? uvec2(0xFFFFFFFFu) : uvec2(best_id[0], best_depth[0]);
     [[unroll]] for (uint i = 0u; i + 1u < TILE_SIZE; i++) {
-        best_key[i] = best_key[i + 1u];
+        best_depth[i] = best_depth[i + 1u];
+        best_id[i] = best_id[i + 1u];
     }
     return key;
 }
