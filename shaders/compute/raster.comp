@@ -330,15 +330,16 @@ void main() {
     }
 }
 
-// Shading asks for the rows in turn: the first key leaves the column's array and the rest move
-// up one. (Indexing best_key by the row would be a per-lane load from the array's memory on
-// llvmpipe; constant indices keep it in registers.)
+// The key of row ly of the column, picked out of its registers by selects on the row (indexing
+// the arrays by the row would be a per-lane load from the arrays' memory on llvmpipe; constant
+// indices keep them in registers, and the arrays are not written while the tile is shaded). A
+// shading that never reads the depth word leaves its selects out.
 uvec2 tile_row_key(uint px, uint py0, uint ly) {
-    bool empty = best_id[0] == EMPTY_ID;
-    uvec2 key = empty ? uvec2(0xFFFFFFFFu) : uvec2(best_id[0], best_depth[0]);
-    [[unroll]] for (uint i = 0u; i + 1u < TILE_SIZE; i++) {
-        best_depth[i] = best_depth[i + 1u];
-        best_id[i] = best_id[i + 1u];
+    int id = best_id[0];
+    int depth = best_depth[0];
+    [[unroll]] for (uint i = 1u; i < TILE_SIZE; i++) {
+        id = (ly == i) ? best_id[i] : id;
+        depth = (ly == i) ? best_depth[i] : depth;
     }
-    return key;
+    return (id == EMPTY_ID) ? uvec2(0xFFFFFFFFu) : uvec2(id, depth);
 }
