@@ -263,7 +263,14 @@ uvec4 load_bin_entry(uint r) {
 // Writes `rec` as record r (load_record and load_bin_entry read it back). The box's
 // coordinates are pixels of the image, below 2^14 (images up to 16384 pixels a side), so each
 // fits a 16-bit half and the last half's top bit is free for the front-facing flag.
-void store_record(uint r, TriRecord rec) {
+// Writes record r: its geometry when `kept` (nothing reads the geometry of a record that covers
+// nothing: no tile lists it and bin_scatter loads only large ones, so setup leaves it out for the
+// triangles it culls, and llvmpipe's store loop skips their lanes), and its bin entry always.
+void store_record(uint r, TriRecord rec, bool kept) {
+    record_words[bin_entries_start() + r] = rec.bin;
+    if (!kept) {
+        return;
+    }
     uint w = RECORD_TEXELS * r;
     uvec2 v1 = uvec2(record_vertex(rec, 1));
     uvec2 v2 = uvec2(record_vertex(rec, 2));
@@ -273,7 +280,6 @@ void store_record(uint r, TriRecord rec) {
     uint front = uint(rec.edge_b.w) & RECORD_FRONT_FACING;
     record_words[w + 2u] = uvec4(floatBitsToUint(rec.depth.yz), box.x | (box.z << 16u),
         box.y | (box.w << 16u) | (front << RECORD_FRONT_BIT));
-    record_words[bin_entries_start() + r] = rec.bin;
 }
 layout(std430, binding = BINDING_FLAT_COLORS) buffer FlatColorBuf { vec4 flat_colors[]; };
 layout(std430, binding = BINDING_COUNTERS) buffer CounterBuf { uint counters[]; };

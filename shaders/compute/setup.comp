@@ -130,7 +130,7 @@ void main() {
         rec = empty_record(params.triangle_base + tri);
     }
     rec.bin = bin_record(rec);
-    store_record(tri, rec);
+    store_record(tri, rec, reason == SETUP_KEPT);
     if (reason == COUNTER_CLIPPED) {
         uint slot = atomicAdd(counters[COUNTER_CLIPPED], 1u);
         clip_list[slot] = tri;

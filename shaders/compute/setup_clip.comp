@@ -85,7 +85,7 @@ void clip_and_emit(uint tri) {
         TriRecord rec;
         uint reason = set_up(params.triangle_base + tri, poly[0], poly[i], poly[i + 1u], rec);
         rec.bin = bin_record(rec);
-        store_record(params.num_triangles + slot, rec);
+        store_record(params.num_triangles + slot, rec, reason == SETUP_KEPT);
         if (reason != SETUP_KEPT) {
             atomicAdd(counters[reason], 1u);
         }

@@ -5,7 +5,7 @@
 // dvec4/double), the precision of the projection. Rules: docs/RULES.md §2–§5.
 
 const float SUBPIXEL_SCALE = float(1u << SUBPIXEL_BITS);
-const int64_t HALF_SUBPIXEL = int64_t(1u << (SUBPIXEL_BITS - 1u));
+const int HALF_SUBPIXEL = int(1u << (SUBPIXEL_BITS - 1u));
 const float GUARD = float(GUARD_BAND);
 // Relative margin of a record's depth bound: f32 rounding of a few terms is some 2^-22 of the
 // largest.
@@ -46,8 +46,8 @@ EMIT_FLOAT plane_distance(EMIT_VEC v, uint plane) {
 }
 
 // Ceiling and floor of v / 2^SUBPIXEL_BITS for signed v.
-int64_t floor_subpixel(int64_t v) { return v >> SUBPIXEL_BITS; }
-int64_t ceil_subpixel(int64_t v) { return -((-v) >> SUBPIXEL_BITS); }
+int floor_subpixel(int v) { return v >> SUBPIXEL_BITS; }
+int ceil_subpixel(int v) { return -((-v) >> SUBPIXEL_BITS); }
 
 // Sets up one triangle (an original or a clipped piece) as `rec`: projected and snapped in
 // EMIT_FLOAT (float for originals, exactly as RULES §3 says; double for pieces clipped in
@@ -61,10 +61,15 @@ uint set_up(uint tri_id, EMIT_VEC clip0, EMIT_VEC clip1, EMIT_VEC clip2, out Tri
     uvec4 window = WINDOWED ? params.image_window : uvec4(0u, 0u, params.width, params.height);
     float half_w = 0.5 * float(window.z);
     float half_h = 0.5 * float(window.w);
-    int64_t window_x = int64_t(window.x) << SUBPIXEL_BITS;
-    int64_t window_y = int64_t(window.y) << SUBPIXEL_BITS;
-    int64_t sx[3];
-    int64_t sy[3];
+    // Snapped coordinates in 32 bits: a triangle set_up keeps lies inside the guard band
+    // (|x|, |y| <= GUARD_BAND w, else setup lists it for clipping and drops this result), so
+    // on images up to 16384 pixels a side its vertices lie within 2^25 subpixel units of the
+    // window (on a CPU without 64-bit vector conversions, shifts and multiplies, AVX2, the
+    // 64-bit forms ran lane by lane or emulated). Products of two differences are widened.
+    int window_x = int(window.x << SUBPIXEL_BITS);
+    int window_y = int(window.y << SUBPIXEL_BITS);
+    int sx[3];
+    int sy[3];
     float depth_fb[3];
     uint reason = SETUP_KEPT;
     for (int i = 0; i < 3; i++) {
@@ -76,37 +81,39 @@ uint set_up(uint tri_id, EMIT_VEC clip0, EMIT_VEC clip1, EMIT_VEC clip2, out Tri
         EMIT_FLOAT x_fb = (c.x / c.w) * EMIT_FLOAT(half_w) + EMIT_FLOAT(half_w);
         EMIT_FLOAT y_fb = (c.y / c.w) * EMIT_FLOAT(half_h) + EMIT_FLOAT(half_h);
         depth_fb[i] = float(c.z / c.w);
-        sx[i] = int64_t(roundEven(x_fb * EMIT_FLOAT(SUBPIXEL_SCALE))) - window_x;
-        sy[i] = int64_t(roundEven(y_fb * EMIT_FLOAT(SUBPIXEL_SCALE))) - window_y;
+        sx[i] = int(roundEven(x_fb * EMIT_FLOAT(SUBPIXEL_SCALE))) - window_x;
+        sy[i] = int(roundEven(y_fb * EMIT_FLOAT(SUBPIXEL_SCALE))) - window_y;
     }
-    int64_t area2 = (sx[1] - sx[0]) * (sy[2] - sy[0]) - (sx[2] - sx[0]) * (sy[1] - sy[0]);
-    bool front_facing = i64_negative(area2);
-    if (reason == SETUP_KEPT && i64_zero(area2)) {
+    // Twice the signed area, exact in f64: each product of two differences below 2^26 is an
+    // integer below 2^52, and so is their difference (a CPU without 64-bit integer vector
+    // multiplies and conversions, AVX2, computes it four lanes at a time this way).
+    double area2 = double(sx[1] - sx[0]) * double(sy[2] - sy[0]) - double(sx[2] - sx[0]) * double(sy[1] - sy[0]);
+    bool front_facing = area2 < 0.0;
+    if (reason == SETUP_KEPT && area2 == 0.0) {
         reason = COUNTER_CULLED_ZERO_AREA;
     }
     if (reason == SETUP_KEPT && CULL_BACK && !front_facing) {
         reason = COUNTER_CULLED_BACK;
     }
     if (front_facing) {
-        int64_t tx = sx[1]; sx[1] = sx[2]; sx[2] = tx;
-        int64_t ty = sy[1]; sy[1] = sy[2]; sy[2] = ty;
+        int tx = sx[1]; sx[1] = sx[2]; sx[2] = tx;
+        int ty = sy[1]; sy[1] = sy[2]; sy[2] = ty;
         float tz = depth_fb[1]; depth_fb[1] = depth_fb[2]; depth_fb[2] = tz;
     }
 
-    int64_t min_x = min(sx[0], min(sx[1], sx[2]));
-    int64_t max_x = max(sx[0], max(sx[1], sx[2]));
-    int64_t min_y = min(sy[0], min(sy[1], sy[2]));
-    int64_t max_y = max(sy[0], max(sy[1], sy[2]));
-    int64_t first_x = ceil_subpixel(min_x - HALF_SUBPIXEL);
-    int64_t first_y = ceil_subpixel(min_y - HALF_SUBPIXEL);
-    int64_t last_x = floor_subpixel(max_x - HALF_SUBPIXEL);
-    int64_t last_y = floor_subpixel(max_y - HALF_SUBPIXEL);
-    // Pixel coordinates fit in 32 bits inside the guard band.
-    int px0 = max(int(first_x), 0);
-    int py0 = max(int(first_y), 0);
-    int px1 = min(int(last_x), int(params.width) - 1);
-    int py1 = min(int(last_y), int(params.height) - 1);
-    if (reason == SETUP_KEPT && (int(first_x) > int(last_x) || int(first_y) > int(last_y))) {
+    int min_x = min(sx[0], min(sx[1], sx[2]));
+    int max_x = max(sx[0], max(sx[1], sx[2]));
+    int min_y = min(sy[0], min(sy[1], sy[2]));
+    int max_y = max(sy[0], max(sy[1], sy[2]));
+    int first_x = ceil_subpixel(min_x - HALF_SUBPIXEL);
+    int first_y = ceil_subpixel(min_y - HALF_SUBPIXEL);
+    int last_x = floor_subpixel(max_x - HALF_SUBPIXEL);
+    int last_y = floor_subpixel(max_y - HALF_SUBPIXEL);
+    int px0 = max(first_x, 0);
+    int py0 = max(first_y, 0);
+    int px1 = min(last_x, int(params.width) - 1);
+    int py1 = min(last_y, int(params.height) - 1);
+    if (reason == SETUP_KEPT && (first_x > last_x || first_y > last_y)) {
         reason = COUNTER_CULLED_NO_SAMPLE;
     }
     if (reason == SETUP_KEPT && (px0 > px1 || py0 > py1)) {
@@ -120,17 +127,17 @@ uint set_up(uint tri_id, EMIT_VEC clip0, EMIT_VEC clip1, EMIT_VEC clip2, out Tri
         int i = e;
         int j = (e + 1) % 3;
         // Vertices lie inside the guard band, so edge deltas fit in 32 bits.
-        int dx = int(sx[j] - sx[i]);
-        int dy = int(sy[j] - sy[i]);
+        int dx = sx[j] - sx[i];
+        int dy = sy[j] - sy[i];
         edge_a[e] = -dy;
         edge_b[e] = dx;
         // C: the edge's value at (0, 0), as raster and load_record rebuild it (edge_value).
-        edge_c[e] = edge_value(-dy, dx, ivec2(int(sx[i]), int(sy[i])), 0, 0);
+        edge_c[e] = edge_value(-dy, dx, ivec2(sx[i], sy[i]), 0, 0);
     }
     rec.edge_c0 = edge_c.x;
     rec.edge_c1 = edge_c.y;
     rec.edge_c2 = edge_c.z;
-    rec.origin = ivec2(int(sx[0]), int(sy[0]));
+    rec.origin = ivec2(sx[0], sy[0]);
     rec.bin = uvec4(0u);
     rec.edge_a = ivec4(edge_a, int(tri_id));
     rec.edge_b = ivec4(edge_b, int(front_facing ? RECORD_FRONT_FACING : 0u));
@@ -142,7 +149,7 @@ uint set_up(uint tri_id, EMIT_VEC clip0, EMIT_VEC clip1, EMIT_VEC clip2, out Tri
     float dy2 = float(sy[2] - sy[0]) / SUBPIXEL_SCALE;
     float dz1 = depth_fb[1] - depth_fb[0];
     float dz2 = depth_fb[2] - depth_fb[0];
-    float area = abs(float(area2)) / (SUBPIXEL_SCALE * SUBPIXEL_SCALE);
+    float area = abs(float(area2)) / (SUBPIXEL_SCALE * SUBPIXEL_SCALE);   // as float(the integer)
     float dzdx = (dz1 * dy2 - dz2 * dy1) / area;
     float dzdy = (dx1 * dz2 - dx2 * dz1) / area;
     rec.depth = vec3(depth_fb[0], dzdx, dzdy);
