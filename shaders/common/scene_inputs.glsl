@@ -20,6 +20,8 @@ layout(std430, set = 0, binding = BINDING_VERTICES_IN) readonly buffer VertexInB
 layout(std430, set = 0, binding = BINDING_INSTANCES) readonly buffer InstanceBuf { Instance instances[]; };
 layout(std430, set = 0, binding = BINDING_MATERIALS) readonly buffer MaterialBuf { Material materials[]; };
 layout(std430, set = 0, binding = BINDING_LIGHTS) readonly buffer LightBuf { Light lights[]; };
+// Three indices a triangle for the graphics pipeline; the compute kernels' index buffer pads
+// each triangle to four words and reads it through load_triangle (compute/common.glsl).
 layout(std430, set = 0, binding = BINDING_INDICES) readonly buffer IndexBuf { uint indices[]; };
 // rgb, 1 per vertex; read only when VERTEX_COLORS (otherwise a placeholder).
 layout(std430, set = 0, binding = BINDING_VERTEX_COLORS) readonly buffer VertexColorBuf { vec4 vertex_colors[]; };

@@ -122,7 +122,7 @@ int64_t edge_value(int a, int b, ivec2 v, int x, int y) {
 // bounds-checked branch per component; a texel fetch gathers without branches.)
 layout(binding = TEXEL_VERTICES_OUT) uniform samplerBuffer vertex_out_texels;    // 4 texels a vertex
 layout(binding = TEXEL_RECORDS) uniform usamplerBuffer record_texels;       // RECORD_TEXELS a record, then the bin entries
-layout(binding = TEXEL_INDICES) uniform usamplerBuffer index_texels;
+layout(binding = TEXEL_INDICES) uniform usamplerBuffer index_texels;   // a triangle's three indices a texel
 layout(binding = TEXEL_TILE_LISTS) uniform usamplerBuffer tile_list_texels;
 layout(binding = TEXEL_VISIBILITY) uniform usamplerBuffer visibility_texels;   // (id, depth bits)
 layout(binding = TEXEL_VERTICES_IN) uniform usamplerBuffer vertex_in_texels;    // 2 texels a vertex
@@ -193,10 +193,11 @@ TriRecord load_record(uint r) {
     return rec;
 }
 
+// The triangle's corners: one 16-byte texel (the host pads each triple with a word), which
+// llvmpipe fetches as a row of vector loads; three one-word fetches were three gathers, slow
+// on some CPUs (AMD's Zen 3).
 uvec3 load_triangle(uint tri) {
-    int t = int(3u * tri);
-    return uvec3(texelFetch(index_texels, t).x, texelFetch(index_texels, t + 1).x,
-        texelFetch(index_texels, t + 2).x);
+    return texelFetch(index_texels, int(tri)).xyz;
 }
 
 VertexIn load_vertex_in(uint i) {

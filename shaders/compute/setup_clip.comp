@@ -36,9 +36,10 @@ layout(local_size_x = LINEAR_GROUP_SIZE) in;
 const uint MAX_POLY = 9u;
 
 void clip_and_emit(uint tri) {
-    uint i0 = indices[3u * tri];
-    uint i1 = indices[3u * tri + 1u];
-    uint i2 = indices[3u * tri + 2u];
+    uvec3 corner = load_triangle(tri);
+    uint i0 = corner.x;
+    uint i1 = corner.y;
+    uint i2 = corner.z;
 #ifdef CLIP_F64
     // The same transform as vertex.comp, in f64.
     dmat4 to_clip = dmat4(params.world_rel_to_clip);

@@ -3,7 +3,8 @@
 
 use super::constants::*;
 use super::layout::{
-    GpuFrameParams, GpuUniformBlock, GpuVertexIn, TRI_RECORD_SIZE, VERTEX_OUT_SIZE,
+    GpuFrameParams, GpuUniformBlock, GpuVertexIn, INDEX_TEXEL_SIZE, TRI_RECORD_SIZE,
+    VERTEX_OUT_SIZE,
 };
 use super::scene_data::SceneData;
 use crate::error::Result;
@@ -213,7 +214,7 @@ impl FrameBuffers {
             indices: Buffer::checked(
                 ctx,
                 "the indices",
-                bytes(u64::from(p.num_triangles), 12),
+                bytes(u64::from(p.num_triangles), INDEX_TEXEL_SIZE),
                 MemoryUse::Upload,
             )?,
             vertex_colors: if data.features.vertex_colors {
@@ -363,7 +364,7 @@ impl FrameBuffers {
                 TexelFormat::Rgba32Float,
             ),
             view(TEXEL_RECORDS, &self.records, TexelFormat::Rgba32Uint),
-            view(TEXEL_INDICES, &self.indices, TexelFormat::R32Uint),
+            view(TEXEL_INDICES, &self.indices, TexelFormat::Rgba32Uint),
             view(TEXEL_TILE_LISTS, &self.tile_lists, TexelFormat::R32Uint),
             view(TEXEL_VISIBILITY, &self.visibility, TexelFormat::Rg32Uint),
             view(

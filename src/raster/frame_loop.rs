@@ -122,8 +122,18 @@ impl FrameBuffers {
         if !chunk.uvs.is_empty() {
             self.uvs.write(bytemuck::cast_slice(chunk.uvs))?;
         }
-        self.indices.write(bytemuck::cast_slice(chunk.indices))
+        self.indices
+            .write(bytemuck::cast_slice(&index_texels(chunk.indices)))
     }
+}
+
+/// The index buffer's contents: each triangle's three indices padded to one 16-byte texel
+/// (`load_triangle` in `common.glsl` fetches a triangle's corners with one texel fetch).
+fn index_texels(indices: &[u32]) -> Vec<[u32; 4]> {
+    indices
+        .chunks_exact(3)
+        .map(|t| [t[0], t[1], t[2], 0])
+        .collect()
 }
 
 /// Per-pass GPU times summed over the submissions of a frame.

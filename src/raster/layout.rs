@@ -108,6 +108,9 @@ impl GpuUniformBlock {
 
 /// Size of `VertexOut` in GLSL (four vec4).
 pub const VERTEX_OUT_SIZE: u64 = 64;
+/// Bytes a triangle takes in the index buffer: its three vertex indices and a word of padding,
+/// one RGBA32UI texel (`shaders/compute/common.glsl`, `load_triangle`).
+pub const INDEX_TEXEL_SIZE: u64 = 16;
 /// Bytes a record takes in the record buffer: three uvec4 of geometry, and one of bin entry in
 /// the region after all records' geometry (`shaders/compute/common.glsl`, `store_record`).
 pub const TRI_RECORD_SIZE: u64 = 64;
