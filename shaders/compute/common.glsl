@@ -261,12 +261,12 @@ uvec4 load_bin_entry(uint r) {
     return texelFetch(record_texels, int(bin_entries_start() + r));
 }
 
-// Writes `rec` as record r (load_record and load_bin_entry read it back). The box's
-// coordinates are pixels of the image, below 2^14 (images up to 16384 pixels a side), so each
-// fits a 16-bit half and the last half's top bit is free for the front-facing flag.
-// Writes record r: its geometry when `kept` (nothing reads the geometry of a record that covers
-// nothing: no tile lists it and bin_scatter loads only large ones, so setup leaves it out for the
-// triangles it culls, and llvmpipe's store loop skips their lanes), and its bin entry always.
+// Writes `rec` as record r (load_record and load_bin_entry read it back): its bin entry always,
+// its geometry only when `kept` (nothing reads the geometry of a record that covers nothing: no
+// tile lists it and bin_scatter loads only large ones, so setup leaves it out for the triangles
+// it culls, and llvmpipe's store loop skips their lanes). The box's coordinates are pixels of
+// the image, below 2^14 (images up to 16384 pixels a side), so each fits a 16-bit half and the
+// last half's top bit is free for the front-facing flag.
 void store_record(uint r, TriRecord rec, bool kept) {
     record_words[bin_entries_start() + r] = rec.bin;
     if (!kept) {
@@ -312,7 +312,6 @@ uint shading_model_of_instance(uint i) {
 // mis-handles a 64-bit comparison whose result selects 32-bit values, so kernels never
 // compare 64-bit integers directly.)
 bool i64_negative(int64_t v) { return unpackInt2x32(v).y < 0; }
-bool i64_zero(int64_t v) { ivec2 words = unpackInt2x32(v); return (words.x | words.y) == 0; }
 
 // Index of this workgroup in a dispatch split over x and y.
 uint linear_workgroup_index() {

@@ -80,9 +80,15 @@ int best_id[TILE_SIZE];
 uint front_hits[TILE_SIZE];
 uint back_hits[TILE_SIZE];
 
-// The visibility key of row ly of the column (EMPTY_KEY while no triangle covers it).
+// The visibility key's words (id, depth bits) of a kept pair: all ones while no triangle
+// covers the pixel (EMPTY_KEY).
+uvec2 key_words_of(int id, int depth) {
+    return (id == EMPTY_ID) ? uvec2(0xFFFFFFFFu) : uvec2(id, depth);
+}
+
+// The visibility key of row ly of the column.
 uint64_t tile_key(uint ly) {
-    return (best_id[ly] == EMPTY_ID) ? EMPTY_KEY : packUint2x32(uvec2(uint(best_id[ly]), uint(best_depth[ly])));
+    return packUint2x32(key_words_of(best_id[ly], best_depth[ly]));
 }
 
 // The farthest depth the column's pixels keep, as the key's depth bits, the largest over the
@@ -341,5 +347,5 @@ uvec2 tile_row_key(uint px, uint py0, uint ly) {
         id = (ly == i) ? best_id[i] : id;
         depth = (ly == i) ? best_depth[i] : depth;
     }
-    return (id == EMPTY_ID) ? uvec2(0xFFFFFFFFu) : uvec2(id, depth);
+    return key_words_of(id, depth);
 }
