@@ -3,10 +3,12 @@
 #include "lanes.glsl"
 
 // RGBA8 of a colour in [0, 1]: each channel floor(255 c + 0.5) in [0, 255], so r + 256 g + 65536 b is an
-// integer below 2^24, exact in f32, and one conversion packs all three.
+// integer below 2^24, exact in f32, and one conversion packs all three. (Through a signed
+// integer, the same value: a CPU without an unsigned float conversion, AVX2, emulates uint()
+// in six instructions.)
 uint pack_rgba8(vec3 colour) {
     vec3 c = floor(colour * 255.0 + 0.5);
-    return uint(c.r + 256.0 * c.g + 65536.0 * c.b) | (255u << 24);
+    return uint(int(c.r + 256.0 * c.g + 65536.0 * c.b)) | (255u << 24);
 }
 
 // The AND of the colours this invocation stored. Each has alpha 255, so bit 31 stays set and
@@ -64,7 +66,7 @@ uvec4 image_window() {
 // its callers walk a column's rows, and compute it once).
 float pixel_ndc_x(uint px) {
     uvec4 window = image_window();
-    return 2.0 * (float(px + window.x) + 0.5) / float(window.z) - 1.0;
+    return 2.0 * (float(int(px + window.x)) + 0.5) / float(int(window.z)) - 1.0;
 }
 
 // What shade reads of a pixel's triangle: its corners, their outputs, the three edge normals of
@@ -135,14 +137,20 @@ void shade_pixel(uint px, uint py, uvec2 key_words, float ndc_x, ShadeTriangle t
         VertexOut v2 = t.v2;
 
         uvec4 window = image_window();
-        vec3 p_ndc = vec3(ndc_x, 2.0 * (float(py + window.y) + 0.5) / float(window.w) - 1.0, 1.0);
+        // (Pixel coordinates below 2^14 convert through signed integers: exact, the same
+        // floats, one instruction on AVX2 where uint() is emulated.)
+        vec3 p_ndc = vec3(ndc_x, 2.0 * (float(int(py + window.y)) + 0.5) / float(int(window.w)) - 1.0, 1.0);
         vec3 lambda = vec3(dot(t.cross12, p_ndc), dot(t.cross20, p_ndc), dot(t.cross01, p_ndc));
         if (AFFINE) {
             lambda *= vec3(v0.clip.w, v1.clip.w, v2.clip.w);
         }
         float lambda_sum = lambda.x + lambda.y + lambda.z;
         vec3 bary = lambda / lambda_sum;
-        if (lambda_sum == 0.0 || any(isnan(bary)) || any(isinf(bary))) {
+        // A weight is NaN or infinite exactly when its exponent bits are all ones: one
+        // test of the largest exponent field for the six of isnan and isinf.
+        uvec3 exponent = floatBitsToUint(bary) & 0x7F800000u;
+        bool not_finite = max(exponent.x, max(exponent.y, exponent.z)) == 0x7F800000u;
+        if (lambda_sum == 0.0 || not_finite) {
             bary = vec3(1.0 / 3.0);   // degenerate in clip space: use the centroid
         }
 

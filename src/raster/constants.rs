@@ -51,8 +51,10 @@ pub const TILE_COUNT_WORDS: u32 = 4;
 pub const TILE_OFFSET_WORDS: u32 = 4;
 // The kernels read a tile's counts and offsets as one RGBA32 texel each.
 const _: () = assert!(TILE_COUNT_WORDS == 4 && TILE_OFFSET_WORDS == 4);
-/// Invocations of the single prefix-sum workgroup.
-pub const SCAN_GROUP_SIZE: u32 = 1024;
+/// Invocations of the single prefix-sum workgroup. Few: lavapipe runs one workgroup on one
+/// thread whatever its size, and the scan's serial step walks one partial sum per invocation
+/// (with 1024 it was half of the pass at 1280×720: docs/PERFORMANCE.md, twelfth round).
+pub const SCAN_GROUP_SIZE: u32 = 64;
 /// Subpixel bits of the snapped vertex positions (lavapipe's `subPixelPrecisionBits`).
 pub const SUBPIXEL_BITS: u32 = 8;
 /// Guard band: clip-space `|x|, |y| <= GUARD_BAND * w` needs no clipping.
