@@ -355,9 +355,11 @@ mod tests {
         let mut builder = SceneBuilder::new(Path::new("/nonexistent"));
         let built = builder.build(&case).expect("analytic scenes need no files");
         let key = scene_spec_key(&built.scene, 32, 24).expect("key");
+        // The UV sphere is closed (its seam column repeats the first one's positions), so
+        // its hidden back faces are culled.
         assert_eq!(
             key,
-            "models=gouraud lights=2 att=1 spec=0 cue=0 affine=0 cull=0 reuse=0"
+            "models=gouraud lights=2 att=1 spec=0 cue=0 affine=0 cull=1 reuse=0"
         );
         // The same ~200 triangles on 1280×720 pixels: over 64 pixels a triangle.
         let key = scene_spec_key(&built.scene, 1280, 720).expect("key");

@@ -261,6 +261,26 @@ mod tests {
     }
 
     #[test]
+    fn the_uv_sphere_and_the_bench_spheres_are_solids() {
+        // Their seam column and poles repeat vertices at equal positions (for the normals):
+        // closed where the repeats meet, at every tessellation the bench uses.
+        use crate::analytic::{tessellate, AnalyticSurface};
+        for (segments, rings) in [(3, 2), (24, 12), (2000, 1000)] {
+            let sphere = crate::scene::shapes::uv_sphere(1.5, segments, rings);
+            let solid = solid_of(&sphere).expect("the UV sphere is closed");
+            assert!(solid.outward, "{segments}×{rings}");
+        }
+        for triangles in [100, 2_000, 20_000] {
+            let surface = AnalyticSurface::Sphere {
+                centre: Vec3::new(0.5, -1.0, 2.0),
+                radius: 0.75,
+            };
+            let mesh = tessellate(&surface, triangles);
+            assert!(solid_of(&mesh).expect("closed").outward, "{triangles}");
+        }
+    }
+
+    #[test]
     fn back_faces_are_hidden_only_from_outside_and_beyond_the_near_plane() {
         let cube = cube();
         let solids = [solid_of(&cube)];

@@ -12,7 +12,8 @@ use std::f32::consts::{PI, TAU};
 ///
 /// Vertices lie on `rings + 1` latitude circles of `segments + 1` vertices each (the
 /// seam column and the poles are duplicated so that every vertex has one exact normal,
-/// `position / radius`). Pole caps are single triangles, never degenerate ones.
+/// `position / radius`; the duplicates sit at the same positions, so the mesh is closed).
+/// Pole caps are single triangles, never degenerate ones.
 /// Material index 0.
 pub fn uv_sphere(radius: f32, segments: u32, rings: u32) -> Mesh {
     let segments = segments.max(3);
@@ -25,8 +26,10 @@ pub fn uv_sphere(radius: f32, segments: u32, rings: u32) -> Mesh {
         let theta = PI * i as f32 / rings as f32;
         let (sin_t, cos_t) = theta.sin_cos();
         for j in 0..=segments {
-            // phi = 0 faces +Z; increasing phi turns towards +X.
-            let phi = TAU * j as f32 / segments as f32;
+            // phi = 0 faces +Z; increasing phi turns towards +X. The seam column is the first
+            // column again, bit for bit (sin(TAU) in f32 is not 0: a crack 2e-7 wide, which
+            // left the sphere open to `hidden_back_faces` and kept its back faces).
+            let phi = TAU * (j % segments) as f32 / segments as f32;
             let (sin_p, cos_p) = phi.sin_cos();
             let n = if i == 0 {
                 Vec3::Y
