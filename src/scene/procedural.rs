@@ -74,7 +74,8 @@ pub fn subdivided_plane(size: f32, subdivisions: u32) -> Mesh {
 /// An open tube (no caps) of `radius` and `length` along the Y axis, centred at the
 /// origin, of `segments` flat facets around it (at least 3), with exact outward normals.
 /// Vertex column `j` is at the angle `φ = 2π j / segments` from +Z towards +X (as in
-/// [`uv_sphere`](super::shapes::uv_sphere)); the seam column is duplicated. Material 0.
+/// [`uv_sphere`](super::shapes::uv_sphere)); the seam column is duplicated, at the first
+/// column's positions. Material 0.
 pub fn tube(radius: f32, length: f32, segments: u32) -> Mesh {
     let segments = segments.max(3);
     let columns = segments + 1;
@@ -82,7 +83,9 @@ pub fn tube(radius: f32, length: f32, segments: u32) -> Mesh {
     let mut normals = Vec::with_capacity(positions.capacity());
     for y in [0.5 * length, -0.5 * length] {
         for j in 0..=segments {
-            let phi = TAU * j as f32 / segments as f32;
+            // The seam column is the first again, bit for bit (as the UV sphere's: sin(TAU)
+            // in f32 is not 0, and the seam would be a crack 1.7e-7 wide).
+            let phi = TAU * (j % segments) as f32 / segments as f32;
             let (sin_p, cos_p) = phi.sin_cos();
             let n = Vec3::new(sin_p, 0.0, cos_p);
             positions.push(Vec3::new(radius * sin_p, y, radius * cos_p));
@@ -262,6 +265,13 @@ mod tests {
             let n = face_normal(&tube, t);
             let c: Vec3 = t.iter().map(|&i| tube.positions_object[i as usize]).sum();
             assert!(n.dot(Vec3::new(c.x, 0.0, c.z)) > 0.0, "{t:?} winds inward");
+        }
+        // The seam column (the last of each ring of 9) repeats the first, bit for bit: no crack.
+        for ring in 0..2 {
+            assert_eq!(
+                tube.positions_object[ring * 9 + 8],
+                tube.positions_object[ring * 9]
+            );
         }
     }
 
