@@ -174,7 +174,7 @@ void main() {
                 // empty key: its buffer is not cleared, and only tiles raster wrote are read.
                 uint pixel = (py0 + ly) * image_width + px;
                 uvec2 kept = unpackUint2x32(visibility[pixel]);
-                bool kept_empty = kept.y == 0xFFFFFFFFu;
+                bool kept_empty = empty_key(kept);
                 best_depth[ly] = kept_empty ? EMPTY_DEPTH : int(kept.y);
                 best_id[ly] = kept_empty ? EMPTY_ID : int(kept.x);
                 if (COUNT_COVERAGE) {

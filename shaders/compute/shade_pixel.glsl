@@ -86,10 +86,16 @@ struct ShadeTriangle {
 // The triangle shade lights at this pixel (relative to the frame's triangle base), or
 // NO_SHADED_TRIANGLE: an empty pixel, or one another chunk of a chunked frame shades.
 const uint NO_SHADED_TRIANGLE = 0xFFFFFFFFu;
-// (Empty is told by the id word, all ones only in the empty key, so that a kernel whose
-// shading never reads the depth word does not have to carry it: raster's row keys.)
+
+// Whether a visibility key's words (id, depth bits) are the empty key's. Told by the id word,
+// all ones only in the empty key, so that a kernel whose shading never reads the depth word
+// does not have to carry it: raster's row keys.
+bool empty_key(uvec2 key_words) {
+    return key_words.x == 0xFFFFFFFFu;
+}
+
 uint shaded_triangle_of(uvec2 key_words) {
-    bool empty = key_words.x == 0xFFFFFFFFu;
+    bool empty = empty_key(key_words);
     bool mine = !empty && key_words.x >= params.shade_begin && key_words.x < params.shade_end;
     return mine ? key_words.x - params.triangle_base : NO_SHADED_TRIANGLE;
 }
@@ -116,7 +122,7 @@ ShadeTriangle load_shade_triangle(uint tri) {
 // Shades pixel (px, py) from its key; `t` is load_shade_triangle of its shaded triangle.
 void shade_pixel(uint px, uint py, uvec2 key_words, float ndc_x, ShadeTriangle t) {
     uint pixel = py * params.width + px;
-    bool empty = key_words.x == 0xFFFFFFFFu;
+    bool empty = empty_key(key_words);
     uint tri = shaded_triangle_of(key_words);
     bool mine = tri != NO_SHADED_TRIANGLE;
     if (CHUNKED) {
