@@ -136,6 +136,7 @@ layout(binding = TEXEL_ACTIVE_TILES) uniform usamplerBuffer active_tile_texels;
 layout(binding = TEXEL_TILE_COUNTS) uniform usamplerBuffer tile_count_texels;
 layout(binding = TEXEL_TILE_OFFSETS) uniform usamplerBuffer tile_offset_texels;
 layout(binding = TEXEL_RASTER_DISPATCH) uniform usamplerBuffer raster_dispatch_texels;
+layout(binding = TEXEL_RGBA8) uniform usamplerBuffer rgba8_texels;
 
 // Entry `group` of bin_scan's active-tile list as the tile's column and row, or false past
 // the list (a dispatch split over y has a last row longer than the list; raster's workgroups

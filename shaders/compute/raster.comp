@@ -142,6 +142,7 @@ void main() {
     uint walked = 0u;
     // Entries it passed over by their depth level (COUNTER_PASSED_OVER).
     uint passed = 0u;
+    uint image_lines = 0u;
     for (uint slot = 0u; slot < RASTER_TILES_PER_GROUP; slot++) {
         uvec2 tile_xy;
         if (!active_tile_of_group(first_group + slot, tile_xy)) {
@@ -162,6 +163,12 @@ void main() {
         int origin_y = tile_y0 * SCALE + SCALE / 2;
         float origin_fx = float(tile_x0) + 0.5;
         float origin_fy = float(tile_y0) + 0.5;
+        if (SHADE_IN_RASTER) {
+            // Lane lx reads the first pixel of the tile's row lx: the eight image lines the
+            // tile's colours go to come into the cache while its records are tested.
+            uint row = py0 + min(uint(lx), rows - 1u);
+            image_lines ^= texelFetch(rgba8_texels, int(row * image_width + uint(tile_x0))).x;
+        }
 
         [[unroll]] for (uint ly = 0u; ly < TILE_SIZE; ly++) {
             best_depth[ly] = EMPTY_DEPTH;
@@ -320,6 +327,9 @@ void main() {
                 }
             }
         }
+    }
+    if (walked > 0x7FFFFFFFu) {
+        walked |= image_lines;   // never: a list holds fewer entries; keeps the reads
     }
     if (subgroupElect()) {
         // (Plus stored_colours_unset(), always 0: shade_pixel.glsl.)

@@ -404,6 +404,7 @@ impl FrameBuffers {
                 &self.raster_dispatch,
                 TexelFormat::R32Uint,
             ),
+            view(TEXEL_RGBA8, &self.rgba8, TexelFormat::R32Uint),
         ];
         debug_assert!(views
             .iter()

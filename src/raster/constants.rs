@@ -169,8 +169,11 @@ pub const TEXEL_ACTIVE_TILES: u32 = 38;
 pub const TEXEL_TILE_COUNTS: u32 = 39;
 pub const TEXEL_TILE_OFFSETS: u32 = 40;
 pub const TEXEL_RASTER_DISPATCH: u32 = 41;
+/// `BINDING_RGBA8` as `r32ui`: read by a shading raster only to bring a tile's image lines
+/// into the cache before it stores its colours there (`shaders/compute/raster.comp`).
+pub const TEXEL_RGBA8: u32 = 42;
 /// Number of texel-view bindings (numbered from `BINDING_COUNT`).
-pub const TEXEL_BINDING_COUNT: u32 = 18;
+pub const TEXEL_BINDING_COUNT: u32 = 19;
 /// Bindings of the graphics shaders: the scene inputs only.
 pub const SCENE_INPUT_BINDING_COUNT: u32 = 7;
 
@@ -312,6 +315,7 @@ pub const GLSL_LAYOUT_IDS: &[(&str, u32)] = &[
     ("TEXEL_TILE_COUNTS", TEXEL_TILE_COUNTS),
     ("TEXEL_TILE_OFFSETS", TEXEL_TILE_OFFSETS),
     ("TEXEL_RASTER_DISPATCH", TEXEL_RASTER_DISPATCH),
+    ("TEXEL_RGBA8", TEXEL_RGBA8),
     ("TEXEL_UVS", TEXEL_UVS),
     ("TEXEL_SURFACE_TABLE", TEXEL_SURFACE_TABLE),
     ("TEXEL_TEXTURE_TEXELS", TEXEL_TEXTURE_TEXELS),
