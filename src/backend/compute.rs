@@ -60,6 +60,12 @@ impl ComputeBackend {
         )
     }
 
+    /// Compute pipelines built so far (each kernel with each set of specialization constants
+    /// once; a frame of one chunk builds those it records together before recording).
+    pub fn pipeline_count(&self) -> usize {
+        self.kernels.pipeline_count()
+    }
+
     /// Splits frames into chunks of at most `n` triangles even when the device's buffers
     /// could hold more (`None`: only as the device's `maxStorageBufferRange` demands).
     /// Chunked frames render the same image; tests use this to exercise the chunked path.

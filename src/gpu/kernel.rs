@@ -57,6 +57,33 @@ pub(super) fn single_pipeline(
         .ok_or_else(|| vk_err(call)(vk::Result::ERROR_UNKNOWN))
 }
 
+/// A compute pipeline of `module`'s `main` with `constants` as `constant_id = 0, 1, …`; the
+/// caller destroys it.
+fn build_pipeline(
+    device: &ash::Device,
+    layout: vk::PipelineLayout,
+    module: vk::ShaderModule,
+    constants: &[u32],
+) -> Result<vk::Pipeline> {
+    let entries = spec_map_entries(constants);
+    let spec_info = vk::SpecializationInfo::default()
+        .map_entries(&entries)
+        .data(bytemuck::cast_slice(constants));
+    let stage = vk::PipelineShaderStageCreateInfo::default()
+        .stage(vk::ShaderStageFlags::COMPUTE)
+        .module(module)
+        .name(c"main")
+        .specialization_info(&spec_info);
+    let info = [vk::ComputePipelineCreateInfo::default()
+        .stage(stage)
+        .layout(layout)];
+    // SAFETY: valid create info referencing a live module and layout; the caller destroys
+    // the pipeline. No pipeline cache is passed, so nothing needs external synchronisation.
+    let created =
+        unsafe { device.create_compute_pipelines(vk::PipelineCache::null(), &info, None) };
+    single_pipeline("vkCreateComputePipelines", created)
+}
+
 /// Shared layouts plus the cache of built pipelines; destroys them on drop.
 pub struct KernelCache {
     owner: Arc<DeviceOwner>,
@@ -132,27 +159,60 @@ impl KernelCache {
             return Ok(*p);
         }
         let module = self.module(name)?;
-        let entries = spec_map_entries(&key.1);
-        let spec_info = vk::SpecializationInfo::default()
-            .map_entries(&entries)
-            .data(bytemuck::cast_slice(&key.1));
-        let stage = vk::PipelineShaderStageCreateInfo::default()
-            .stage(vk::ShaderStageFlags::COMPUTE)
-            .module(module)
-            .name(c"main")
-            .specialization_info(&spec_info);
-        let info = [vk::ComputePipelineCreateInfo::default()
-            .stage(stage)
-            .layout(self.pipeline_layout)];
-        // SAFETY: valid create info referencing live module and layout; destroyed in Drop.
-        let created = unsafe {
-            self.owner
-                .device
-                .create_compute_pipelines(vk::PipelineCache::null(), &info, None)
-        };
-        let pipeline = single_pipeline("vkCreateComputePipelines", created)?;
+        let pipeline = build_pipeline(&self.owner.device, self.pipeline_layout, module, &key.1)?;
         self.pipelines.insert(key, pipeline);
         Ok(pipeline)
+    }
+
+    /// Builds the pipelines of `kernels` that are not built yet, on a thread each, so that
+    /// [`KernelCache::pipeline`] finds them. The calls are independent, and on a CPU device
+    /// each compiles its kernel on the calling thread: a short process (one render) spends
+    /// about half its time there, one kernel after another, where the host has more cores.
+    pub fn prepare<K: Kernel>(&mut self, kernels: &[(K, K::Spec)]) -> Result<()> {
+        let mut missing: Vec<((&'static str, Vec<u32>), vk::ShaderModule)> = Vec::new();
+        for &(kernel, spec) in kernels {
+            let name = kernel.module(self.float64);
+            let key = (name, kernel.constants(spec));
+            if self.pipelines.contains_key(&key) || missing.iter().any(|(k, _)| *k == key) {
+                continue;
+            }
+            let module = self.module(name)?;
+            missing.push((key, module));
+        }
+        let device = &self.owner.device;
+        let layout = self.pipeline_layout;
+        let built: Vec<Result<vk::Pipeline>> = std::thread::scope(|scope| {
+            let handles: Vec<_> = missing
+                .iter()
+                .map(|(key, module)| {
+                    scope.spawn(move || build_pipeline(device, layout, *module, &key.1))
+                })
+                .collect();
+            handles
+                .into_iter()
+                .map(|h| {
+                    h.join().unwrap_or_else(|_| {
+                        Err(crate::error::Error::internal(
+                            "a thread building a compute pipeline panicked",
+                        ))
+                    })
+                })
+                .collect()
+        });
+        // Every pipeline that was built goes into the cache (Drop destroys it), also when
+        // another failed.
+        let mut first_error = None;
+        for ((key, _), result) in missing.into_iter().zip(built) {
+            match result {
+                Ok(pipeline) => {
+                    self.pipelines.insert(key, pipeline);
+                }
+                Err(e) => {
+                    first_error.get_or_insert(e);
+                }
+            }
+        }
+        first_error.map_or(Ok(()), Err)
     }
 
     /// Number of pipelines built so far.

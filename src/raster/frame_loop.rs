@@ -10,7 +10,7 @@ use super::buffers::FrameBuffers;
 use super::buffers::{BufferCache, BufferKey};
 use super::chunks::{self, Chunk};
 use super::constants::*;
-use super::kernels::SpecValues;
+use super::kernels::{KernelId, SpecValues};
 use super::layout::{
     GpuFrameParams, GpuUniformBlock, GpuVertexIn, TRI_RECORD_SIZE, VERTEX_OUT_SIZE,
 };
@@ -158,6 +158,24 @@ fn record_geometry(
     passes::setup::record_clip(rec, spec, &buffers.raster_dispatch)?;
     passes::binning::record(rec, spec, p.num_triangles.saturating_add(p.piece_capacity))?;
     passes::raster::record(rec, spec, &buffers.raster_dispatch)
+}
+
+/// Builds the pipelines a one-chunk frame records (record_geometry's, and shade's when it
+/// is a pass of its own) together, before recording asks for them one by one: the first
+/// frame of a process spends most of its time building them.
+fn prepare_kernels(kernels: &mut KernelCache, spec: SpecValues, shade_pass: bool) -> Result<()> {
+    let mut wanted = vec![
+        (KernelId::Vertex, spec),
+        (KernelId::Setup, spec),
+        (KernelId::SetupClip, spec),
+        (KernelId::BinScan, spec),
+        (KernelId::BinScatter, spec),
+        (KernelId::Raster, spec),
+    ];
+    if shade_pass {
+        wanted.push((KernelId::Shade, spec));
+    }
+    kernels.prepare(&wanted)
 }
 
 /// How one submission treats the image: which tiles shade visits and what is cleared.
@@ -364,12 +382,18 @@ fn run_attempt(
     if let [view] = views {
         // One chunk: the whole frame is one command buffer.
         let p = chunk_params(view);
+        let geometry_spec = if plan.shade_in_raster {
+            spec.with(SPEC_SHADE_IN_RASTER, 1)
+        } else {
+            spec
+        };
+        prepare_kernels(kernels, geometry_spec, !plan.shade_in_raster)?;
         let resident = buffers.resident_geometry == Some(data.geometry_id());
         buffers.upload(&p, data, view, resident)?;
         let mut rec = begin_chunk(ctx, kernels, buffers, options)?;
         record_clear(&mut rec, buffers, true, plan, options)?;
         if plan.shade_in_raster {
-            record_geometry(&mut rec, spec.with(SPEC_SHADE_IN_RASTER, 1), &p, buffers)?;
+            record_geometry(&mut rec, geometry_spec, &p, buffers)?;
         } else {
             record_geometry(&mut rec, spec, &p, buffers)?;
             passes::shade::record(&mut rec, spec, plan.shade_tiles(&p, buffers))?;
