@@ -9,6 +9,10 @@ use serde::Serialize;
 pub struct Machine {
     /// `model name` of the first processor (what `lscpu` calls "Model name").
     pub cpu_model: String,
+    /// The first processor's vendor, family, model and stepping (`lscpu`'s "Vendor ID", "CPU
+    /// family", "Model", "Stepping"), e.g. `AuthenticAMD family 23 model 49 stepping 0`: the
+    /// model name of a virtual machine's CPU often names no generation.
+    pub cpu_id: Option<String>,
     /// `flags` of the first processor, space-separated.
     pub cpu_flags: String,
     /// `cpu MHz` of the first processor.
@@ -53,6 +57,18 @@ pub fn simd_lanes_of_device(name: &str) -> Option<u32> {
     (bits >= 32).then_some(bits / 32)
 }
 
+/// `VENDOR family F model M stepping S` of the first processor, when /proc/cpuinfo names
+/// its family and model (x86; other architectures leave it out).
+fn cpu_id(cpuinfo: &str) -> Option<String> {
+    let family = cpuinfo_field(cpuinfo, "cpu family")?;
+    let model = cpuinfo_field(cpuinfo, "model")?;
+    let vendor = cpuinfo_field(cpuinfo, "vendor_id").unwrap_or("unknown vendor");
+    let stepping = cpuinfo_field(cpuinfo, "stepping").unwrap_or("unknown");
+    Some(format!(
+        "{vendor} family {family} model {model} stepping {stepping}"
+    ))
+}
+
 /// The `Version:` of package `package` in a dpkg status file.
 pub fn dpkg_version(status: &str, package: &str) -> Option<String> {
     let wanted = format!("Package: {package}");
@@ -76,6 +92,7 @@ impl Machine {
             cpu_model: cpuinfo_field(cpuinfo, "model name")
                 .unwrap_or("unknown")
                 .to_string(),
+            cpu_id: cpu_id(cpuinfo),
             cpu_flags: cpuinfo_field(cpuinfo, "flags").unwrap_or("").to_string(),
             cpu_mhz,
             cores,
@@ -112,7 +129,8 @@ impl Machine {
 mod tests {
     use super::*;
 
-    const CPUINFO: &str = "processor\t: 0\nvendor_id\t: GenuineIntel\nmodel name\t: Intel(R) Xeon(R) Processor\n\
+    const CPUINFO: &str = "processor\t: 0\nvendor_id\t: GenuineIntel\ncpu family\t: 6\nmodel\t\t: 85\n\
+model name\t: Intel(R) Xeon(R) Processor\nstepping\t: 7\n\
 cpu MHz\t\t: 2600.000\nflags\t\t: fpu vme sse2 avx2\n\nprocessor\t: 1\nmodel name\t: Other\ncpu MHz\t\t: 1200.000\n";
     const STATUS: &str = "Package: mesa-vulkan-drivers-dev\nVersion: 1.0\n\n\
 Package: mesa-vulkan-drivers\nStatus: install ok installed\nVersion: 22.3.6-1+deb12u2\n\n";
@@ -121,6 +139,11 @@ Package: mesa-vulkan-drivers\nStatus: install ok installed\nVersion: 22.3.6-1+de
     fn machine_from_cpuinfo_dpkg_and_device() {
         let m = Machine::from_parts(CPUINFO, STATUS, 2, "llvmpipe (LLVM 15.0.6, 256 bits)");
         assert_eq!(m.cpu_model, "Intel(R) Xeon(R) Processor");
+        // "model" is not "model name": the field name is matched whole.
+        assert_eq!(
+            m.cpu_id.as_deref(),
+            Some("GenuineIntel family 6 model 85 stepping 7")
+        );
         assert_eq!(m.cpu_flags, "fpu vme sse2 avx2");
         assert_eq!(m.cpu_mhz, Some(2600.0));
         assert_eq!(m.simd_lanes, Some(8));
@@ -136,6 +159,7 @@ Package: mesa-vulkan-drivers\nStatus: install ok installed\nVersion: 22.3.6-1+de
     fn unknown_parts_stay_unknown() {
         let m = Machine::from_parts("", "", 4, "NVIDIA H100");
         assert_eq!(m.cpu_model, "unknown");
+        assert!(m.cpu_id.is_none());
         assert_eq!(
             (m.cpu_mhz, m.simd_lanes, m.lane_ops_per_second),
             (None, None, None)

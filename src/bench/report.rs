@@ -445,8 +445,12 @@ pub fn table(report: &Report) -> String {
     let m = &info.machine;
     let _ = writeln!(
         out,
-        "machine: {} ({} cores, {}), Mesa {}, {}; lane-op rate {}",
+        "machine: {}{} ({} cores, {}), Mesa {}, {}; lane-op rate {}",
         info.cpu_model,
+        m.cpu_id
+            .as_deref()
+            .map(|id| format!(", {id}"))
+            .unwrap_or_default(),
         m.cores,
         m.cpu_mhz
             .map(|v| format!("{v:.0} MHz"))
@@ -563,6 +567,7 @@ pub fn machine_text(report: &Report) -> String {
     let lines = [
         ("date", info.date.clone()),
         ("cpu model", info.cpu_model.clone()),
+        ("cpu id", or_unknown(m.cpu_id.clone())),
         ("cores (nproc)", m.cores.to_string()),
         (
             "cpu MHz (first core)",
@@ -782,6 +787,14 @@ pub(crate) mod tests {
         let lines: Vec<&str> = text.lines().collect();
         assert!(lines[1].starts_with("machine: Test CPU (2 cores, 2000 MHz)"));
         assert!(lines[1].ends_with("2 cores × 8 lanes × 2000 MHz = 32.0 G lane-ops/s"));
+        let mut with_id = sample_report();
+        with_id.info.machine.cpu_id = Some("AuthenticAMD family 23 model 49 stepping 0".into());
+        assert!(table(&with_id)
+            .lines()
+            .nth(1)
+            .is_some_and(|l| l.starts_with(
+                "machine: Test CPU, AuthenticAMD family 23 model 49 stepping 0 (2 cores, 2000 MHz)"
+            )));
         assert!(lines[2].starts_with("case"));
         assert!(lines[2].contains("ratio"));
         let row = lines[3];
@@ -908,7 +921,8 @@ pub(crate) mod tests {
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(lines[0], "date: 2026-12-16T03:00:00Z");
         assert_eq!(lines[1], "cpu model: Test CPU");
-        assert_eq!(lines[2], "cores (nproc): 2");
+        assert_eq!(lines[2], "cpu id: unknown");
+        assert_eq!(lines[3], "cores (nproc): 2");
         assert!(lines.contains(&"device: llvmpipe (LLVM 15.0.6, 256 bits)"));
         assert!(lines.contains(&"simd lanes (32-bit): 8"));
         assert!(lines.contains(&"lane-ops/s: 3.2000e10"));
