@@ -1,6 +1,6 @@
 //! Compute pipelines: one per (SPIR-V module, specialization constants), built on first use
-//! (or ahead of a frame, several at a time: `KernelCache::prepare`) and cached. All of them share one descriptor set layout of `binding_count` storage
-//! buffers.
+//! (or ahead of a frame, several at a time: `KernelCache::prepare`) and cached. All of them
+//! share one descriptor set layout of `binding_count` storage buffers.
 
 use super::context::{DeviceOwner, GpuContext};
 use super::vk_err;
