@@ -146,6 +146,17 @@ fn add_timings(total: &mut Vec<PassTiming>, more: Vec<PassTiming>) {
     }
 }
 
+/// The kernels `record_geometry` dispatches, in its order, each with the spec it is given
+/// (`prepare_kernels` builds them ahead; tests/pipelines.rs counts them).
+const GEOMETRY_KERNELS: [KernelId; 6] = [
+    KernelId::Vertex,
+    KernelId::Setup,
+    KernelId::SetupClip,
+    KernelId::BinScan,
+    KernelId::BinScatter,
+    KernelId::Raster,
+];
+
 /// Records vertex, setup, binning and raster for the uploaded chunk.
 fn record_geometry(
     rec: &mut Recorder<'_>,
@@ -164,14 +175,8 @@ fn record_geometry(
 /// is a pass of its own) together, before recording asks for them one by one: the first
 /// frame of a process spends most of its time building them.
 fn prepare_kernels(kernels: &mut KernelCache, spec: SpecValues, shade_pass: bool) -> Result<()> {
-    let mut wanted = vec![
-        (KernelId::Vertex, spec),
-        (KernelId::Setup, spec),
-        (KernelId::SetupClip, spec),
-        (KernelId::BinScan, spec),
-        (KernelId::BinScatter, spec),
-        (KernelId::Raster, spec),
-    ];
+    let mut wanted: Vec<(KernelId, SpecValues)> =
+        GEOMETRY_KERNELS.iter().map(|&k| (k, spec)).collect();
     if shade_pass {
         wanted.push((KernelId::Shade, spec));
     }
@@ -392,10 +397,8 @@ fn run_attempt(
         buffers.upload(&p, data, view, resident)?;
         let mut rec = begin_chunk(ctx, kernels, buffers, options)?;
         record_clear(&mut rec, buffers, true, plan, options)?;
-        if plan.shade_in_raster {
-            record_geometry(&mut rec, geometry_spec, &p, buffers)?;
-        } else {
-            record_geometry(&mut rec, spec, &p, buffers)?;
+        record_geometry(&mut rec, geometry_spec, &p, buffers)?;
+        if !plan.shade_in_raster {
             passes::shade::record(&mut rec, spec, plan.shade_tiles(&p, buffers))?;
         }
         attempt.timings = rec.submit_and_wait()?;
