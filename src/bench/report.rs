@@ -585,6 +585,16 @@ pub fn machine_text(report: &Report) -> String {
         ("mesa-vulkan-drivers", or_unknown(m.mesa_version.clone())),
         ("graphics device", or_unknown(info.graphics_device.clone())),
         ("LP_NUM_THREADS", or_unknown(info.lp_num_threads.clone())),
+        (
+            "cores kept awake during frames",
+            match info.core_keeper_threads {
+                0 => format!(
+                    "no ({}=0, or not a CPU device)",
+                    crate::gpu::KEEP_CORES_AWAKE_ENV
+                ),
+                n => format!("yes, {n} idle-priority spinning threads"),
+            },
+        ),
         ("build", info.build.clone()),
         ("preset", info.preset.clone()),
         ("cpu flags", m.cpu_flags.clone()),

@@ -289,6 +289,9 @@ pub struct RunInfo {
     /// CPU flags, clock, SIMD lanes, lane-operation rate and Mesa version.
     pub machine: Machine,
     pub lp_num_threads: Option<String>,
+    /// Threads that kept the CPU device's cores running while frames were in flight
+    /// (`TILESHADE_KEEP_CORES_AWAKE`; 0: off, or not a CPU device).
+    pub core_keeper_threads: usize,
     pub build: String,
     pub total_seconds: f64,
     /// Process peak resident memory over the whole run.

@@ -494,6 +494,7 @@ pub fn run(config: &RunConfig) -> Result<Report> {
         cpu_model: machine.cpu_model.clone(),
         machine,
         lp_num_threads: std::env::var("LP_NUM_THREADS").ok(),
+        core_keeper_threads: crate::gpu::core_keeper_threads(),
         build: String::from(if cfg!(debug_assertions) {
             "debug"
         } else {

@@ -8,7 +8,15 @@ use std::path::PathBuf;
 /// Lambert diffuse, Phong specular, attenuation, depth cue) and flat / Gouraud / Phong
 /// shading, rasterized by Vulkan compute kernels (lavapipe by default).
 #[derive(Debug, Parser)]
-#[command(name = "tileshade", version, about, long_about = None)]
+#[command(
+    name = "tileshade",
+    version,
+    about,
+    long_about = None,
+    after_help = "Environment: TILESHADE_DEVICE (as --device); LP_NUM_THREADS (lavapipe's \
+thread count); TILESHADE_KEEP_CORES_AWAKE=0 stops the idle-priority threads that keep a CPU \
+device's cores from halting between a frame's dispatches (README, \"Using it\")."
+)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,

@@ -1,5 +1,6 @@
 //! Instance, device choice, logical device and queue.
 
+use super::keep_awake::{core_keeper, CoreKeeper};
 use super::validation::{debug_callback, ValidationLog};
 use super::vk_err;
 use crate::error::{Error, Result};
@@ -101,6 +102,9 @@ pub struct GpuContext {
     pub(crate) command_pool: vk::CommandPool,
     pub info: DeviceInfo,
     log: Arc<ValidationLog>,
+    /// The process's spinning threads while a submission runs, on a CPU device
+    /// (`keep_awake.rs`).
+    pub(crate) core_keeper: Option<&'static CoreKeeper>,
 }
 
 impl Drop for GpuContext {
@@ -382,6 +386,11 @@ impl GpuContext {
         // SAFETY: device is live; the pool is destroyed in Drop.
         let command_pool = unsafe { owner.device.create_command_pool(&pool_info, None) }
             .map_err(vk_err("vkCreateCommandPool"))?;
+        // A CPU device's compute threads sleep between dispatches: keep its cores running
+        // while a submission is in flight.
+        let core_keeper = (info.device_type == format!("{:?}", vk::PhysicalDeviceType::CPU))
+            .then(core_keeper)
+            .flatten();
         Ok(GpuContext {
             owner,
             queue,
@@ -389,6 +398,7 @@ impl GpuContext {
             command_pool,
             info,
             log,
+            core_keeper,
         })
     }
 

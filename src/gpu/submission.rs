@@ -194,6 +194,8 @@ impl<'a> Submission<'a> {
         let device = &self.ctx.owner.device;
         let buffers = [self.command_buffer];
         let submit = [vk::SubmitInfo::default().command_buffers(&buffers)];
+        // A CPU device's cores kept running until the wait returns.
+        let _awake = self.ctx.core_keeper.map(|keeper| keeper.awake());
         // SAFETY: recording state, ended here; then a single submit on this thread, waited on
         // below.
         unsafe {
