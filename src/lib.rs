@@ -2,6 +2,11 @@
 //! rasterized by a chain of Vulkan compute kernels.
 //!
 //! See `docs/RULES.md` for the exact rules every backend follows.
+//!
+//! On a CPU Vulkan device (lavapipe) the first context starts one idle-priority thread per
+//! core that spins while a frame is in flight (and 50 ms after), so that the cores do not
+//! halt between the frame's dispatches; `TILESHADE_KEEP_CORES_AWAKE=0` in the environment
+//! turns it off (`gpu::KEEP_CORES_AWAKE_ENV`).
 
 pub mod analytic;
 pub mod atomic_file;

@@ -445,7 +445,7 @@ pub fn table(report: &Report) -> String {
     let m = &info.machine;
     let _ = writeln!(
         out,
-        "machine: {}{} ({} cores, {}), Mesa {}, {}; lane-op rate {}",
+        "machine: {}{} ({} cores, {}), Mesa {}, {}; LP_NUM_THREADS {}; cores kept awake: {}; lane-op rate {}",
         info.cpu_model,
         m.cpu_id
             .as_deref()
@@ -457,6 +457,11 @@ pub fn table(report: &Report) -> String {
             .unwrap_or_else(|| String::from("clock unknown")),
         m.mesa_version.as_deref().unwrap_or("unknown"),
         info.date,
+        info.lp_num_threads.as_deref().unwrap_or("unset"),
+        match info.core_keeper_threads {
+            0 => String::from("no"),
+            n => format!("{n} threads"),
+        },
         m.lane_ops_summary()
     );
     out.push_str(&grid(&header, &rows));
@@ -792,11 +797,24 @@ pub(crate) mod tests {
 
     #[test]
     fn table_lines_up() {
-        let report = sample_report();
+        let mut report = sample_report();
+        // (Another test of this process may have opened a CPU device and started them.)
+        report.info.core_keeper_threads = 0;
         let text = table(&report);
         let lines: Vec<&str> = text.lines().collect();
         assert!(lines[1].starts_with("machine: Test CPU (2 cores, 2000 MHz)"));
         assert!(lines[1].ends_with("2 cores × 8 lanes × 2000 MHz = 32.0 G lane-ops/s"));
+        let expected_threads = format!(
+            "LP_NUM_THREADS {}; cores kept awake: no;",
+            report.info.lp_num_threads.as_deref().unwrap_or("unset")
+        );
+        assert!(lines[1].contains(&expected_threads), "{}", lines[1]);
+        let mut kept_awake = sample_report();
+        kept_awake.info.core_keeper_threads = 2;
+        assert!(table(&kept_awake)
+            .lines()
+            .nth(1)
+            .is_some_and(|l| l.contains("cores kept awake: 2 threads;")));
         let mut with_id = sample_report();
         with_id.info.machine.cpu_id = Some("AuthenticAMD family 23 model 49 stepping 0".into());
         assert!(table(&with_id)

@@ -7,13 +7,17 @@
 //! compute threads' wake-ups in a frame of six dispatches waited more than a millisecond, a
 //! quarter of the frame's time in all (docs/PERFORMANCE.md, fourteenth round).
 //!
-//! While a submission runs, one thread per core spins at the lowest scheduling priority
-//! (Linux's `SCHED_IDLE`: it runs only where no other thread can, and a thread that becomes
-//! runnable preempts it at once), so no core halts and a wake-up is a reschedule of a
-//! running core. The spinning threads take no time from any other thread; they park
-//! between submissions. They are started once a process, on the first CPU device, and
-//! never at normal priority: where the priority cannot be set (or off Linux) nothing spins.
-//! `TILESHADE_KEEP_CORES_AWAKE=0` turns them off.
+//! While a submission runs, and for [`LINGER`] after the last one ended (the next frame of a
+//! loop of frames comes within it), one thread per core spins at the lowest scheduling
+//! priority (Linux's `SCHED_IDLE`: it runs only where no other thread can, and a thread
+//! that becomes runnable preempts it at once), so no core halts and a wake-up is a
+//! reschedule of a running core. The spinning threads take no time from any other thread
+//! (they do keep the cores busy: power, and a shared host's accounting); they park
+//! otherwise. They are started once a process, on the first CPU device, and never at
+//! normal priority: where the priority cannot be set (or off Linux) nothing spins.
+//! `TILESHADE_KEEP_CORES_AWAKE=0` turns them off. What they do not fix: a busy core's
+//! utilisation makes Linux skip its search for an idle core at a wake-up, so two of the
+//! driver's threads can share a core for a while (the fourteenth round measured it).
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, OnceLock};
