@@ -64,7 +64,7 @@ pub fn core_keeper_threads() -> usize {
 }
 
 /// Whether the environment leaves the spinning threads on (the default).
-pub fn keep_cores_awake_enabled() -> bool {
+fn keep_cores_awake_enabled() -> bool {
     enabled_by(std::env::var(KEEP_CORES_AWAKE_ENV).ok().as_deref())
 }
 

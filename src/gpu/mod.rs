@@ -15,7 +15,7 @@ mod validation;
 pub use buffer::{Buffer, MemoryUse};
 pub use context::{list_devices, DeviceInfo, DeviceSelector, GpuContext};
 pub use graphics::{GraphicsDraw, GraphicsEngine, GraphicsImages, GraphicsShaders};
-pub use keep_awake::{core_keeper_threads, keep_cores_awake_enabled, KEEP_CORES_AWAKE_ENV};
+pub use keep_awake::{core_keeper_threads, KEEP_CORES_AWAKE_ENV};
 pub use kernel::{Kernel, KernelCache};
 pub use recorder::{PassTiming, Recorder, Timestamps, WHOLE_FRAME};
 pub use texel::{TexelFormat, TexelView};
