@@ -31,6 +31,10 @@ pub struct RenderOptions {
     /// same image; off, they are set up, binned and passed over as in any frame). Never with
     /// `count_coverage`, which counts them.
     pub cull_hidden_back_faces: bool,
+    /// Whether raster's workgroups take their batches of tiles from a shared counter, as
+    /// many as their loop budget allows, instead of one batch each (the same image either
+    /// way). `None`: on a CPU device, whose threads each run a fixed share of the workgroups.
+    pub grab_raster_batches: Option<bool>,
 }
 
 /// A rectangle of pixels of an image: columns `x .. x + width`, rows `y .. y + height`.
@@ -72,6 +76,7 @@ impl RenderOptions {
             region: None,
             time_passes: false,
             reuse_row_triangles: None,
+            grab_raster_batches: None,
             cull_hidden_back_faces: true,
         }
     }

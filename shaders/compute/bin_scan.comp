@@ -6,7 +6,12 @@
 // arguments of raster and shade. (Only listed tiles' words are written: nothing reads an
 // empty tile's.)
 #extension GL_GOOGLE_include_directive : require
+#extension GL_KHR_shader_subgroup_basic : require
 #include "common.glsl"
+
+// Raster's workgroups take their batches from a counter (src/raster/constants.rs,
+// SPEC_GRAB_RASTER_BATCHES; raster.comp tests the subgroup width the same way).
+layout(constant_id = SPEC_GRAB_RASTER_BATCHES) const bool GRAB_RASTER_BATCHES = false;
 
 layout(local_size_x = SCAN_GROUP_SIZE) in;
 
@@ -55,7 +60,15 @@ void main() {
         }
         counters[COUNTER_LIST_ENTRIES] = running;
         counters[COUNTER_TILES_TOUCHED] = running_active;
-        write_dispatch(0u, (running_active + RASTER_TILES_PER_GROUP - 1u) / RASTER_TILES_PER_GROUP);
+        counters[COUNTER_RASTER_NEXT_BATCH] = 0u;   // raster's workgroups take batches from 0
+        uint raster_groups = (running_active + RASTER_TILES_PER_GROUP - 1u) / RASTER_TILES_PER_GROUP;
+        if (GRAB_RASTER_BATCHES && gl_SubgroupSize >= TILE_SIZE) {
+            // Each workgroup but the last takes more than RASTER_BATCH_BUDGET units (an entry
+            // one, a tile RASTER_TILE_UNITS), so these finish the list.
+            uint raster_units = running + running_active * RASTER_TILE_UNITS;
+            raster_groups = min(raster_groups, raster_units / RASTER_BATCH_BUDGET + RASTER_SPARE_GROUPS);
+        }
+        write_dispatch(0u, raster_groups);
         write_dispatch(SHADE_DISPATCH_WORD, running_active);
         raster_dispatch[ACTIVE_TILE_COUNT_WORD] = running_active;
         raster_dispatch[SHADE_DISPATCH_WORD + 3u] = 0u;

@@ -105,6 +105,9 @@ pub struct GpuContext {
     /// The process's spinning threads while a submission runs, on a CPU device
     /// (`keep_awake.rs`).
     pub(crate) core_keeper: Option<&'static CoreKeeper>,
+    /// The device is a CPU (lavapipe): its threads each run a fixed share of a dispatch's
+    /// workgroups.
+    cpu_device: bool,
 }
 
 impl Drop for GpuContext {
@@ -388,9 +391,8 @@ impl GpuContext {
             .map_err(vk_err("vkCreateCommandPool"))?;
         // A CPU device's compute threads sleep between dispatches: keep its cores running
         // while a submission is in flight.
-        let core_keeper = (info.device_type == format!("{:?}", vk::PhysicalDeviceType::CPU))
-            .then(core_keeper)
-            .flatten();
+        let cpu_device = info.device_type == format!("{:?}", vk::PhysicalDeviceType::CPU);
+        let core_keeper = cpu_device.then(core_keeper).flatten();
         Ok(GpuContext {
             owner,
             queue,
@@ -399,7 +401,14 @@ impl GpuContext {
             info,
             log,
             core_keeper,
+            cpu_device,
         })
+    }
+
+    /// True on a CPU device (lavapipe): one whose threads each run a fixed share of a
+    /// dispatch's workgroups, so that a kernel balances its work between them itself.
+    pub fn is_cpu_device(&self) -> bool {
+        self.cpu_device
     }
 
     /// Warnings and errors the validation layer reported so far (empty when it is off).

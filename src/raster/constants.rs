@@ -76,20 +76,41 @@ pub const COUNTER_TILES_TOUCHED: u32 = 6;
 pub const COUNTER_PIXELS_COVERED: u32 = 7;
 /// Triangles (or pieces) too small to contain any pixel centre.
 pub const COUNTER_CULLED_NO_SAMPLE: u32 = 8;
-/// The most tile-list entries one raster workgroup walked (an `atomicMax` per workgroup):
-/// llvmpipe stops a kernel's loops once they have run 65,535 iterations in all (per SIMD row),
-/// silently, so a workgroup past [`RASTER_RECORD_BUDGET`] may have stopped early, and the
-/// frame is rendered again in smaller chunks (`frame_loop.rs`).
+/// The most budget units one batch of raster's active tiles took (an `atomicMax` per
+/// workgroup; [`RASTER_TILE_UNITS`]): llvmpipe stops a kernel's loops once they have run 65,535
+/// iterations in all (per SIMD row), silently, so a workgroup past [`RASTER_RECORD_BUDGET`]
+/// may have stopped early. A workgroup takes batches while it has used at most
+/// [`RASTER_BATCH_BUDGET`], so a frame whose batches all stay within that budget stays within
+/// twice it; otherwise it is rendered again in smaller chunks (`frame_loop.rs`). The largest
+/// batch, not the workgroup's total, is reported, so that the decision does not depend on how
+/// the batches fell to the workgroups.
 pub const COUNTER_RASTER_RECORDS: u32 = 9;
 /// Tile-list entries raster passed over by their depth level, without reading their records
 /// (`depth_window.rs`).
 pub const COUNTER_PASSED_OVER: u32 = 10;
-pub const COUNTER_SLOTS: u32 = 11;
-/// Tile-list entries a raster workgroup may walk: about 1.6 loop iterations each (the batch,
-/// ballot and record loops; measured where the cap cut a 70,000-record tile), and at most one
-/// more for every eight since (the loop that passes over hidden batches), so 32,000 stay
-/// well under llvmpipe's 65,535 with the rows' loops added.
+/// The next batch of active tiles a raster workgroup takes (bin_scan sets it to 0; each
+/// workgroup adds 1 for every batch it asks for), so that the batches go to whichever of
+/// lavapipe's threads is free: each runs a fixed share of the workgroups, and on a shared
+/// machine one core may be much slower than the other for a while.
+pub const COUNTER_RASTER_NEXT_BATCH: u32 = 11;
+pub const COUNTER_SLOTS: u32 = 12;
+/// Budget units a raster workgroup may use: one a tile-list entry it walks (about 1.6 loop
+/// iterations each: the batch, ballot and record loops; measured where the cap cut a
+/// 70,000-record tile, and at most one more for every eight since, the loop that passes over
+/// hidden batches) and [`RASTER_TILE_UNITS`] a tile, so 32,000 stay well under llvmpipe's
+/// 65,535 iterations.
 pub const RASTER_RECORD_BUDGET: u32 = 32_000;
+/// Budget units a tile costs besides its entries: the rows' shading loops (at most two
+/// iterations a row) and the tile's own loops.
+pub const RASTER_TILE_UNITS: u32 = 16;
+/// A raster workgroup asks for another batch of tiles only while it has used at most this
+/// many budget units, and a frame is rendered in smaller chunks when one batch takes more.
+pub const RASTER_BATCH_BUDGET: u32 = RASTER_RECORD_BUDGET / 2;
+/// Raster workgroups bin_scan launches beyond the budget's need when they take their batches
+/// from a counter (`SPEC_GRAB_RASTER_BATCHES`): every workgroup but the last takes more than
+/// [`RASTER_BATCH_BUDGET`] units, so `units / RASTER_BATCH_BUDGET + 1` finish the frame; the
+/// rest give each of the device's threads (lavapipe has at most 16) a workgroup to start.
+pub const RASTER_SPARE_GROUPS: u32 = 32;
 
 /// Bits of `GpuFrameParams::frame_flags`.
 /// Shade writes the background colour at uncovered pixels of the tiles it visits.
@@ -231,8 +252,15 @@ pub const SPEC_SHADE_IN_RASTER: u32 = 20;
 /// (`frame_loop.rs`, `reuse_row_triangles`); on small triangles the check per row costs more
 /// than the loads it saves.
 pub const SPEC_REUSE_ROW_TRIANGLES: u32 = 21;
+/// Raster's workgroups take their batches of active tiles from a counter
+/// (`COUNTER_RASTER_NEXT_BATCH`) until their loop budget is half used, and bin_scan launches
+/// only as many as that needs (`RASTER_SPARE_GROUPS` more): a CPU device's threads each run a
+/// fixed share of a dispatch's workgroups, so one that finishes its share early would
+/// otherwise wait for the other, and every workgroup launched costs its start even with
+/// nothing to do. Off on a GPU, which wants many workgroups in flight. The same image.
+pub const SPEC_GRAB_RASTER_BATCHES: u32 = 22;
 /// Number of specialization constants.
-pub const SPEC_COUNT: u32 = 22;
+pub const SPEC_COUNT: u32 = 23;
 
 /// `uvec4`s of one material's entry in `BINDING_SURFACES`: diffuse texture (texel offset,
 /// width, height, present), ambient texture (likewise), checker (present, size, world x and
@@ -268,7 +296,11 @@ pub const GLSL_DEFINES: &[(&str, u32)] = &[
     ("COUNTER_CULLED_NO_SAMPLE", COUNTER_CULLED_NO_SAMPLE),
     ("COUNTER_RASTER_RECORDS", COUNTER_RASTER_RECORDS),
     ("COUNTER_PASSED_OVER", COUNTER_PASSED_OVER),
+    ("COUNTER_RASTER_NEXT_BATCH", COUNTER_RASTER_NEXT_BATCH),
     ("COUNTER_SLOTS", COUNTER_SLOTS),
+    ("RASTER_TILE_UNITS", RASTER_TILE_UNITS),
+    ("RASTER_BATCH_BUDGET", RASTER_BATCH_BUDGET),
+    ("RASTER_SPARE_GROUPS", RASTER_SPARE_GROUPS),
     ("FRAME_WRITE_BACKGROUND", FRAME_WRITE_BACKGROUND),
     ("FRAME_SHADE_ALL_TILES", FRAME_SHADE_ALL_TILES),
     ("SURFACE_TEXELS_PER_MATERIAL", SURFACE_TEXELS_PER_MATERIAL),
@@ -341,4 +373,5 @@ pub const GLSL_LAYOUT_IDS: &[(&str, u32)] = &[
     ("SPEC_CHUNKED", SPEC_CHUNKED),
     ("SPEC_SHADE_IN_RASTER", SPEC_SHADE_IN_RASTER),
     ("SPEC_REUSE_ROW_TRIANGLES", SPEC_REUSE_ROW_TRIANGLES),
+    ("SPEC_GRAB_RASTER_BATCHES", SPEC_GRAB_RASTER_BATCHES),
 ];

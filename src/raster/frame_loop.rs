@@ -38,7 +38,7 @@ const PASS_SLOTS: u32 = COMPUTE_PASSES.len() as u32 + 1;
 /// At most this many re-runs after growing an overflowing buffer.
 const MAX_RETRIES: u32 = 4;
 /// Times a frame is split into smaller chunks because a raster workgroup had more to walk
-/// than [`RASTER_RECORD_BUDGET`] (each time the chunks at least halve).
+/// than [`RASTER_BATCH_BUDGET`] in one batch of tiles (each time the chunks at least halve).
 const MAX_RECHUNKS: u32 = 24;
 /// Smallest piece capacity (clipped triangles) of a frame.
 const MIN_PIECES: u32 = 256;
@@ -360,10 +360,17 @@ fn run_attempt(
     buffers: &FrameBuffers,
     options: &RenderOptions,
 ) -> Result<Attempt> {
-    let spec = data.features.spec_values().with(
-        SPEC_REUSE_ROW_TRIANGLES,
-        u32::from(reuse_row_triangles(base, views, options)),
-    );
+    let grab_batches = options
+        .grab_raster_batches
+        .unwrap_or_else(|| ctx.is_cpu_device());
+    let spec = data
+        .features
+        .spec_values()
+        .with(
+            SPEC_REUSE_ROW_TRIANGLES,
+            u32::from(reuse_row_triangles(base, views, options)),
+        )
+        .with(SPEC_GRAB_RASTER_BATCHES, u32::from(grab_batches));
     let mut attempt = Attempt::new();
     let plan = ImagePlan::new(views.len() > 1, options);
     let chunk_params = |view: &ChunkView<'_>| {
@@ -514,7 +521,7 @@ pub fn run_frame(
                     ));
                 }
                 let fitting =
-                    per_chunk * u64::from(RASTER_RECORD_BUDGET) / (2 * u64::from(raster_records));
+                    per_chunk * u64::from(RASTER_BATCH_BUDGET) / (2 * u64::from(raster_records));
                 max_triangles = u32::try_from(fitting.clamp(1, per_chunk / 2)).unwrap_or(1);
             }
         }
@@ -524,8 +531,8 @@ pub fn run_frame(
 /// How rendering one split of the scene into chunks ended.
 enum ViewsRendered {
     Frame(Box<(Frame, FrameStats)>),
-    /// A raster workgroup walked `raster_records` tile-list entries, more than
-    /// [`RASTER_RECORD_BUDGET`], with chunks of at most `per_chunk` triangles.
+    /// A batch of raster's tiles took `raster_records` budget units, more than
+    /// [`RASTER_BATCH_BUDGET`], with chunks of at most `per_chunk` triangles.
     ListsTooLong {
         raster_records: u32,
         per_chunk: u32,
@@ -580,7 +587,7 @@ fn render_views(
                 .max(entries.saturating_add(entries / 4));
             continue;
         }
-        if attempt.raster_records > RASTER_RECORD_BUDGET {
+        if attempt.raster_records > RASTER_BATCH_BUDGET {
             cache.keep(key, buffers);
             return Ok(ViewsRendered::ListsTooLong {
                 raster_records: attempt.raster_records,

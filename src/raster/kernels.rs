@@ -60,11 +60,15 @@ impl KernelId {
                     )
             }
             KernelId::SetupClip => matches!(id, SPEC_CULL_BACK | SPEC_WINDOWED),
-            KernelId::BinScan | KernelId::BinScatter => false,
+            KernelId::BinScan => id == SPEC_GRAB_RASTER_BATCHES,
+            KernelId::BinScatter => false,
             KernelId::Raster => {
                 matches!(
                     id,
-                    SPEC_COUNT_COVERAGE | SPEC_CHUNKED | SPEC_SHADE_IN_RASTER
+                    SPEC_COUNT_COVERAGE
+                        | SPEC_CHUNKED
+                        | SPEC_SHADE_IN_RASTER
+                        | SPEC_GRAB_RASTER_BATCHES
                 ) || (spec.get(SPEC_SHADE_IN_RASTER) != 0
                     && KernelId::Shade.reads_constant(id, spec))
             }
