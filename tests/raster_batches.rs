@@ -42,19 +42,19 @@ fn assert_same(r: &mut ComputeBackend, scene: &Scene, options: RenderOptions, wh
         one.coverage, grabbed.coverage,
         "{what}: coverage counts differ"
     );
+    // (Not the entries passed over by depth level: that count follows the order of a tile's
+    // list, which the two cores' atomics in setup decide.)
     assert_eq!(
         (
             one_stats.pixels_shaded,
             one_stats.tiles_touched,
             one_stats.tile_list_entries,
-            one_stats.entries_passed_over,
             one_stats.chunks,
         ),
         (
             grabbed_stats.pixels_shaded,
             grabbed_stats.tiles_touched,
             grabbed_stats.tile_list_entries,
-            grabbed_stats.entries_passed_over,
             grabbed_stats.chunks,
         ),
         "{what}: statistics differ"
