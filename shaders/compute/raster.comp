@@ -152,7 +152,7 @@ void main() {
     // share of the workgroups) that finishes early takes over the other's batches; otherwise
     // workgroup g takes batch g.
     bool grab_batches = GRAB_BATCHES && gl_SubgroupSize >= TILE_SIZE;
-    uint batches = (texelFetch(raster_dispatch_texels, int(ACTIVE_TILE_COUNT_WORD)).x + RASTER_TILES_PER_GROUP - 1u)
+    uint tile_batches = (texelFetch(raster_dispatch_texels, int(ACTIVE_TILE_COUNT_WORD)).x + RASTER_TILES_PER_GROUP - 1u)
         / RASTER_TILES_PER_GROUP;
     // Covered pixels of this invocation's columns over the workgroup's tiles, added to the
     // frame's count once per workgroup (every atomic on that one counter is a round trip of
@@ -168,16 +168,16 @@ void main() {
     uint passed = 0u;
     uint image_lines = 0u;
     for (;;) {
-        uint batch = grab_batches ? grab_raster_batch() : linear_workgroup_index();
-        if (batch >= batches) {
+        uint tile_batch = grab_batches ? grab_raster_batch() : linear_workgroup_index();
+        if (tile_batch >= tile_batches) {
             break;
         }
-        uint first_group = batch * RASTER_TILES_PER_GROUP;
+        uint first_slot = tile_batch * RASTER_TILES_PER_GROUP;   // in the active-tile list
         // Tile-list entries this batch walks.
         uint walked = 0u;
         for (uint slot = 0u; slot < RASTER_TILES_PER_GROUP; slot++) {
             uvec2 tile_xy;
-            if (!active_tile_of_group(first_group + slot, tile_xy)) {
+            if (!active_tile_of_group(first_slot + slot, tile_xy)) {
                 break;
             }
             uint tile_x = tile_xy.x;
