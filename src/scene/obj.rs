@@ -85,8 +85,31 @@ pub fn load_obj(path: &Path, crease_angle_degrees: Option<f32>) -> Result<Loaded
             "file is empty (no vertices or faces)",
         ));
     }
-    // The one-pass scan accepts a valid file; anything else gets the line-numbered one.
-    let scan = match quick_scan::quick_scan(&text) {
+    // The one-pass scan accepts a valid file; anything else gets the line-numbered one. It
+    // runs on a thread of its own while tobj parses the text (a process has cores to spare
+    // before its first frame); tobj's result is used only once the scan has accepted it.
+    let base_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let options = tobj::LoadOptions {
+        // Faces come as polygons (`face_arities`) and are fanned below, exactly as tobj's
+        // own triangulation would, so the polygons can be kept beside the triangles.
+        triangulate: false,
+        single_index: true,
+        ignore_points: true,
+        ignore_lines: true,
+    };
+    let (quick, parsed) = std::thread::scope(|scope| {
+        let parsing = scope.spawn(|| {
+            let library_warnings = RefCell::new(Vec::new());
+            let parsed = tobj::load_obj_buf(
+                &mut std::io::Cursor::new(text.as_bytes()),
+                &options,
+                |library| load_library(&shown, &base_dir, library, &library_warnings),
+            );
+            (parsed, library_warnings.into_inner())
+        });
+        (quick_scan::quick_scan(&text), parsing.join())
+    });
+    let scan = match quick {
         Some(scan) => scan,
         None => prescan(&text).map_err(|(line, msg)| Error::load(&shown, Some(line), msg))?,
     };
@@ -107,24 +130,15 @@ pub fn load_obj(path: &Path, crease_angle_degrees: Option<f32>) -> Result<Loaded
             "{shown}: contains bytes that are not UTF-8; they are shown as U+FFFD in names"
         ));
     }
-    let library_warnings = RefCell::new(Vec::new());
-    let base_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    let options = tobj::LoadOptions {
-        // Faces come as polygons (`face_arities`) and are fanned below, exactly as tobj's
-        // own triangulation would, so the polygons can be kept beside the triangles.
-        triangulate: false,
-        single_index: true,
-        ignore_points: true,
-        ignore_lines: true,
-    };
-    let (models, materials) = tobj::load_obj_buf(
-        &mut std::io::Cursor::new(text.as_bytes()),
-        &options,
-        |library| load_library(&shown, &base_dir, library, &library_warnings),
-    )
-    .map_err(|e| Error::load(&shown, None, format!("cannot parse OBJ: {e}")))?;
-    let library_failed = !library_warnings.borrow().is_empty();
-    warnings.extend(library_warnings.into_inner());
+    let (parsed, library_warnings) = parsed.map_err(|_| {
+        Error::internal(format!(
+            "{shown}: the OBJ parser stopped on a file the scan accepted"
+        ))
+    })?;
+    let (models, materials) =
+        parsed.map_err(|e| Error::load(&shown, None, format!("cannot parse OBJ: {e}")))?;
+    let library_failed = !library_warnings.is_empty();
+    warnings.extend(library_warnings);
     // An error result only means every library failed; that was reported already.
     let tobj_materials = materials.unwrap_or_default();
 
