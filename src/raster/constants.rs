@@ -80,8 +80,9 @@ pub const COUNTER_CULLED_NO_SAMPLE: u32 = 8;
 /// workgroup; [`RASTER_TILE_UNITS`]): llvmpipe stops a kernel's loops once they have run 65,535
 /// iterations in all (per SIMD row), silently, so a workgroup past [`RASTER_RECORD_BUDGET`]
 /// may have stopped early. A workgroup takes batches while it has used at most
-/// [`RASTER_BATCH_BUDGET`], so a frame whose batches all stay within that budget stays within
-/// twice it; otherwise it is rendered again in smaller chunks (`frame_loop.rs`). The largest
+/// [`RASTER_BATCH_BUDGET`], so where every batch stays within that budget every workgroup
+/// stays within twice it; otherwise the frame is rendered again in smaller chunks
+/// (`frame_loop.rs`). The largest
 /// batch, not the workgroup's total, is reported, so that the decision does not depend on how
 /// the batches fell to the workgroups.
 pub const COUNTER_RASTER_RECORDS: u32 = 9;
@@ -109,7 +110,8 @@ pub const RASTER_BATCH_BUDGET: u32 = RASTER_RECORD_BUDGET / 2;
 /// Raster workgroups bin_scan launches beyond the budget's need when they take their batches
 /// from a counter (`SPEC_GRAB_RASTER_BATCHES`): every workgroup but the last takes more than
 /// [`RASTER_BATCH_BUDGET`] units, so `units / RASTER_BATCH_BUDGET + 1` finish the frame; the
-/// rest give each of the device's threads (lavapipe has at most 16) a workgroup to start.
+/// rest give each of up to 32 device threads a workgroup to start (more threads than that
+/// would only wait: the image is the same).
 pub const RASTER_SPARE_GROUPS: u32 = 32;
 
 /// Bits of `GpuFrameParams::frame_flags`.
