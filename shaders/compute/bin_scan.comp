@@ -8,10 +8,7 @@
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_basic : require
 #include "common.glsl"
-
-// Raster's workgroups take their batches from a counter (src/raster/constants.rs,
-// SPEC_GRAB_RASTER_BATCHES; raster.comp tests the subgroup width the same way).
-layout(constant_id = SPEC_GRAB_RASTER_BATCHES) const bool GRAB_RASTER_BATCHES = false;
+#include "raster_batches.glsl"
 
 layout(local_size_x = SCAN_GROUP_SIZE) in;
 
@@ -61,8 +58,8 @@ void main() {
         counters[COUNTER_LIST_ENTRIES] = running;
         counters[COUNTER_TILES_TOUCHED] = running_active;
         counters[COUNTER_RASTER_NEXT_BATCH] = 0u;   // raster's workgroups take batches from 0
-        uint raster_groups = (running_active + RASTER_TILES_PER_GROUP - 1u) / RASTER_TILES_PER_GROUP;
-        if (GRAB_RASTER_BATCHES && gl_SubgroupSize >= TILE_SIZE) {
+        uint raster_groups = raster_tile_batches(running_active);
+        if (raster_grabs_batches()) {
             // Each workgroup but the last takes more than RASTER_BATCH_BUDGET units (an entry
             // one, a tile RASTER_TILE_UNITS), so these finish the list.
             uint raster_units = running + running_active * RASTER_TILE_UNITS;

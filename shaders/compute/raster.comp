@@ -1,7 +1,7 @@
 #version 460
 // Raster: one workgroup per batch of RASTER_TILES_PER_GROUP non-empty TILE_SIZE² tiles (or, on a
 // CPU device, fewer workgroups that take batch after batch from a counter while their loop
-// budget lasts: GRAB_BATCHES), the tiles rasterized one after another with the frame
+// budget lasts: raster_batches.glsl), the tiles rasterized one after another with the frame
 // parameters read once (an indirect dispatch over the list bin_scan wrote; empty tiles cost
 // nothing), TILE_SIZE invocations: invocation lx owns the column x = lx of the tile and keeps
 // its TILE_SIZE pixels' nearest (depth, id) in registers.
@@ -37,11 +37,10 @@
 #extension GL_EXT_control_flow_attributes : require
 #include "common.glsl"
 #include "lanes.glsl"
+#include "raster_batches.glsl"
 
 // With SHADE_IN_RASTER raster also does shade's work for the pixels of its tiles.
 layout(constant_id = SPEC_SHADE_IN_RASTER) const bool SHADE_IN_RASTER = false;
-// Batches of tiles taken from a counter (src/raster/constants.rs, SPEC_GRAB_RASTER_BATCHES).
-layout(constant_id = SPEC_GRAB_RASTER_BATCHES) const bool GRAB_BATCHES = false;
 #include "group_uniforms.glsl"   // read once per workgroup when it shades
 #include "lighting.glsl"
 #include "surface.glsl"
@@ -146,14 +145,12 @@ void main() {
     if (SHADE_IN_RASTER) {
         read_group_uniforms();
     }
-    // The workgroup's batches of RASTER_TILES_PER_GROUP active tiles. With GRAB_BATCHES, where
-    // the subgroup holds the whole workgroup (bin_scan tests the same), batches are handed out
-    // by a counter as workgroups ask for them, so that a thread of lavapipe (which runs a fixed
-    // share of the workgroups) that finishes early takes over the other's batches; otherwise
-    // workgroup g takes batch g.
-    bool grab_batches = GRAB_BATCHES && gl_SubgroupSize >= TILE_SIZE;
-    uint tile_batches = (texelFetch(raster_dispatch_texels, int(ACTIVE_TILE_COUNT_WORD)).x + RASTER_TILES_PER_GROUP - 1u)
-        / RASTER_TILES_PER_GROUP;
+    // The workgroup's batches of RASTER_TILES_PER_GROUP active tiles: handed out by a counter
+    // as workgroups ask for them (raster_batches.glsl), so that a thread of lavapipe (which runs
+    // a fixed share of the workgroups) that finishes early takes over the other's batches, or
+    // batch g for workgroup g.
+    bool grab_batches = raster_grabs_batches();
+    uint tile_batches = raster_tile_batches(texelFetch(raster_dispatch_texels, int(ACTIVE_TILE_COUNT_WORD)).x);
     // Covered pixels of this invocation's columns over the workgroup's tiles, added to the
     // frame's count once per workgroup (every atomic on that one counter is a round trip of
     // its cache line between the cores).
