@@ -179,3 +179,35 @@ fn orthographic_culled_and_a_region() {
     };
     assert_same_bytes(&mut r, &base, region, "region");
 }
+
+/// Images whose width and height are not multiples of the tile: the last column and row of
+/// tiles are cut by the image's edge, where the shading raster (which writes its colours tile
+/// by tile, `place_tile_columns`) has columns and rows that are not the image's. The view is
+/// zoomed in so that the teapot crosses the image's last row and column.
+#[test]
+fn images_cut_through_their_edge_tiles() {
+    let mut r = gpu_or_skip!();
+    for (width, height) in [(93, 67), (37, 23), (12, 9)] {
+        let mut s = lit(mesh_scene(
+            &data_path("teapot.obj"),
+            ShadingModel::Phong,
+            width,
+            height,
+        ));
+        s.camera.fov_y_degrees /= 2.5;
+        let what = format!("teapot at {width}x{height}");
+        assert_same_bytes(&mut r, &s, RenderOptions::new(width, height), &what);
+        let (frame, _) = r.render(&s, &RenderOptions::new(width, height)).unwrap();
+        let background = &frame.rgba8[..4];
+        let (w, h) = (width as usize, height as usize);
+        let drawn = |p: usize| &frame.rgba8[4 * p..4 * p + 4] != background;
+        assert!(
+            ((h - 1) * w..h * w).any(drawn),
+            "{what}: nothing drawn in the last row"
+        );
+        assert!(
+            (0..h).map(|y| y * w + w - 1).any(drawn),
+            "{what}: nothing drawn in the last column"
+        );
+    }
+}

@@ -22,7 +22,12 @@
 // behind everything the tile keeps are not tested (bin_scatter lists the back faces last),
 // and whole batches of them, told by the depth level in their list entries, are not read.
 // With SHADE_IN_RASTER the workgroup then shades the tile's pixels from the keys in its
-// registers (shade_pixel.glsl) instead of storing them for shade.
+// registers (shade_pixel.glsl) instead of storing them for shade, and writes their colours
+// tile by tile in the order of the active list: slot s of the list holds its tile's TILE_SIZE²
+// words, column by column, each column's rows top to bottom (the host puts them in place:
+// src/raster/frame_loop.rs, place_tile_columns). A tile's colours are then four whole lines
+// and the tiles of a batch follow one another, where in the image's own layout each row of a
+// tile is half a line of its own.
 //
 // Why 32 bits suffice: setup clips to the guard band (|x|, |y| <= GUARD_BAND w), so on
 // images up to 16384 pixels wide every vertex lies within 2^24 subpixel units of the image
@@ -192,11 +197,12 @@ void main() {
             int origin_y = tile_y0 * SCALE + SCALE / 2;
             float origin_fx = float(tile_x0) + 0.5;
             float origin_fy = float(tile_y0) + 0.5;
+            // Where this invocation's column of the tile has its colours (SHADE_IN_RASTER).
+            uint column_word = ((first_slot + slot) * TILE_SIZE + uint(lx)) * TILE_SIZE;
             if (SHADE_IN_RASTER) {
-                // Lane lx reads the first pixel of the tile's row lx: the eight image lines the
-                // tile's colours go to come into the cache while its records are tested.
-                uint row = py0 + min(uint(lx), rows - 1u);
-                image_lines ^= texelFetch(rgba8_texels, int(row * image_width + uint(tile_x0))).x;
+                // Lane lx reads the first word of its column: the four lines the tile's colours
+                // go to come into the cache while its records are tested.
+                image_lines ^= texelFetch(rgba8_texels, int(column_word)).x;
             }
 
             [[unroll]] for (uint ly = 0u; ly < TILE_SIZE; ly++) {
@@ -343,7 +349,7 @@ void main() {
             if (SHADE_IN_RASTER) {
                 // Shade's work for the tile's pixels, a row at a time (a loop: the shading code
                 // once, not once per row).
-                shade_tile_column(px, py0, rows, column_in_image);
+                shade_tile_column(px, py0, rows, column_in_image, column_word, 1u);
             }
             [[unroll]] for (uint ly = 0u; ly < TILE_SIZE; ly++) {
                 if (column_in_image && ly < rows) {

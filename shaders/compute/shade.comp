@@ -42,7 +42,8 @@ void main() {
     uint py0 = tile_xy.y * TILE_SIZE;
     // Rows of the tile inside the image (the last tile row may be cut by the image edge).
     uint rows = min(TILE_SIZE, params.height - py0);
-    shade_tile_column(px, py0, rows, px < params.width);
+    // The colours go to the pixels' places in the image.
+    shade_tile_column(px, py0, rows, px < params.width, py0 * params.width + px, params.width);
     if (stored_colours_unset() != 0u) {
         atomicAdd(counters[COUNTER_PIXELS_COVERED], 0u);   // never: see stored_colours
     }

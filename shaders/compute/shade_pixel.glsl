@@ -119,8 +119,10 @@ ShadeTriangle load_shade_triangle(uint tri) {
     return t;
 }
 
-// Shades pixel (px, py) from its key; `t` is load_shade_triangle of its shaded triangle.
-void shade_pixel(uint px, uint py, uvec2 key_words, float ndc_x, ShadeTriangle t) {
+// Shades pixel (px, py) from its key; `t` is load_shade_triangle of its shaded triangle. Its
+// colour goes to word `colour_word` of the image buffer (shade_tile_column); its other outputs
+// to the pixel's place in theirs.
+void shade_pixel(uint px, uint py, uint colour_word, uvec2 key_words, float ndc_x, ShadeTriangle t) {
     uint pixel = py * params.width + px;
     bool empty = empty_key(key_words);
     uint tri = shaded_triangle_of(key_words);
@@ -215,7 +217,7 @@ void shade_pixel(uint px, uint py, uvec2 key_words, float ndc_x, ShadeTriangle t
     colour = clamp(colour, 0.0, 1.0);
     uint packed = pack_rgba8(colour);
     stored_colours &= packed;
-    rgba8[pixel] = packed;
+    rgba8[colour_word] = packed;
     if (KEEP_LINEAR) {
         linear_rgb[pixel] = vec4(colour, 1.0);
     }
@@ -231,13 +233,16 @@ bool every_lane(bool b) {
     return lanes_min(b ? 1u : 0u) != 0u;
 }
 
-// Shades the first `rows` pixels of the tile column at (px, py0), top to bottom. With
+// Shades the first `rows` pixels of the tile column at (px, py0), top to bottom, the colour of
+// row ly to word column_word + ly * word_step of the image buffer (the image's own layout, or
+// a shading raster's tile by tile: raster.comp). With
 // REUSE_ROW_TRIANGLES a pixel's triangle is read once for a run of rows: while every lane's
 // next pixel lies on the triangle that lane holds (or needs none), the loaded values serve
 // the next row too, and on scenes of large triangles most of a tile's rows reuse them. (On
 // llvmpipe a branch runs under a mask even when no lane takes it; only a loop's trip count
 // saves work, so the runs are do-while loops.)
-void shade_tile_column(uint px, uint py0, uint rows, bool column_in_image) {
+void shade_tile_column(uint px, uint py0, uint rows, bool column_in_image, uint column_word,
+    uint word_step) {
     const uvec2 no_key = uvec2(0xFFFFFFFFu);   // an empty pixel
     float ndc_x = pixel_ndc_x(px);
     if (!REUSE_ROW_TRIANGLES) {
@@ -246,7 +251,7 @@ void shade_tile_column(uint px, uint py0, uint rows, bool column_in_image) {
                 uvec2 key = tile_row_key(px, py0, ly);
                 uint tri = shaded_triangle_of(key);
                 ShadeTriangle t = load_shade_triangle(tri == NO_SHADED_TRIANGLE ? 0u : tri);
-                shade_pixel(px, py0 + ly, key, ndc_x, t);
+                shade_pixel(px, py0 + ly, column_word + ly * word_step, key, ndc_x, t);
             }
         }
         return;
@@ -259,7 +264,7 @@ void shade_tile_column(uint px, uint py0, uint rows, bool column_in_image) {
         bool same;
         do {
             if (column_in_image) {
-                shade_pixel(px, py0 + ly, key, ndc_x, t);
+                shade_pixel(px, py0 + ly, column_word + ly * word_step, key, ndc_x, t);
             }
             ly++;
             // Read unconditionally (a branch would be mask bookkeeping on llvmpipe): past the

@@ -269,7 +269,14 @@ impl FrameBuffers {
                     MemoryUse::DeviceOnly
                 },
             )?,
-            rgba8: Buffer::checked(ctx, "the image", bytes(pixels, 4), MemoryUse::Readback)?,
+            // Image order, or (a shading raster) tile by tile in the active list's order:
+            // room for every tile's TILE_SIZE² words either way.
+            rgba8: Buffer::checked(
+                ctx,
+                "the image",
+                bytes(pixels.max(tiles * u64::from(TILE_SIZE * TILE_SIZE)), 4),
+                MemoryUse::Readback,
+            )?,
             linear: output(options.keep_linear, "the float image", bytes(pixels, 16))?,
             coverage: output(
                 options.count_coverage,

@@ -192,8 +192,8 @@ pub const TEXEL_ACTIVE_TILES: u32 = 38;
 pub const TEXEL_TILE_COUNTS: u32 = 39;
 pub const TEXEL_TILE_OFFSETS: u32 = 40;
 pub const TEXEL_RASTER_DISPATCH: u32 = 41;
-/// `BINDING_RGBA8` as `r32ui`: read by a shading raster only to bring a tile's image lines
-/// into the cache before it stores its colours there (`shaders/compute/raster.comp`).
+/// `BINDING_RGBA8` as `r32ui`: read by a shading raster only to bring the lines a tile's
+/// colours go to into the cache before it stores them (`shaders/compute/raster.comp`).
 pub const TEXEL_RGBA8: u32 = 42;
 /// Number of texel-view bindings (numbered from `BINDING_COUNT`).
 pub const TEXEL_BINDING_COUNT: u32 = 19;

@@ -632,14 +632,14 @@ fn render_views(
 }
 
 /// The 8-bit image: the whole buffer when shade visited every tile; otherwise the
-/// background, with the active tiles (the only ones shade wrote) copied in.
+/// background, with the active tiles (the only ones shade or a shading raster wrote) put
+/// in.
 fn read_rgba8(buffers: &FrameBuffers, p: &GpuFrameParams, plan: ImagePlan) -> Result<Vec<u8>> {
     let (width, height) = (p.width as usize, p.height as usize);
-    let image = buffers.rgba8.mapped_bytes(4 * width * height)?;
     // The kernels pack R | G << 8 | B << 16 | A << 24: in little-endian memory that is
     // already the byte order R, G, B, A.
     let mut rgba8 = if plan.shade_all_tiles {
-        image.to_vec()
+        buffers.rgba8.mapped_bytes(4 * width * height)?.to_vec()
     } else {
         let background = packed_background(p).to_ne_bytes(); // as the kernels store it
         let mut rgba8 = background.repeat(width * height);
@@ -648,15 +648,10 @@ fn read_rgba8(buffers: &FrameBuffers, p: &GpuFrameParams, plan: ImagePlan) -> Re
             .read::<u32>(DISPATCH_WORDS as usize)?[ACTIVE_TILE_COUNT_WORD as usize]
             as usize;
         let tiles = buffers.active_tiles.read::<u32>(active)?;
-        let tile = TILE_SIZE as usize;
-        for packed in tiles {
-            let x0 = (packed & ((1 << ACTIVE_TILE_ROW_SHIFT) - 1)) as usize * tile;
-            let y0 = (packed >> ACTIVE_TILE_ROW_SHIFT) as usize * tile;
-            let row_bytes = 4 * tile.min(width.saturating_sub(x0));
-            for y in y0..(y0 + tile).min(height) {
-                let at = 4 * (y * width + x0);
-                rgba8[at..at + row_bytes].copy_from_slice(&image[at..at + row_bytes]);
-            }
+        if plan.shade_in_raster {
+            place_tile_columns(&mut rgba8, buffers, &tiles, width, height)?;
+        } else {
+            copy_active_tiles(&mut rgba8, buffers, &tiles, width, height)?;
         }
         rgba8
     };
@@ -664,6 +659,68 @@ fn read_rgba8(buffers: &FrameBuffers, p: &GpuFrameParams, plan: ImagePlan) -> Re
         rgba8.chunks_exact_mut(4).for_each(<[u8]>::reverse);
     }
     Ok(rgba8)
+}
+
+/// The pixel origin of an active-list entry (column | row << ACTIVE_TILE_ROW_SHIFT).
+fn active_tile_origin(packed: u32) -> (usize, usize) {
+    let tile = TILE_SIZE as usize;
+    let x0 = (packed & ((1 << ACTIVE_TILE_ROW_SHIFT) - 1)) as usize * tile;
+    let y0 = (packed >> ACTIVE_TILE_ROW_SHIFT) as usize * tile;
+    (x0, y0)
+}
+
+/// Copies the active tiles of an image shade wrote in image order into `rgba8`.
+fn copy_active_tiles(
+    rgba8: &mut [u8],
+    buffers: &FrameBuffers,
+    tiles: &[u32],
+    width: usize,
+    height: usize,
+) -> Result<()> {
+    let image = buffers.rgba8.mapped_bytes(4 * width * height)?;
+    let tile = TILE_SIZE as usize;
+    for &packed in tiles {
+        let (x0, y0) = active_tile_origin(packed);
+        let row_bytes = 4 * tile.min(width.saturating_sub(x0));
+        for y in y0..(y0 + tile).min(height) {
+            let at = 4 * (y * width + x0);
+            rgba8[at..at + row_bytes].copy_from_slice(&image[at..at + row_bytes]);
+        }
+    }
+    Ok(())
+}
+
+/// Puts the tiles a shading raster wrote by active slot into `rgba8`: slot s holds its
+/// tile's TILE_SIZE columns one after another, each its TILE_SIZE rows top to bottom
+/// (raster.comp, `rgba8_columns`); rows and columns past the image's edge are left out.
+fn place_tile_columns(
+    rgba8: &mut [u8],
+    buffers: &FrameBuffers,
+    tiles: &[u32],
+    width: usize,
+    height: usize,
+) -> Result<()> {
+    let tile = TILE_SIZE as usize;
+    let words = buffers.rgba8.mapped_bytes(4 * tile * tile * tiles.len())?;
+    for (slot, &packed) in tiles.iter().enumerate() {
+        let (x0, y0) = active_tile_origin(packed);
+        let slot_words = &words[4 * tile * tile * slot..4 * tile * tile * (slot + 1)];
+        for (lx, column) in slot_words.chunks_exact(4 * tile).enumerate() {
+            let x = x0 + lx;
+            if x >= width {
+                break;
+            }
+            for (ly, colour) in column.chunks_exact(4).enumerate() {
+                let y = y0 + ly;
+                if y >= height {
+                    break;
+                }
+                let at = 4 * (y * width + x);
+                rgba8[at..at + 4].copy_from_slice(colour);
+            }
+        }
+    }
+    Ok(())
 }
 
 fn read_frame(
