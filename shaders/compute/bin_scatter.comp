@@ -1,5 +1,6 @@
 #version 460
-// Binning, step 3: one invocation per triangle record; writes the record index into the list
+// Binning, step 3: one invocation per triangle record (dealt to the workgroups in blocks,
+// common.glsl: dealt_invocation_index); writes the record index into the list
 // of every tile it overlaps (bin_scan set the start of each of the list's four parts: small
 // front-facing records, large front-facing, small back-facing, large back-facing; common.glsl).
 // A small record (at most 2×2 tiles) goes where its bin entry says: the part's start plus the
@@ -16,7 +17,7 @@
 layout(local_size_x = LINEAR_GROUP_SIZE) in;
 
 void main() {
-    uint r = linear_invocation_index();
+    uint r = dealt_invocation_index();   // the records spread over the launch's workgroups
     if (r >= record_count()) {
         return;
     }

@@ -325,6 +325,20 @@ uint linear_invocation_index() {
     return linear_workgroup_index() * LINEAR_GROUP_SIZE + gl_LocalInvocationIndex;
 }
 
+// Like linear_invocation_index, but dealing blocks of RECORD_BLOCK consecutive items to the
+// workgroups in turn: block b to workgroup b mod G (of the G launched), as its row b / G. A
+// launch sized for more items than a frame has (bin_scatter's: the triangles plus the clip
+// pieces' capacity) is filled from its first workgroups otherwise, and lavapipe gives each of
+// its threads a contiguous share of a dispatch's workgroups: on a small scene every record
+// fell in the first thread's share. A bijection of the launch's invocations either way
+// (LINEAR_GROUP_SIZE, 64, is a multiple of RECORD_BLOCK).
+const uint RECORD_BLOCK = 8u;
+uint dealt_invocation_index() {
+    uint groups = gl_NumWorkGroups.x * gl_NumWorkGroups.y;
+    uint block = (gl_LocalInvocationIndex / RECORD_BLOCK) * groups + linear_workgroup_index();
+    return block * RECORD_BLOCK + gl_LocalInvocationIndex % RECORD_BLOCK;
+}
+
 // Number of triangle records the binning passes look at: originals plus clipped pieces.
 uint record_count() {
     return params.num_triangles + min(counters[COUNTER_PIECES], params.piece_capacity);
