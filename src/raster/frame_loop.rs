@@ -648,10 +648,16 @@ fn read_rgba8(buffers: &FrameBuffers, p: &GpuFrameParams, plan: ImagePlan) -> Re
             .read::<u32>(DISPATCH_WORDS as usize)?[ACTIVE_TILE_COUNT_WORD as usize]
             as usize;
         let tiles = buffers.active_tiles.read::<u32>(active)?;
+        let active_tiles = ActiveTiles {
+            colours: &buffers.rgba8,
+            tiles: &tiles,
+            width,
+            height,
+        };
         if plan.shade_in_raster {
-            place_tile_columns(&mut rgba8, buffers, &tiles, width, height)?;
+            active_tiles.place_tile_columns(&mut rgba8)?;
         } else {
-            copy_active_tiles(&mut rgba8, buffers, &tiles, width, height)?;
+            active_tiles.copy_image_rows(&mut rgba8)?;
         }
         rgba8
     };
@@ -669,58 +675,51 @@ fn active_tile_origin(packed: u32) -> (usize, usize) {
     (x0, y0)
 }
 
-/// Copies the active tiles of an image shade wrote in image order into `rgba8`.
-fn copy_active_tiles(
-    rgba8: &mut [u8],
-    buffers: &FrameBuffers,
-    tiles: &[u32],
+/// The active tiles of a frame and where their colours are, for the host to put them into
+/// the image.
+struct ActiveTiles<'a> {
+    colours: &'a crate::gpu::Buffer,
+    tiles: &'a [u32],
     width: usize,
     height: usize,
-) -> Result<()> {
-    let image = buffers.rgba8.mapped_bytes(4 * width * height)?;
-    let tile = TILE_SIZE as usize;
-    for &packed in tiles {
-        let (x0, y0) = active_tile_origin(packed);
-        let row_bytes = 4 * tile.min(width.saturating_sub(x0));
-        for y in y0..(y0 + tile).min(height) {
-            let at = 4 * (y * width + x0);
-            rgba8[at..at + row_bytes].copy_from_slice(&image[at..at + row_bytes]);
-        }
-    }
-    Ok(())
 }
 
-/// Puts the tiles a shading raster wrote by active slot into `rgba8`: slot s holds its
-/// tile's TILE_SIZE columns one after another, each its TILE_SIZE rows top to bottom
-/// (raster.comp, `rgba8_columns`); rows and columns past the image's edge are left out.
-fn place_tile_columns(
-    rgba8: &mut [u8],
-    buffers: &FrameBuffers,
-    tiles: &[u32],
-    width: usize,
-    height: usize,
-) -> Result<()> {
-    let tile = TILE_SIZE as usize;
-    let words = buffers.rgba8.mapped_bytes(4 * tile * tile * tiles.len())?;
-    for (slot, &packed) in tiles.iter().enumerate() {
-        let (x0, y0) = active_tile_origin(packed);
-        let slot_words = &words[4 * tile * tile * slot..4 * tile * tile * (slot + 1)];
-        for (lx, column) in slot_words.chunks_exact(4 * tile).enumerate() {
-            let x = x0 + lx;
-            if x >= width {
-                break;
-            }
-            for (ly, colour) in column.chunks_exact(4).enumerate() {
-                let y = y0 + ly;
-                if y >= height {
-                    break;
-                }
-                let at = 4 * (y * width + x);
-                rgba8[at..at + 4].copy_from_slice(colour);
+impl ActiveTiles<'_> {
+    /// Copies the tiles of an image shade wrote in its own layout into `rgba8`.
+    fn copy_image_rows(&self, rgba8: &mut [u8]) -> Result<()> {
+        let (width, height) = (self.width, self.height);
+        let image = self.colours.mapped_bytes(4 * width * height)?;
+        let tile = TILE_SIZE as usize;
+        for &packed in self.tiles {
+            let (x0, y0) = active_tile_origin(packed);
+            let row_bytes = 4 * tile.min(width.saturating_sub(x0));
+            for y in y0..(y0 + tile).min(height) {
+                let at = 4 * (y * width + x0);
+                rgba8[at..at + row_bytes].copy_from_slice(&image[at..at + row_bytes]);
             }
         }
+        Ok(())
     }
-    Ok(())
+
+    /// Puts the tiles a shading raster wrote by active slot into `rgba8`: slot s holds its
+    /// tile's TILE_SIZE columns one after another, each its TILE_SIZE rows top to bottom
+    /// (raster.comp, `column_word`); rows and columns past the image's edge are left out.
+    fn place_tile_columns(&self, rgba8: &mut [u8]) -> Result<()> {
+        let tile = TILE_SIZE as usize;
+        let slot_bytes = 4 * tile * tile;
+        let words = self.colours.mapped_bytes(slot_bytes * self.tiles.len())?;
+        for (&packed, slot_words) in self.tiles.iter().zip(words.chunks_exact(slot_bytes)) {
+            let (x0, y0) = active_tile_origin(packed);
+            let columns = slot_words.chunks_exact(4 * tile);
+            for (x, column) in (x0..self.width).zip(columns) {
+                for (y, colour) in (y0..self.height).zip(column.chunks_exact(4)) {
+                    let at = 4 * (y * self.width + x);
+                    rgba8[at..at + 4].copy_from_slice(colour);
+                }
+            }
+        }
+        Ok(())
+    }
 }
 
 fn read_frame(
