@@ -10,7 +10,7 @@ mod common;
 
 use common::*;
 use glam::Vec3;
-use tileshade::frame::Region;
+use tileshade::frame::{Frame, Region};
 use tileshade::scene::{Checker, MaterialMaps, PolygonMode};
 use tileshade::{ComputeBackend, DepthCue, RenderOptions, Scene, ShadingModel};
 
@@ -18,8 +18,14 @@ const SIZE: (u32, u32) = (96, 72);
 
 /// The RGBA8 image of `scene` with shade inside raster (the default for a colour frame),
 /// checked against the same frame with shade as its own pass: timed pass by pass (the
-/// active tiles only) and keeping its linear colours (every tile of the image).
-fn assert_same_bytes(r: &mut ComputeBackend, scene: &Scene, options: RenderOptions, what: &str) {
+/// active tiles only) and keeping its linear colours (every tile of the image). Returns the
+/// fused frame.
+fn assert_same_bytes(
+    r: &mut ComputeBackend,
+    scene: &Scene,
+    options: RenderOptions,
+    what: &str,
+) -> Frame {
     let mut frame = |options: RenderOptions| {
         let (frame, _stats) = r
             .render(scene, &options)
@@ -75,6 +81,7 @@ fn assert_same_bytes(r: &mut ComputeBackend, scene: &Scene, options: RenderOptio
         background > 0 && background < pixels,
         "{what}: {background} of {pixels} pixels are background: nothing to compare"
     );
+    fused
 }
 
 fn lit(mut scene: Scene) -> Scene {
@@ -196,8 +203,7 @@ fn images_cut_through_their_edge_tiles() {
         ));
         s.camera.fov_y_degrees /= 2.5;
         let what = format!("teapot at {width}x{height}");
-        assert_same_bytes(&mut r, &s, RenderOptions::new(width, height), &what);
-        let (frame, _) = r.render(&s, &RenderOptions::new(width, height)).unwrap();
+        let frame = assert_same_bytes(&mut r, &s, RenderOptions::new(width, height), &what);
         let background = &frame.rgba8[..4];
         let (w, h) = (width as usize, height as usize);
         let drawn = |p: usize| &frame.rgba8[4 * p..4 * p + 4] != background;

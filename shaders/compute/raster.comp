@@ -25,7 +25,7 @@
 // registers (shade_pixel.glsl) instead of storing them for shade, and writes their colours
 // tile by tile in the order of the active list: slot s of the list holds its tile's TILE_SIZE²
 // words, column by column, each column's rows top to bottom (the host puts them in place:
-// src/raster/frame_loop.rs, place_tile_columns). A tile's colours are then four whole lines
+// src/raster/frame_loop.rs, ActiveTiles::place_tile_columns). A tile's colours are then four whole lines
 // and the tiles of a batch follow one another, where in the image's own layout each row of a
 // tile is half a line of its own.
 //
